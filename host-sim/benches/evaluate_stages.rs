@@ -45,17 +45,16 @@ fn record() -> RecordedPulse {
             pulse + 0.3 * noise * rttf_core::units::G0
         })
         .collect();
-    RecordedPulse {
-        source: "bench.csv".into(),
-        channel: "accel_x_g".into(),
-        sample_period_s: T,
-        t0_s: -0.0999,
-        samples_mps2: samples,
-        recorded_unit: RecordedUnit::G,
-        cfc: None,
-        v0_mps: Some(15.6),
-        metadata: Vec::new(),
-    }
+    let mut p = RecordedPulse::new(
+        "bench.csv",
+        "accel_x_g",
+        T,
+        -0.0999,
+        samples,
+        RecordedUnit::G,
+    );
+    p.v0_mps = Some(15.6);
+    p
 }
 
 fn bench(c: &mut Criterion) {

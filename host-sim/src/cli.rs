@@ -159,6 +159,13 @@ pub struct EvalArgs {
     /// CSV column.
     #[arg(long, value_name = "CODE")]
     pub channel: Option<String>,
+    /// Vehicle of a test with several (EV5 `VEHNO`, ISO-MME test object):
+    /// default 1.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub vehicle: Option<u32>,
+    /// Keep trailing zero padding (NHTSA files) instead of cutting it.
+    #[arg(long)]
+    pub keep_padding: bool,
     /// Subtract the mean of the pre-trigger samples first.
     #[arg(long)]
     pub remove_bias: bool,
@@ -206,6 +213,8 @@ impl EvalArgs {
     pub fn read_options(&self) -> crate::input::ReadOptions {
         crate::input::ReadOptions {
             channel: self.channel.clone(),
+            vehicle: self.vehicle,
+            keep_padding: self.keep_padding,
         }
     }
 }

@@ -74,9 +74,53 @@ pub struct RecordedPulse {
     pub v0_mps: Option<f64>,
     /// Free-form metadata (test number, vehicle, ...), in file order.
     pub metadata: Vec<(String, String)>,
+    /// What the channel measures, as the file describes it (EV5 `INSCOM`,
+    /// ISO-MME `Name of the channel`); empty where the file says nothing
+    /// more than [`RecordedPulse::channel`].
+    pub channel_description: String,
+    /// How the channel was chosen: `Some` when the vehicle-pulse rule of
+    /// [`crate::input::channel_rule`] picked it among many, `None` when it
+    /// was asked for or is the file's only acceleration.
+    pub channel_place: Option<crate::input::channel_rule::Place>,
+    /// The vehicle the channel is on (EV5 `VEHNO`), where the file says.
+    pub vehicle: Option<u32>,
+    /// Static (residual) crush, m, where the file states it (EV5
+    /// `CRHDST`).
+    pub static_crush_m: Option<f64>,
+    /// What the reader assumed or changed that a user should know (units
+    /// taken as g, zero padding cut, ...).
+    pub warnings: Vec<String>,
 }
 
 impl RecordedPulse {
+    /// A pulse of `samples_mps2` (m/s^2, SAE J211) from `t0_s` at
+    /// `sample_period_s`, with nothing else known.
+    pub fn new(
+        source: impl Into<PathBuf>,
+        channel: impl Into<String>,
+        sample_period_s: f64,
+        t0_s: f64,
+        samples_mps2: Vec<f64>,
+        recorded_unit: RecordedUnit,
+    ) -> Self {
+        Self {
+            source: source.into(),
+            channel: channel.into(),
+            sample_period_s,
+            t0_s,
+            samples_mps2,
+            recorded_unit,
+            cfc: None,
+            v0_mps: None,
+            metadata: Vec::new(),
+            channel_description: String::new(),
+            channel_place: None,
+            vehicle: None,
+            static_crush_m: None,
+            warnings: Vec::new(),
+        }
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.samples_mps2.len()
@@ -181,17 +225,14 @@ mod tests {
     use super::*;
 
     fn pulse(t0: f64, n: usize) -> RecordedPulse {
-        RecordedPulse {
-            source: PathBuf::from("x.csv"),
-            channel: "accel_g".into(),
-            sample_period_s: 1.0e-4,
-            t0_s: t0,
-            samples_mps2: vec![1.0; n],
-            recorded_unit: RecordedUnit::G,
-            cfc: None,
-            v0_mps: None,
-            metadata: Vec::new(),
-        }
+        RecordedPulse::new(
+            "x.csv",
+            "accel_g",
+            1.0e-4,
+            t0,
+            vec![1.0; n],
+            RecordedUnit::G,
+        )
     }
 
     #[test]

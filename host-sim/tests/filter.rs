@@ -243,17 +243,8 @@ fn iso6487_variant_passes_slightly_more() {
 fn none_is_a_copy_and_pulses_record_the_class() {
     let x = halfsine(500, 100, 200, 10.0);
     assert_eq!(apply_cfc(&x, T, None).unwrap(), x);
-    let mut p = RecordedPulse {
-        source: "p.csv".into(),
-        channel: "accel_g".into(),
-        sample_period_s: T,
-        t0_s: 0.0,
-        samples_mps2: x.clone(),
-        recorded_unit: RecordedUnit::G,
-        cfc: Some(CfcClass::Cfc60),
-        v0_mps: None,
-        metadata: Vec::new(),
-    };
+    let mut p = RecordedPulse::new("p.csv", "accel_g", T, 0.0, x.clone(), RecordedUnit::G);
+    p.cfc = Some(CfcClass::Cfc60);
     filter_pulse(&mut p, None).unwrap();
     assert_eq!(p.samples_mps2, x);
     filter_pulse(&mut p, Some(CfcFilter::j211(CfcClass::Cfc180))).unwrap();

@@ -14,7 +14,8 @@
 //!   header; a comment `# key: value` becomes a metadata pair (in order).
 //!   `# v0_mps: 6.2589` (also `v0_kmh`, `v0_mph`, `impact_speed_mps`,
 //!   `impact_velocity [km/h]`, or a unit after the value: `# v0: 56 km/h`)
-//!   sets the impact speed; `# cfc: 60` (or `none`) says which CFC filter
+//!   sets the impact speed; `# static_crush_mm: 518` (or `_m`, `_in`) the
+//!   static crush; `# cfc: 60` (or `none`) says which CFC filter
 //!   was already applied. Other keys (`# model: sine`, the `synth` command's
 //!   parameters...) are kept as metadata only. After the header, `#` lines
 //!   and blank lines are skipped.
@@ -296,17 +297,19 @@ fn finish(
         ));
     }
     let n = p.values.len();
-    RecordedPulse {
-        source: path.to_path_buf(),
-        channel: headers[cols.accel].clone(),
-        sample_period_s: (p.t_last - p.t_first) / (n - 1) as f64,
-        t0_s: p.t_first,
-        samples_mps2: p.values,
-        recorded_unit: cols.unit,
-        cfc: meta.cfc,
-        v0_mps: meta.v0_mps,
-        metadata,
-    }
+    let mut pulse = RecordedPulse::new(
+        path,
+        headers[cols.accel].clone(),
+        (p.t_last - p.t_first) / (n - 1) as f64,
+        p.t_first,
+        p.values,
+        cols.unit,
+    );
+    pulse.cfc = meta.cfc;
+    pulse.v0_mps = meta.v0_mps;
+    pulse.static_crush_m = meta.static_crush_m;
+    pulse.metadata = metadata;
+    pulse
 }
 
 /// The fast path of [`parse_csv`]: `None` unless every data line is
@@ -568,6 +571,7 @@ impl Columns {
 struct Preamble {
     pairs: Vec<(String, String)>,
     v0_mps: Option<f64>,
+    static_crush_m: Option<f64>,
     cfc: Option<CfcClass>,
 }
 
@@ -615,6 +619,23 @@ impl Preamble {
                 return Err(bad("impact speed must be positive"));
             }
             self.v0_mps = Some(v * scale);
+        } else if name == "staticcrush" {
+            let (v, value_unit) = number_and_unit(value)
+                .ok_or_else(|| bad("not a number (write e.g. `# static_crush_mm: 518`)"))?;
+            let ((Some(unit), "") | (None, unit)) = (key_unit.as_deref(), value_unit) else {
+                return Err(bad("unit given twice"));
+            };
+            let scale = match unit {
+                "m" => 1.0,
+                "mm" => 1.0e-3,
+                "in" => rttf_core::units::INCH,
+                "" => return Err(bad("no unit: write static_crush_m or static_crush_mm")),
+                _ => return Err(bad("unknown length unit (m, mm, in)")),
+            };
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad("a crush is not negative"));
+            }
+            self.static_crush_m = Some(v * scale);
         } else if name == "cfc" {
             self.cfc = parse_cfc_value(value)
                 .map_err(|()| bad("expected a CFC class (60, 180, 600, 1000) or none"))?;

@@ -165,16 +165,42 @@ pub enum InputErrorKind {
         /// The channels in the file.
         available: Vec<String>,
     },
-    /// No default channel (vehicle x acceleration) found.
+    /// No channel qualifies as the vehicle pulse by
+    /// [`super::channel_rule`].
     #[error(
-        "no vehicle x acceleration channel ({tried}); choose one with --channel; available: {}",
-        .available.join(", ")
+        "no channel is the vehicle pulse by the rule ({rule}); choose one with --channel. {}",
+        candidate_list(.candidates)
     )]
-    NoDefaultChannel {
-        /// What was looked for.
-        tried: String,
-        /// The channels in the file.
-        available: Vec<String>,
+    NoVehiclePulse {
+        /// The rule, in one line.
+        rule: &'static str,
+        /// The acceleration channels that were considered, one line each
+        /// with its description.
+        candidates: Vec<String>,
+    },
+    /// `--vehicle N` for a vehicle the test does not have.
+    #[error("no vehicle {vehicle} in this test (its vehicles: {})", list_numbers(.vehicles))]
+    NoSuchVehicle {
+        /// The vehicle asked for.
+        vehicle: u32,
+        /// The test's vehicles.
+        vehicles: Vec<u32>,
+    },
+    /// A header's time field disagrees with the time column of the data
+    /// file it describes.
+    #[error(
+        "header field {field}: {header}, but the curve file {} {curve}",
+        .curve_file.display()
+    )]
+    HeaderDisagrees {
+        /// The header field (`DELT`, `NFP`, `NLP`).
+        field: &'static str,
+        /// What the header gives, with its unit.
+        header: String,
+        /// The data file.
+        curve_file: PathBuf,
+        /// What the data file's time column gives.
+        curve: String,
     },
     /// Fewer values than the header announces.
     #[error("truncated: {found} values, but {field} is {expected}")]
@@ -241,12 +267,31 @@ pub enum InputErrorKind {
     Structure(String),
     /// The format could not be told.
     #[error(
-        "unknown format: expected a .csv file, an ISO-MME test folder (or its .mme), an NHTSA .EV5 file, or a .zip of one"
+        "unknown format: expected a .csv file, an ISO-MME test folder (or its .mme), an NHTSA .EV5 file or per-curve TSV file (vNNNNNtsv.CCC), or a .zip of one"
     )]
     UnknownFormat,
     /// A zip archive error.
     #[error("zip: {0}")]
     Zip(String),
+}
+
+fn candidate_list(c: &[String]) -> String {
+    if c.is_empty() {
+        return "The test has no acceleration channel.".into();
+    }
+    let mut s = String::from("Acceleration channels:");
+    for l in c {
+        s.push_str("\n  ");
+        s.push_str(l);
+    }
+    s
+}
+
+fn list_numbers(v: &[u32]) -> String {
+    if v.is_empty() {
+        return "none listed".into();
+    }
+    v.iter().map(u32::to_string).collect::<Vec<_>>().join(", ")
 }
 
 #[cfg(test)]

@@ -1,66 +1,80 @@
-//! NHTSA test data in the EV5 ASCII exchange format.
+//! NHTSA test data in the EV5 ASCII exchange format, as NHTSA's Vehicle
+//! Crash Test Database downloads it ("EV5 ASCII X-Y").
 //!
-//! This reader follows the layout of NHTSA's EV5 ASCII downloads as known
-//! from the NHTSA *Test Reference Guide* (version 5) field names and from
-//! public converters; no real file was at hand when it was written, so the
-//! field positions below are the ones to check first against a real test.
+//! Checked against a real download: NCAP test 10146 (2018 Toyota Camry,
+//! 634 channels, no VECG channel; `DELT` 100 at 10 kHz).
 //!
 //! ```text
-//! 01234/                    a folder (or 01234.zip holding it)
-//!   01234.EV5               header file
-//!   01234.001 ...           one curve file per channel (CURNO, 3 digits)
+//! v10146/                   a folder, or NHTSA's download zip of it
+//!   v10146.EV5              header file
+//!   v10146.093 ...          one curve file per channel (CURNO, 3 digits)
 //! ```
 //!
-//! **Header file.** Sections start with marker lines `----- NAME -----`:
-//! `EV5`, `TEST`, `VEHICLE`, `BARRIER`, `OCCUPANT`, `RESTRAINT`,
+//! **Header file.** `#` comment lines (NHTSA's download starts with two),
+//! then sections that start with marker lines `----- NAME -----`: `EV5`,
+//! `TEST`, `VEHICLE`, `BARRIER`, `OCCUPANT`, `RESTRAINT`,
 //! `INSTRUMENTATION`, `END`. Inside a section each non-blank line is one
 //! record whose fields are separated by `|` (positional, trimmed; extra
 //! trailing fields are ignored). Fields read:
 //!
 //! * `TEST` (the first record; at least 15 fields): `VERNO, TITLE, TSTOBJ,
 //!   TSTDAT, TSTPRF, CONNO, TSTREF, TSTTYP, TSTCFN, TKSURF, TKCOND, TEMP,
-//!   RECTYP, LINK, CLSSPD, IMPANG, OFFSET, IMPPNT, TOTCRV, TSTCOM`. The
-//!   impact speed is `CLSSPD` (closing speed, **km/h**), when it is a
-//!   positive number. (For a vehicle-to-vehicle test that is the closing
-//!   speed, not one vehicle's speed: check `VEHSPD` in the metadata.)
-//! * `VEHICLE` (for the chosen channel's `VEHNO`, when present): `VEHNO,
-//!   MAKE, MODEL, YEAR` (fields 1 to 4) and `VEHSPD` (field 42, km/h) as
-//!   metadata only.
+//!   RECTYP, LINK, CLSSPD, IMPANG, OFFSET, IMPPNT, TOTCRV, TSTCOM`.
+//!   `CLSSPD` is the closing speed, km/h.
+//! * `VEHICLE` (one record per vehicle, `VEHNO` first): `MAKE, MODEL,
+//!   YEAR` (NHTSA writes codes), `VEHTWT` (field 11, test weight kg),
+//!   `VEHSPD` (field 42, the vehicle's impact speed, km/h) and `CRHDST`
+//!   (field 57, the static crush, mm) are read; the whole record is kept
+//!   as metadata. The impact speed `v0` is the channel's vehicle's
+//!   `VEHSPD` when positive, else `CLSSPD` for a test with one vehicle,
+//!   else unknown (a struck vehicle at rest has none).
 //! * `INSTRUMENTATION` (one record per channel; at least 17 fields):
 //!   `VEHNO, CURNO, SENTYP, SENLOC, SENATT, AXIS, XUNITS, YUNITS, PREFIL,
 //!   INSMAN, CALDAT, INSRAT, CHLMAX, INIVEL, NFP, NLP, DELT, DASTAT, CHSTAT,
-//!   INSCOM`. `XUNITS` is `SEC` (also `S`; `MSEC`/`MS` for ms; empty taken
-//!   as s), `YUNITS` `G` / `G'S` / `GS` or `M/S**2`. When `NFP` and `NLP`
-//!   are integers the curve must hold `NLP - NFP + 1` points; when `DELT`
-//!   (s) is a positive number the curve's step must match it within 1 %.
-//!   `PREFIL` is the hardware pre-filter, not a CFC: the pulse's
-//!   [`RecordedPulse::cfc`] is `None` (NHTSA data are unfiltered).
+//!   INSCOM`. `SENTYP` `AC` is an accelerometer, `LC` a load cell;
+//!   `SENLOC` is a seat position (`01`, `02`, ...) for a dummy's channel and
+//!   `NA` on the vehicle; `SENATT` the attachment (`VECG` the vehicle CG,
+//!   `FLLR`/`FLRR` the left/right rear-seat crossmember, `HDCG` a dummy's
+//!   head); `CHSTAT` `P` primary or `R` redundant; `INSCOM` the channel's
+//!   description. `XUNITS` is `SEC` (also `S`; `MSEC`/`MS` for ms),
+//!   `YUNITS` `G'S` (also `G`, `GS`) or `M/S**2`.
+//! * **Time fields**: `DELT` is the sample period in **microseconds**, and
+//!   the curve holds samples `NFP` to `NLP`, so its first time is
+//!   `NFP DELT`, its last `NLP DELT` and it has `NLP - NFP + 1` points.
+//!   Each is checked against the curve file's own time column (the step
+//!   within 1 %, the ends within half a step), and a disagreement names
+//!   both. `PREFIL` is the hardware pre-filter, not a CFC: the pulse's
+//!   [`RecordedPulse::cfc`] is `None` (NHTSA data are as measured).
 //!
 //! **Curve files** `<header name>.<CURNO as 3 digits>` (case-insensitive;
 //! else the one file in the folder with that extension): one point per line,
-//! `time value`, separated by spaces, tabs, commas or semicolons; lines
-//! before the first numeric one are skipped as a header. Time in `XUNITS`,
-//! values in `YUNITS`, SAE J211 signs; the time axis is checked as for CSV
-//! (increasing, uniform within 1 %), and its first time is `t0`.
+//! `time<TAB>value` (spaces, commas or semicolons also separate), LF or CRLF;
+//! lines before the first numeric one are skipped as a header. Time in
+//! `XUNITS`, values in `YUNITS`, SAE J211 signs (NHTSA's x is forward); the
+//! time axis is checked as for CSV (increasing, uniform within 1 %).
+//! Only the chosen channel's curve file must be there: NHTSA lets a user
+//! download some curves of a test. Zero padding after the record's end is
+//! cut (see [`super::padding`]).
 //!
-//! **Channel choice** ([`ReadOptions::channel`]): a curve number (`3`,
-//! `003`), or words that must each equal (ignoring case) one of `SENTYP`,
-//! `SENLOC`, `SENATT`, `AXIS` or a word of them, e.g. `"AC CG XG"`. By
-//! default: the first `SENTYP` `AC` (accelerometer) record whose `AXIS`
-//! starts with `X` (`X`, `XG`, `XL`) and whose `SENATT` or `SENLOC` is
-//! `VECG` (the vehicle's CG, as NHTSA's files write it); else the first such
-//! record with `CG` in either (`CG`, `VEHICLE CG`, `C.G.`) that is not a
-//! dummy's (`HDCG`, the head's CG: dummy records carry a seat code as
-//! `SENLOC` and the body part as `SENATT`); else an error listing the
-//! channels.
+//! **Vehicles** ([`ReadOptions::vehicle`]): a vehicle-to-vehicle test lists
+//! two vehicles (`VEHNO` 1 and 2); channels are chosen among the asked
+//! vehicle's, by default vehicle 1.
+//!
+//! **Channel choice** ([`ReadOptions::channel`]): a curve number (`93`,
+//! `093`), or words that must each equal (ignoring case) one of `SENTYP`,
+//! `SENLOC`, `SENATT`, `AXIS` or a word of them or of `INSCOM`, e.g.
+//! `"FLRR XG"`. By default, the vehicle pulse by
+//! [`super::channel_rule`]; when nothing qualifies, an error lists the
+//! vehicle's structure acceleration channels, one per line.
 
 use std::path::Path;
 
 use super::bundle::{Bundle, split_parent};
+use super::channel_rule::{self, ChannelFacts, words};
 use super::{
     InputError, InputErrorKind, ReadOptions, accel_unit, decode_text, has_ext, uniform_step,
 };
-use crate::pulse::RecordedPulse;
+use crate::pulse::{RecordedPulse, RecordedUnit};
 
 /// `TEST` record field names, in order.
 pub const TEST_FIELDS: [&str; 20] = [
@@ -73,10 +87,29 @@ pub const INSTRUMENTATION_FIELDS: [&str; 20] = [
     "VEHNO", "CURNO", "SENTYP", "SENLOC", "SENATT", "AXIS", "XUNITS", "YUNITS", "PREFIL", "INSMAN",
     "CALDAT", "INSRAT", "CHLMAX", "INIVEL", "NFP", "NLP", "DELT", "DASTAT", "CHSTAT", "INSCOM",
 ];
+/// The `VEHICLE` fields read (index, name).
+const VEHICLE_FIELDS: [(usize, &str); 8] = [
+    (0, "VEHNO"),
+    (1, "MAKE"),
+    (2, "MODEL"),
+    (3, "YEAR"),
+    (10, "VEHTWT"),
+    (41, "VEHSPD"),
+    (55, "DAMDST"),
+    (56, "CRHDST"),
+];
 const CLSSPD: usize = 14;
 const MIN_TEST_FIELDS: usize = CLSSPD + 1;
 const MIN_INSTRUMENTATION_FIELDS: usize = 17;
 const VEHSPD: usize = 41;
+const CRHDST: usize = 56;
+const NFP: usize = 14;
+const NLP: usize = 15;
+const DELT: usize = 16;
+const CHSTAT: usize = 18;
+const INSCOM: usize = 19;
+/// Seconds per `DELT` unit (NHTSA writes microseconds).
+const DELT_UNIT_S: f64 = 1.0e-6;
 
 /// One record: its line and fields.
 #[derive(Clone, Debug)]
@@ -95,6 +128,7 @@ impl Record {
 #[derive(Clone, Debug)]
 struct Channel {
     record: Record,
+    vehno: Option<u32>,
     curno: u32,
 }
 
@@ -111,6 +145,10 @@ impl Channel {
     fn axis(&self) -> &str {
         self.record.get(5)
     }
+    fn description(&self) -> &str {
+        self.record.get(INSCOM)
+    }
+    /// `093 AC NA FLLR XG`.
     fn label(&self) -> String {
         format!(
             "{:03} {} {} {} {}",
@@ -121,13 +159,37 @@ impl Channel {
             self.axis()
         )
     }
+    /// `093 AC NA FLLR XG  LEFT REAR SEAT CROSSMEMBER X`, for lists.
+    fn listed(&self) -> String {
+        let mut l = self.label();
+        if !self.description().is_empty() {
+            l.push_str("  ");
+            l.push_str(self.description());
+        }
+        l
+    }
+    /// The channel in the vehicle-pulse rule's terms. A dummy's channel has
+    /// a seat position (`01`, `02`, ...) as `SENLOC`.
+    fn facts(&self) -> ChannelFacts {
+        let loc = self.senloc().trim();
+        let mut w = words(self.senatt());
+        w.extend(words(self.description()));
+        ChannelFacts {
+            acceleration: normalized(self.sentyp()) == "AC",
+            x_axis: normalized(self.axis()).starts_with('X'),
+            occupant: !loc.is_empty() && loc.bytes().all(|b| b.is_ascii_digit()),
+            redundant: normalized(self.record.get(CHSTAT)) == "R",
+            words: w,
+            iso_location: None,
+        }
+    }
 }
 
 fn sections(text: &str) -> Vec<(String, Vec<Record>)> {
     let mut out: Vec<(String, Vec<Record>)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let l = raw.trim();
-        if l.is_empty() {
+        if l.is_empty() || l.starts_with('#') {
             continue;
         }
         if l.len() > 10 && l.starts_with("-----") && l.ends_with("-----") {
@@ -177,6 +239,15 @@ struct Header {
     test: Record,
     channels: Vec<Channel>,
     vehicles: Vec<Record>,
+}
+
+impl Header {
+    fn vehicle(&self, vehno: Option<u32>) -> Option<&Record> {
+        let n = vehno?;
+        self.vehicles
+            .iter()
+            .find(|v| v.get(0).parse::<u32>().ok() == Some(n))
+    }
 }
 
 fn short(shown: &Path, r: &Record, section: &'static str, expected: usize) -> InputError {
@@ -232,6 +303,7 @@ fn parse_header(shown: &Path, text: &str) -> Result<Header, InputError> {
         })?;
         channels.push(Channel {
             record: r.clone(),
+            vehno: r.get(0).parse::<u32>().ok(),
             curno,
         });
     }
@@ -243,7 +315,7 @@ fn parse_header(shown: &Path, text: &str) -> Result<Header, InputError> {
 }
 
 /// Seconds per `XUNITS` unit, and the `YUNITS` unit, of a channel.
-fn units(shown: &Path, ch: &Channel) -> Result<(f64, crate::pulse::RecordedUnit), InputError> {
+fn units(shown: &Path, ch: &Channel) -> Result<(f64, RecordedUnit), InputError> {
     let rec = &ch.record;
     let xunits = rec.get(6);
     let time_scale = match normalized(xunits).as_str() {
@@ -301,16 +373,21 @@ fn curve_file(
     })
 }
 
-/// Checks the curve against `NFP`, `NLP` and `DELT`; returns the period.
+/// Checks the curve against `NFP`, `NLP` and `DELT` (microseconds);
+/// returns the period, s. `shown` is the header file, `curve_shown` the
+/// curve file: a disagreement names both, and the values each gives.
 fn check_curve(
     shown: &Path,
     curve_shown: &Path,
     rec: &Record,
     times: &[f64],
     lines: &[u64],
-    time_scale: f64,
 ) -> Result<f64, InputError> {
-    if let (Ok(nfp), Ok(nlp)) = (rec.get(14).parse::<i64>(), rec.get(15).parse::<i64>()) {
+    let (nfp, nlp) = (
+        rec.get(NFP).parse::<i64>().ok(),
+        rec.get(NLP).parse::<i64>().ok(),
+    );
+    if let (Some(nfp), Some(nlp)) = (nfp, nlp) {
         let expected = nlp - nfp + 1;
         let found = times.len() as i64;
         if expected > 0 && found != expected {
@@ -337,38 +414,92 @@ fn check_curve(
         let kind = InputErrorKind::NonUniformStep { step, median };
         InputError::at(curve_shown, lines[i], kind)
     })?;
-    if let Ok(delt) = rec.get(16).parse::<f64>()
-        && delt.is_finite()
-        && delt > 0.0
-        && (period - delt * time_scale).abs() > 0.01 * period
-    {
-        let kind = InputErrorKind::BadHeaderValue {
-            field: "DELT".into(),
-            value: rec.get(16).to_owned(),
-            expected: "the curve file's time step (within 1 %)",
-        };
-        return Err(InputError::at(shown, rec.line, kind));
+    let disagree = |field: &'static str, header: String, curve: String| {
+        InputError::at(
+            shown,
+            rec.line,
+            InputErrorKind::HeaderDisagrees {
+                field,
+                header,
+                curve_file: curve_shown.to_path_buf(),
+                curve,
+            },
+        )
+    };
+    let Ok(delt) = rec.get(DELT).parse::<f64>() else {
+        return Ok(period);
+    };
+    if !(delt.is_finite() && delt > 0.0) {
+        return Ok(period);
+    }
+    let delt_s = delt * DELT_UNIT_S;
+    if (period - delt_s).abs() > 0.01 * period {
+        return Err(disagree(
+            "DELT",
+            format!("{} us ({:.6} s)", rec.get(DELT), delt_s),
+            format!("steps by {:.6} s ({:.3} us)", period, period / DELT_UNIT_S),
+        ));
+    }
+    let (first, last) = (times[0], times[times.len() - 1]);
+    for (field, n, t, which) in [("NFP", nfp, first, "first"), ("NLP", nlp, last, "last")] {
+        if let Some(n) = n
+            && (n as f64 * delt_s - t).abs() > 0.5 * period
+        {
+            return Err(disagree(
+                field,
+                format!(
+                    "{n} (x DELT {} us: t = {:.6} s)",
+                    rec.get(DELT),
+                    n as f64 * delt_s
+                ),
+                format!("has its {which} sample at {t:.6} s"),
+            ));
+        }
     }
     Ok(period)
 }
 
-/// `CLSSPD` (km/h) as m/s; `None` when empty or zero.
-fn impact_speed(shown: &Path, test: &Record) -> Result<Option<f64>, InputError> {
-    let clsspd = test.get(CLSSPD);
-    match clsspd.parse::<f64>() {
+/// A positive speed field (km/h) as m/s; `None` when empty or zero.
+fn speed_field(shown: &Path, r: &Record, i: usize, field: &str) -> Result<Option<f64>, InputError> {
+    let text = r.get(i);
+    match text.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(Some(v * rttf_core::units::KMH)),
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(None),
-        _ if clsspd.is_empty() => Ok(None),
+        _ if text.is_empty() => Ok(None),
         _ => Err(InputError::at(
             shown,
-            test.line,
+            r.line,
             InputErrorKind::BadHeaderValue {
-                field: "CLSSPD".into(),
-                value: clsspd.to_owned(),
+                field: field.into(),
+                value: text.to_owned(),
                 expected: "a speed in km/h",
             },
         )),
     }
+}
+
+/// The impact speed of vehicle `vehno`: its `VEHSPD`, else the test's
+/// `CLSSPD` when the test has one vehicle.
+fn impact_speed(
+    shown: &Path,
+    header: &Header,
+    vehno: Option<u32>,
+) -> Result<Option<f64>, InputError> {
+    if let Some(v) = header.vehicle(vehno)
+        && let Some(speed) = speed_field(shown, v, VEHSPD, "VEHSPD")?
+    {
+        return Ok(Some(speed));
+    }
+    if header.vehicles.len() <= 1 {
+        return speed_field(shown, &header.test, CLSSPD, "CLSSPD");
+    }
+    Ok(None)
+}
+
+/// `CRHDST` (mm) of vehicle `vehno` as m, when positive.
+fn static_crush(header: &Header, vehno: Option<u32>) -> Option<f64> {
+    let mm = header.vehicle(vehno)?.get(CRHDST).parse::<f64>().ok()?;
+    (mm.is_finite() && mm > 0.0).then_some(mm * 1.0e-3)
 }
 
 /// `PREFIX.NAME = value` for each non-empty field of a record.
@@ -380,32 +511,34 @@ fn push_named(out: &mut Vec<(String, String)>, prefix: &str, names: &[&str], r: 
     }
 }
 
-fn metadata(stem: &str, header: &Header, rec: &Record) -> Vec<(String, String)> {
+fn metadata(stem: &str, header: &Header, ch: &Channel) -> Vec<(String, String)> {
     let mut metadata = vec![("test".to_owned(), stem.to_owned())];
     push_named(&mut metadata, "TEST", &TEST_FIELDS, &header.test);
-    if let Some(v) = header.vehicles.iter().find(|v| v.get(0) == rec.get(0)) {
-        push_named(
-            &mut metadata,
-            "VEHICLE",
-            &["VEHNO", "MAKE", "MODEL", "YEAR"],
-            v,
-        );
-        if !v.get(VEHSPD).is_empty() {
-            metadata.push(("VEHICLE.VEHSPD".into(), v.get(VEHSPD).to_owned()));
+    if let Some(v) = header.vehicle(ch.vehno) {
+        for (i, name) in VEHICLE_FIELDS {
+            if !v.get(i).is_empty() {
+                metadata.push((format!("VEHICLE.{name}"), v.get(i).to_owned()));
+            }
         }
     }
     push_named(
         &mut metadata,
         "INSTRUMENTATION",
         &INSTRUMENTATION_FIELDS,
-        rec,
+        &ch.record,
     );
     metadata
 }
 
-/// Reads one channel of an EV5 test: `path` is the `.EV5` file, its
-/// folder, or a `.zip` of them.
-pub fn read_ev5(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, InputError> {
+/// The header file of an EV5 test, read and decoded.
+struct Opened {
+    bundle: Bundle,
+    ev5: String,
+    shown: std::path::PathBuf,
+    header: Header,
+}
+
+fn open_header(path: &Path) -> Result<Opened, InputError> {
     let (mut bundle, ev5) = open(path)?;
     let shown = bundle.display(&ev5);
     let bytes = bundle.read(&ev5)?;
@@ -414,7 +547,130 @@ pub fn read_ev5(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, Inp
         return Err(InputError::file(&shown, InputErrorKind::Empty));
     }
     let header = parse_header(&shown, &text)?;
-    let chosen = choose(&header.channels, options).map_err(|k| InputError::file(&shown, k))?;
+    Ok(Opened {
+        bundle,
+        ev5,
+        shown,
+        header,
+    })
+}
+
+/// The vehicles (`VEHNO`) of an EV5 test, in order: from its `VEHICLE`
+/// records, else from its channels; `[1]` when neither says.
+pub fn vehicles(path: &Path) -> Result<Vec<u32>, InputError> {
+    let Opened { header, .. } = open_header(path)?;
+    let mut v: Vec<u32> = header
+        .vehicles
+        .iter()
+        .filter_map(|r| r.get(0).parse().ok())
+        .collect();
+    if v.is_empty() {
+        v = header.channels.iter().filter_map(|c| c.vehno).collect();
+    }
+    v.sort_unstable();
+    v.dedup();
+    if v.is_empty() {
+        v.push(1);
+    }
+    Ok(v)
+}
+
+/// What an EV5 header says of one curve: for the per-curve TSV reader,
+/// whose files carry only `time<TAB>value`.
+pub(crate) struct CurveInfo {
+    /// The header file, as shown in messages.
+    pub header_file: std::path::PathBuf,
+    /// Seconds per time unit, and the value unit.
+    pub time_scale: f64,
+    /// The value unit.
+    pub unit: RecordedUnit,
+    /// The channel's label and description.
+    pub label: String,
+    /// Its description.
+    pub description: String,
+    /// The vehicle.
+    pub vehicle: Option<u32>,
+    /// Impact speed, m/s.
+    pub v0_mps: Option<f64>,
+    /// Static crush, m.
+    pub static_crush_m: Option<f64>,
+    /// Metadata as [`read_ev5`] gives it.
+    pub metadata: Vec<(String, String)>,
+}
+
+/// What the EV5 header `path` says of curve `curno`; `Ok(None)` when it
+/// does not list that curve.
+pub(crate) fn curve_info(path: &Path, curno: u32) -> Result<Option<CurveInfo>, InputError> {
+    let Opened {
+        ev5, shown, header, ..
+    } = open_header(path)?;
+    let Some(ch) = header.channels.iter().find(|c| c.curno == curno) else {
+        return Ok(None);
+    };
+    let (time_scale, unit) = units(&shown, ch)?;
+    let stem = stem_of(&ev5);
+    Ok(Some(CurveInfo {
+        time_scale,
+        unit,
+        label: ch.label(),
+        description: ch.description().to_owned(),
+        vehicle: ch.vehno,
+        v0_mps: impact_speed(&shown, &header, ch.vehno)?,
+        static_crush_m: static_crush(&header, ch.vehno),
+        metadata: metadata(stem, &header, ch),
+        header_file: shown,
+    }))
+}
+
+fn stem_of(ev5: &str) -> &str {
+    let name = split_parent(ev5).1;
+    name.rsplit_once('.').map_or(name, |(s, _)| s)
+}
+
+/// The header file `NAME.EV5` beside a curve file `NAME.CCC`, and the
+/// curve number `CCC`.
+pub fn header_of_curve(path: &Path) -> Option<(std::path::PathBuf, u32)> {
+    let ext = path.extension()?.to_str()?;
+    if !(ext.len() == 3 && ext.bytes().all(|b| b.is_ascii_digit())) {
+        return None;
+    }
+    let stem = path.file_stem()?.to_str()?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let entries = std::fs::read_dir(if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    })
+    .ok()?;
+    let header = entries
+        .filter_map(Result::ok)
+        .map(|e| e.file_name())
+        .find(|n| {
+            n.to_str().is_some_and(|n| {
+                n.rsplit_once('.')
+                    .is_some_and(|(s, e)| s == stem && e.eq_ignore_ascii_case("ev5"))
+            })
+        })?;
+    Some((dir.join(header), ext.parse().ok()?))
+}
+
+/// Reads one channel of an EV5 test: `path` is the `.EV5` file, its
+/// folder, a `.zip` of them (NHTSA's download), or one curve file beside
+/// its header (that curve is read).
+pub fn read_ev5(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, InputError> {
+    if let Some((header, curno)) = header_of_curve(path) {
+        let mut options = options.clone();
+        options.channel.get_or_insert_with(|| curno.to_string());
+        return read_ev5(&header, &options);
+    }
+    let Opened {
+        mut bundle,
+        ev5,
+        shown,
+        header,
+    } = open_header(path)?;
+    let (chosen, place) =
+        choose(&header.channels, options).map_err(|k| InputError::file(&shown, k))?;
     let ch = &header.channels[chosen];
     let (time_scale, unit) = units(&shown, ch)?;
 
@@ -423,29 +679,32 @@ pub fn read_ev5(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, Inp
     let curve_bytes = bundle.read(&curve)?;
     let (times, values) = parse_curve(&curve_shown, &curve_bytes, time_scale)?;
     let (times, lines): (Vec<f64>, Vec<u64>) = times.into_iter().unzip();
-    let period = check_curve(&shown, &curve_shown, &ch.record, &times, &lines, time_scale)?;
+    let period = check_curve(&shown, &curve_shown, &ch.record, &times, &lines)?;
 
-    let v0_mps = impact_speed(&shown, &header.test)?;
-    let name = split_parent(&ev5).1;
-    let stem = name.rsplit_once('.').map_or(name, |(s, _)| s);
     let scale = unit.to_si();
-    Ok(RecordedPulse {
-        source: curve_shown,
-        channel: ch.label(),
-        sample_period_s: period,
-        t0_s: times[0],
-        samples_mps2: values.iter().map(|v| v * scale).collect(),
-        recorded_unit: unit,
-        cfc: None,
-        v0_mps,
-        metadata: metadata(stem, &header, &ch.record),
-    })
+    let mut pulse = RecordedPulse::new(
+        curve_shown,
+        ch.label(),
+        period,
+        times[0],
+        values.iter().map(|v| v * scale).collect(),
+        unit,
+    );
+    pulse.v0_mps = impact_speed(&shown, &header, ch.vehno)?;
+    pulse.metadata = metadata(stem_of(&ev5), &header, ch);
+    pulse.channel_description = ch.description().to_owned();
+    pulse.channel_place = place;
+    pulse.vehicle = ch.vehno;
+    pulse.static_crush_m = static_crush(&header, ch.vehno);
+    super::padding::cut_padding(&mut pulse, options.keep_padding);
+    Ok(pulse)
 }
 
 type Curve = (Vec<(f64, u64)>, Vec<f64>);
 
-/// Parses a curve file: `(time s, line)` pairs and values.
-fn parse_curve(path: &Path, bytes: &[u8], time_scale: f64) -> Result<Curve, InputError> {
+/// Parses a curve file (an EV5 curve or an NHTSA per-curve TSV file):
+/// `(time s, line)` pairs and values.
+pub(crate) fn parse_curve(path: &Path, bytes: &[u8], time_scale: f64) -> Result<Curve, InputError> {
     let text = decode_text(path, bytes, true)?;
     if text.trim().is_empty() {
         return Err(InputError::file(path, InputErrorKind::Empty));
@@ -516,50 +775,72 @@ fn parse_curve(path: &Path, bytes: &[u8], time_scale: f64) -> Result<Curve, Inpu
     Ok((times, values))
 }
 
-fn choose(channels: &[Channel], options: &ReadOptions) -> Result<usize, InputErrorKind> {
-    let available = || channels.iter().map(Channel::label).collect::<Vec<_>>();
+/// The channel to read: asked for, or the vehicle pulse by the rule (with
+/// its place).
+fn choose(
+    channels: &[Channel],
+    options: &ReadOptions,
+) -> Result<(usize, Option<channel_rule::Place>), InputErrorKind> {
+    let vehicle = options.vehicle.unwrap_or(1);
+    let on_vehicle = |c: &Channel| c.vehno.is_none_or(|v| v == vehicle);
     if let Some(want) = &options.channel {
         let want = want.trim();
         let found = if !want.is_empty() && want.bytes().all(|b| b.is_ascii_digit()) {
             let n: u32 = want.parse().unwrap_or(u32::MAX);
             channels.iter().position(|c| c.curno == n)
         } else {
-            let words: Vec<String> = want.split_whitespace().map(normalized).collect();
+            let asked: Vec<String> = want.split_whitespace().map(normalized).collect();
             channels.iter().position(|c| {
-                let fields = [c.sentyp(), c.senloc(), c.senatt(), c.axis()];
-                words.iter().all(|w| {
-                    fields.iter().any(|f| {
-                        normalized(f) == *w || f.split_whitespace().any(|p| normalized(p) == *w)
-                    })
-                })
+                let mut fields: Vec<String> = [c.sentyp(), c.senloc(), c.senatt(), c.axis()]
+                    .iter()
+                    .map(|f| normalized(f))
+                    .collect();
+                fields.extend(words(c.description()));
+                on_vehicle(c) && asked.iter().all(|w| fields.contains(w))
             })
         };
-        return found.ok_or_else(|| InputErrorKind::UnknownChannel {
-            requested: want.to_owned(),
-            available: available(),
+        return found
+            .map(|i| (i, None))
+            .ok_or_else(|| InputErrorKind::UnknownChannel {
+                requested: want.to_owned(),
+                available: channels
+                    .iter()
+                    .filter(|c| on_vehicle(c))
+                    .map(Channel::listed)
+                    .collect(),
+            });
+    }
+    let mine: Vec<usize> = (0..channels.len())
+        .filter(|&i| on_vehicle(&channels[i]))
+        .collect();
+    if mine.is_empty() {
+        let mut all: Vec<u32> = channels.iter().filter_map(|c| c.vehno).collect();
+        all.sort_unstable();
+        all.dedup();
+        return Err(InputErrorKind::NoSuchVehicle {
+            vehicle,
+            vehicles: all,
         });
     }
-    // The vehicle's CG (`VECG`) first; then any other CG that is not a
-    // dummy's (`HDCG` is the head's: dummy channels have a seat code as
-    // SENLOC and the body part as SENATT).
-    let x_accel =
-        |c: &Channel| normalized(c.sentyp()) == "AC" && normalized(c.axis()).starts_with('X');
-    let at =
-        |c: &Channel, what: &str| normalized(c.senloc()) == what || normalized(c.senatt()) == what;
-    let other_cg = |c: &Channel| {
-        let (loc, att) = (normalized(c.senloc()), normalized(c.senatt()));
-        (loc.contains("CG") || att.contains("CG"))
-            && !loc.starts_with("HD")
-            && !att.starts_with("HD")
-    };
-    channels
+    let facts: Vec<ChannelFacts> = mine.iter().map(|&i| channels[i].facts()).collect();
+    if let Some((k, place)) = channel_rule::choose(&facts) {
+        return Ok((mine[k], Some(place)));
+    }
+    let mut candidates: Vec<String> = mine
         .iter()
-        .position(|c| x_accel(c) && at(c, "VECG"))
-        .or_else(|| channels.iter().position(|c| x_accel(c) && other_cg(c)))
-        .ok_or_else(|| InputErrorKind::NoDefaultChannel {
-            tried:
-                "SENTYP AC, AXIS X.., SENATT or SENLOC VECG, else another CG not a dummy's (HDCG)"
-                    .into(),
-            available: available(),
-        })
+        .zip(&facts)
+        .filter(|(_, f)| f.is_structure_acceleration())
+        .map(|(&i, _)| channels[i].listed())
+        .collect();
+    if candidates.is_empty() {
+        candidates = mine
+            .iter()
+            .filter(|&&i| normalized(channels[i].sentyp()) == "AC")
+            .map(|&i| channels[i].listed())
+            .collect();
+    }
+    Err(InputErrorKind::NoVehiclePulse {
+        rule: channel_rule::RULE,
+        candidates,
+    })
 }

@@ -52,6 +52,7 @@ use std::path::{Path, PathBuf};
 use rttf_core::cfc::CfcClass;
 
 use super::bundle::{Bundle, split_parent};
+use super::channel_rule::{self, ChannelFacts, words};
 use super::csv::parse_cfc_value;
 use super::{
     InputError, InputErrorKind, ReadOptions, accel_unit, decode_text, glob_match, has_ext,
@@ -329,6 +330,8 @@ fn is_code(s: &str) -> bool {
 struct Listed {
     number: String,
     code: String,
+    /// What the `.chn` line says after the code.
+    description: String,
     line: u64,
     /// Where its file should be (`Channel/<name>.NNN`).
     expected: String,
@@ -414,9 +417,14 @@ fn list_channels(bundle: &mut Bundle, chn_rel: &str) -> Result<(PathBuf, Vec<Lis
         } else {
             format!("{dir}/{stem}.{number}")
         };
+        let description = h.value[h.value.find(&word).map_or(0, |i| i + word.len())..]
+            .trim_start_matches(|c: char| c.is_whitespace() || c == '/')
+            .trim()
+            .to_owned();
         listed.push(Listed {
             number,
             code: word,
+            description,
             line: h.line,
             file: bundle.find(&expected),
             expected,
@@ -493,7 +501,8 @@ pub fn read_isomme(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, 
         None => find_chn(&bundle, &prefix, &stem, path)?,
     };
     let (chn_shown, listed) = list_channels(&mut bundle, &chn_rel)?;
-    let chosen = choose(&listed, options).map_err(|kind| InputError::file(&chn_shown, kind))?;
+    let (chosen, place) =
+        choose(&listed, options).map_err(|kind| InputError::file(&chn_shown, kind))?;
     let l = &listed[chosen];
     let file = l.file.clone().ok_or_else(|| {
         InputError::at(
@@ -538,7 +547,15 @@ pub fn read_isomme(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, 
             .filter(|h| given(&h.value))
             .map(|h| (format!("channel: {}", h.key), h.value.clone())),
     );
-    pulse_from(shown, &cf, code, v0_mps, metadata)
+    let mut pulse = pulse_from(shown, &cf, code, v0_mps, metadata)?;
+    pulse.channel_description = cf
+        .name
+        .clone()
+        .filter(|n| given(n))
+        .unwrap_or_else(|| l.description.clone());
+    pulse.channel_place = place;
+    pulse.vehicle = object.to_digit(10);
+    Ok(pulse)
 }
 
 fn pulse_from(
@@ -558,17 +575,18 @@ fn pulse_from(
         )
     })?;
     let scale = unit.to_si();
-    Ok(RecordedPulse {
+    let mut pulse = RecordedPulse::new(
         source,
-        channel: code,
-        sample_period_s: cf.sample_period_s,
-        t0_s: cf.t0_s,
-        samples_mps2: cf.values.iter().map(|v| v * scale).collect(),
-        recorded_unit: unit,
-        cfc: cf.cfc,
-        v0_mps,
-        metadata,
-    })
+        code,
+        cf.sample_period_s,
+        cf.t0_s,
+        cf.values.iter().map(|v| v * scale).collect(),
+        unit,
+    );
+    pulse.cfc = cf.cfc;
+    pulse.v0_mps = v0_mps;
+    pulse.metadata = metadata;
+    Ok(pulse)
 }
 
 fn read_single_channel(path: &Path) -> Result<RecordedPulse, InputError> {
@@ -658,12 +676,35 @@ fn channel_number(key: &str) -> Option<String> {
     (!n.is_empty() && n.bytes().all(|b| b.is_ascii_digit())).then(|| n.to_owned())
 }
 
-fn choose(listed: &[Listed], options: &ReadOptions) -> Result<usize, InputErrorKind> {
-    let available = || {
-        listed
-            .iter()
-            .map(|l| format!("{} {}", l.number, l.code))
-            .collect::<Vec<_>>()
+/// The rule's view of an ISO 13499 code `TPLLLLF1F2F3DDAF` (test object,
+/// position, main location, three fine locations, dimension, direction,
+/// filter class).
+fn facts(code: &str, description: &str) -> ChannelFacts {
+    let c = code.to_ascii_uppercase();
+    let part = |a: usize, b: usize| c.get(a..b).unwrap_or("").to_owned();
+    let mut w = words(description);
+    w.push(part(2, 6));
+    w.push(part(6, 8));
+    ChannelFacts {
+        acceleration: part(12, 14) == "AC" && c.starts_with(|ch: char| ch.is_ascii_digit()),
+        x_axis: part(14, 15) == "X",
+        occupant: false,
+        redundant: false,
+        words: w,
+        iso_location: Some((part(2, 6), part(6, 8))),
+    }
+}
+
+fn choose(
+    listed: &[Listed],
+    options: &ReadOptions,
+) -> Result<(usize, Option<channel_rule::Place>), InputErrorKind> {
+    let listing = |l: &Listed| {
+        if l.description.is_empty() {
+            format!("{} {}", l.number, l.code)
+        } else {
+            format!("{} {}  {}", l.number, l.code, l.description)
+        }
     };
     if let Some(want) = &options.channel {
         let want = want.trim();
@@ -673,24 +714,36 @@ fn choose(listed: &[Listed], options: &ReadOptions) -> Result<usize, InputErrorK
                 .iter()
                 .position(|l| l.number.parse::<u64>().ok() == Some(n))
             {
-                return Ok(i);
+                return Ok((i, None));
             }
         } else if let Some(i) = listed.iter().position(|l| glob_match(want, &l.code)) {
-            return Ok(i);
+            return Ok((i, None));
         }
         return Err(InputErrorKind::UnknownChannel {
             requested: want.to_owned(),
-            available: available(),
+            available: listed.iter().map(listing).collect(),
         });
     }
-    for pattern in DEFAULT_CHANNELS {
-        if let Some(i) = listed.iter().position(|l| glob_match(pattern, &l.code)) {
-            return Ok(i);
-        }
+    // The vehicle (test object) asked for, by the code's first character.
+    let object = char::from_digit(options.vehicle.unwrap_or(1).min(9), 10).unwrap_or('1');
+    let mine: Vec<usize> = (0..listed.len())
+        .filter(|&i| listed[i].code.starts_with(object))
+        .collect();
+    let facts: Vec<ChannelFacts> = mine
+        .iter()
+        .map(|&i| facts(&listed[i].code, &listed[i].description))
+        .collect();
+    if let Some((k, place)) = channel_rule::choose(&facts) {
+        return Ok((mine[k], Some(place)));
     }
-    Err(InputErrorKind::NoDefaultChannel {
-        tried: DEFAULT_CHANNELS.join(", then "),
-        available: available(),
+    Err(InputErrorKind::NoVehiclePulse {
+        rule: channel_rule::RULE,
+        candidates: mine
+            .iter()
+            .zip(&facts)
+            .filter(|(_, f)| f.acceleration)
+            .map(|(&i, _)| listing(&listed[i]))
+            .collect(),
     })
 }
 

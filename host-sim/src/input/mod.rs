@@ -19,9 +19,12 @@
 //!
 //! Files inside a `.zip` are named `archive.zip/inner/path` in messages.
 
+pub mod channel_rule;
 pub mod csv;
 pub mod ev5;
 pub mod isomme;
+pub mod nhtsa_tsv;
+pub mod padding;
 
 mod bundle;
 mod error;
@@ -49,6 +52,11 @@ pub struct ReadOptions {
     /// EV5: a curve number, or words that must all match the sensor type,
     /// location, attachment or axis fields.
     pub channel: Option<String>,
+    /// Which vehicle of a test with several (EV5 `VEHNO`); `None` for
+    /// vehicle 1.
+    pub vehicle: Option<u32>,
+    /// Keep trailing zero padding instead of cutting it (see [`padding`]).
+    pub keep_padding: bool,
 }
 
 impl ReadOptions {
@@ -56,6 +64,7 @@ impl ReadOptions {
     pub fn with_channel(channel: impl Into<String>) -> Self {
         Self {
             channel: Some(channel.into()),
+            ..Self::default()
         }
     }
 }
@@ -69,6 +78,8 @@ pub enum Format {
     IsoMme,
     /// NHTSA EV5 ASCII: an `.EV5` header file and curve files (see [`ev5`]).
     Ev5,
+    /// NHTSA's per-curve TSV download (see [`nhtsa_tsv`]).
+    NhtsaTsv,
 }
 
 /// Reads one channel of a crash-test file; see the module docs and each
@@ -96,13 +107,16 @@ pub fn read_pulse(
         }
         Format::IsoMme => isomme::read_isomme(path, options),
         Format::Ev5 => ev5::read_ev5(path, options),
+        Format::NhtsaTsv => nhtsa_tsv::read_nhtsa_tsv(path, options),
     }
 }
 
 /// Tells the format of `path`: by extension (`.csv`/`.tsv`/`.txt`,
 /// `.mme`/`.chn`, `.ev5`), by folder or `.zip` contents (a `.mme` file, an
-/// `.ev5` file, or a `.csv`), and otherwise by the first bytes (`----- EV5`,
-/// ISO-MME `Key :value` header lines, else CSV).
+/// `.ev5` file, or a `.csv`), and otherwise by the name and first bytes
+/// (`----- EV5` after `#` comments; NHTSA's `vNNNNNtsv.CCC` with
+/// `time<TAB>value` lines; ISO-MME `Key :value` header lines; an EV5 curve
+/// file `NAME.CCC` with its header `NAME.EV5` beside it; else CSV).
 pub fn detect_format(path: &Path) -> Result<Format, InputError> {
     if path.is_dir() || is_zip(path) {
         let b = bundle::Bundle::open(path)?;
@@ -141,14 +155,20 @@ pub fn detect_format(path: &Path) -> Result<Format, InputError> {
         .map(str::trim)
         .find(|l| !l.is_empty())
         .unwrap_or("");
-    if first.starts_with("----- EV5") {
+    if first.starts_with("----- EV5") || (first.starts_with('#') && text.contains("\n----- EV5")) {
         Ok(Format::Ev5)
+    } else if nhtsa_tsv::name_pattern(path).is_some() && nhtsa_tsv::looks_like_tsv(&text) {
+        Ok(Format::NhtsaTsv)
     } else if isomme::looks_like_channel_file(&text) {
         Ok(Format::IsoMme)
     } else if !ext.is_empty() && ext.bytes().all(|b| b.is_ascii_digit()) {
         // A numbered file that is not an ISO-MME channel: an EV5 curve file
-        // or unknown; neither can be read alone.
-        Err(InputError::file(path, InputErrorKind::UnknownFormat))
+        // is read through its header beside it; alone it cannot be read.
+        if ev5::header_of_curve(path).is_some() {
+            Ok(Format::Ev5)
+        } else {
+            Err(InputError::file(path, InputErrorKind::UnknownFormat))
+        }
     } else {
         Ok(Format::Csv)
     }
