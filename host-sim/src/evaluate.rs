@@ -127,6 +127,15 @@ pub struct ClearanceReport {
     pub fire_required_s: Option<f64>,
     /// `rttf - fire time` of `--fire-at`, s (negative: late).
     pub margin_s: Option<f64>,
+    /// The occupant's velocity relative to the vehicle when it reaches the
+    /// clearance, `V* = dv(t_clearance)`, m/s (chapter 4.3).
+    pub v_contact_mps: Option<f64>,
+    /// `V* / v0`: below 1 only when the clearance is less than the dynamic
+    /// crush (the ridedown existence criterion `delta < c`; for an ESW
+    /// `V*/v0 = sqrt(delta/c)`).
+    pub v_contact_ratio: Option<f64>,
+    /// `delta / c`, the clearance over the dynamic crush.
+    pub clearance_crush_ratio: Option<f64>,
     /// Closed-form estimates.
     pub closed_form: ClosedForm,
 }
@@ -164,6 +173,15 @@ pub struct Evaluation {
     pub file: String,
     /// The channel evaluated.
     pub channel: String,
+    /// What the file says the channel is (EV5 `INSCOM`, ISO-MME channel
+    /// name); `null` where it says nothing.
+    pub channel_description: Option<String>,
+    /// Where the vehicle-pulse rule found the channel (`vehicle-cg`,
+    /// `rear-seat-crossmember`, `occupant-compartment`); `null` when it was
+    /// asked for or the file has one.
+    pub channel_place: Option<crate::input::channel_rule::Place>,
+    /// The vehicle (EV5 `VEHNO`, ISO-MME test object), where the file says.
+    pub vehicle: Option<u32>,
     /// Samples in the record (pre-trigger included).
     pub samples: usize,
     /// Sample rate, Hz.
@@ -192,6 +210,19 @@ pub struct Evaluation {
     pub centroid_ratio: Option<f64>,
     /// Occupant load criterion, g; `None` when the record ends first.
     pub olc_g: Option<f64>,
+    /// Peak deceleration, m/s^2 (positive slowing).
+    pub peak_decel_mps2: f64,
+    /// Time of the peak deceleration, s.
+    pub t_peak_decel_s: f64,
+    /// Rebound velocity, `max dv - v0` (0 without rebound), m/s.
+    pub rebound_velocity_mps: f64,
+    /// Coefficient of restitution `e = rebound velocity / v0`.
+    pub restitution: f64,
+    /// Mean deceleration `v0 / tm` (the equivalent square wave's level),
+    /// m/s^2; `None` when the vehicle never comes to rest.
+    pub mean_decel_mps2: Option<f64>,
+    /// Static (residual) crush, m, where the file states it.
+    pub static_crush_m: Option<f64>,
     /// Inflation time, s.
     pub inflation_s: f64,
     /// `--fire-at`, s.
@@ -295,7 +326,7 @@ impl Prepared {
 /// Prepares `pulse` for the core (see [`Prepared`]).
 pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepared, EvalError> {
     let file = pulse.source.display().to_string();
-    let mut warnings = Vec::new();
+    let mut warnings = std::mem::take(&mut pulse.warnings);
     if options.clearances_m.is_empty() || options.clearances_m.len() > MAX_CLEARANCES {
         return Err(config_error(
             &file,
@@ -384,6 +415,24 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     })
 }
 
+/// The velocity change `dv(t)` of SAE J211 accelerations `accel` (m/s^2,
+/// time zero at index 0, period `h`) at time `t` (s), on the first-order
+/// hold the core integrates: `None` outside the record.
+fn delta_v_at(accel: &[f64], h: f64, t: f64) -> Option<f64> {
+    let k = (t / h).floor();
+    if !(t >= 0.0 && k < accel.len() as f64) {
+        return None;
+    }
+    let k = k as usize;
+    let full: f64 = accel[..=k]
+        .windows(2)
+        .map(|w| -0.5 * h * (w[0] + w[1]))
+        .sum();
+    let tau = t - k as f64 * h;
+    let (d_a, d_b) = (-accel[k], -accel.get(k + 1).copied().unwrap_or(accel[k]));
+    Some(full + tau * (d_a + 0.5 * tau * (d_b - d_a) / h))
+}
+
 /// Evaluates `pulse`, and returns the traces too when `traces` is set.
 pub fn evaluate_with_traces(
     pulse: RecordedPulse,
@@ -469,7 +518,13 @@ pub fn evaluate_with_traces(
                 ),
                 None => (estimate(None), estimate(None)),
             };
+            let v_contact = t.and_then(|t| delta_v_at(stream, period, t));
             ClearanceReport {
+                v_contact_mps: v_contact,
+                v_contact_ratio: v_contact.map(|v| v / v0),
+                clearance_crush_ratio: summary
+                    .dynamic_crush_m
+                    .map(|c| f64::from(r.clearance_m) / c),
                 clearance_m: f64::from(r.clearance_m),
                 t_clearance_s: t,
                 rttf_s: t.map(|t| t - inflation),
@@ -485,6 +540,9 @@ pub fn evaluate_with_traces(
     let evaluation = Evaluation {
         file,
         channel: pulse.channel.clone(),
+        channel_description: Some(pulse.channel_description.clone()).filter(|d| !d.is_empty()),
+        channel_place: pulse.channel_place,
+        vehicle: pulse.vehicle,
         samples: pulse.len(),
         sample_rate_hz: pulse.sample_rate_hz(),
         t_first_s: pulse.t0_s,
@@ -499,6 +557,12 @@ pub fn evaluate_with_traces(
         t_centroid_s: summary.t_centroid_s,
         centroid_ratio: summary.centroid_ratio,
         olc_g: summary.olc.map(|o| o.olc_g()),
+        peak_decel_mps2: summary.peak_decel_mps2,
+        t_peak_decel_s: summary.t_peak_decel_s,
+        rebound_velocity_mps: (summary.max_delta_v_mps - v0).max(0.0),
+        restitution: (summary.max_delta_v_mps - v0).max(0.0) / v0,
+        mean_decel_mps2: summary.t_dynamic_crush_s.map(|tm| v0 / tm),
+        static_crush_m: pulse.static_crush_m,
         inflation_s: inflation,
         fire_at_s: options.fire_at_s,
         clearances,

@@ -22,6 +22,7 @@ fn expect_error(
 ) -> InputError {
     let options = ReadOptions {
         channel: channel.map(str::to_owned),
+        ..ReadOptions::default()
     };
     let err = match read_pulse(path, &options) {
         Ok(p) => panic!(
@@ -288,7 +289,7 @@ fn isomme_bad_inputs() {
         Some("10VEHCCG0000ACZ?"),
         "Channel/T001.chn",
         None,
-        "available: 001 10VEHCCG0000ACXP, 002 10VEHCCG0000ACYP, 003 11HEAD0000H3ACXA",
+        "available: 001 10VEHCCG0000ACXP  Vehicle CG acceleration X, 002 10VEHCCG0000ACYP  Vehicle CG acceleration Y, 003 11HEAD0000H3ACXA  Driver head acceleration X",
     );
     assert!(matches!(e.kind, InputErrorKind::UnknownChannel { .. }));
 
@@ -305,7 +306,16 @@ fn isomme_bad_inputs() {
         None,
         "Channel/T001.chn",
         None,
-        "no vehicle x acceleration channel",
+        "no channel is the vehicle pulse by the rule",
+    );
+    // Only the structure's accelerations are offered, one per line: the
+    // vehicle CG y, not the dummy's head.
+    let e = read_pulse(&n, &ReadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.ends_with("Acceleration channels:\n  002 10VEHCCG0000ACYP  Vehicle CG acceleration Y"),
+        "{e}"
     );
 }
 
@@ -369,7 +379,7 @@ fn ev5_bad_inputs() {
         Some("AC HEAD"),
         "01234.EV5",
         None,
-        "available: 001 AC CG VEHICLE CG XG, 002 AC LRS LEFT REAR SILL XG",
+        "available: 001 AC CG VEHICLE CG XG  FIXTURE, 002 AC LRS LEFT REAR SILL XG  FIXTURE, 003 VE CG VEHICLE CG XG  FIXTURE",
     );
 
     // A short INSTRUMENTATION record.

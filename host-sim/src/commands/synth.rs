@@ -128,9 +128,13 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         Some(e) if e.eq_ignore_ascii_case("mme") => {
             write_isomme(&args.output, &params, &samples, first, period)?
         }
-        Some(e) if e.eq_ignore_ascii_case("ev5") => {
-            write_ev5(&args.output, &params, &samples, model.impact_speed())?
-        }
+        Some(e) if e.eq_ignore_ascii_case("ev5") => write_ev5(
+            &args.output,
+            &params,
+            &samples,
+            (first, period),
+            model.impact_speed(),
+        )?,
         _ => write_csv(&args.output, &params, &samples)?,
     };
     eprintln!(
@@ -172,13 +176,16 @@ fn write_csv(
 }
 
 /// Writes an NHTSA EV5 ASCII test: the header `NAME.EV5` at `path` and the
-/// curve file `NAME.001` beside it: one channel, vehicle CG x acceleration
-/// (`AC`, `CG`, `XG`) in g over seconds; the closing speed `CLSSPD` is `v0`
-/// in km/h, and the parameters go into the test title.
+/// curve file `NAME.001` beside it, as NHTSA writes them: one channel, the
+/// vehicle CG x acceleration (`AC`, `NA`, `VECG`, `XG`, primary) in g over
+/// seconds, `NFP`/`NLP` the first and last sample numbers and `DELT` the
+/// period in microseconds; the closing speed `CLSSPD` and the vehicle's
+/// `VEHSPD` are `v0` in km/h, and the parameters go into the test title.
 fn write_ev5(
     path: &Path,
     params: &[(&str, String)],
     samples: &[(String, f64)],
+    (first, period): (i64, f64),
     v0_mps: f64,
 ) -> anyhow::Result<PathBuf> {
     let name = path
@@ -188,13 +195,8 @@ fn write_ev5(
     create_parent(path)?;
     let title: Vec<String> = params.iter().map(|(k, v)| format!("{k}={v}")).collect();
     let kmh = v0_mps * 3.6;
-    let delt = samples
-        .get(1)
-        .zip(samples.first())
-        .and_then(|((a, _), (b, _))| Some(a.parse::<f64>().ok()? - b.parse::<f64>().ok()?))
-        .unwrap_or(0.0);
-    let n = samples.len();
-    let t0 = samples.first().map_or("0", |(t, _)| t.as_str());
+    let delt_us = period * 1.0e6;
+    let n = samples.len() as i64;
     let mut h = String::new();
     h.push_str("----- EV5 -----\nEV5 ASCII|RTTF-SIM SYNTH\n");
     h.push_str("----- TEST -----\n");
@@ -203,15 +205,17 @@ fn write_ev5(
         "1|RTTF-SIM SYNTH {}|VEHICLE|||NONE|{name}|NCAP|VTB|CON|DRY|20|ACT|RIGID BARRIER|{kmh}|0|0|CENTER|1|CLOSED-FORM PULSE",
         title.join(" ")
     );
+    h.push_str("----- VEHICLE -----\n");
+    let _ = writeln!(h, "1{}|{kmh}|", "|".repeat(41));
     h.push_str("----- INSTRUMENTATION -----\n");
     let _ = writeln!(
         h,
-        "1|1|AC|CG|VEHICLE CG|XG|SEC|G'S|||||{kmh}|0|{}|{delt}|AS|AS|t0 {t0} s",
-        n - 1
+        "1|1|AC|NA|VECG|XG|SEC|G'S||||||{kmh}|{first}|{}|{delt_us}|AM|P|VEHICLE CG X",
+        first + n - 1
     );
     h.push_str("----- END -----\n");
     fs::write(path, h).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut curve = String::with_capacity(n * 24);
+    let mut curve = String::with_capacity(samples.len() * 24);
     for (t, a) in samples {
         let _ = writeln!(curve, "{t}\t{a}");
     }

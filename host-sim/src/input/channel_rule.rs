@@ -75,6 +75,7 @@ pub enum Side {
 
 /// What a reader knows of one channel, in the rule's terms.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[allow(clippy::struct_excessive_bools)] // independent facts, not a state machine
 pub struct ChannelFacts {
     /// An accelerometer (not a load cell, displacement, ...).
     pub acceleration: bool,
@@ -98,6 +99,18 @@ pub fn words(text: &str) -> Vec<String> {
         .filter(|w| !w.is_empty())
         .map(str::to_ascii_uppercase)
         .collect()
+}
+
+/// ISO 13499 main locations on a dummy (body regions), for
+/// [`iso_on_dummy`].
+const DUMMY_REGIONS: [&str; 24] = [
+    "HEAD", "NECK", "NECU", "NECL", "CHST", "THSP", "THOR", "LUSP", "PELV", "ABDO", "ILAC", "ACTB",
+    "FEMR", "KNEE", "TIBI", "ANKL", "FOOT", "SHLD", "CLAV", "UARM", "LARM", "SPIN", "HAND", "ELBW",
+];
+
+/// Whether an ISO 13499 main location is a dummy's body region.
+pub fn iso_on_dummy(main_location: &str) -> bool {
+    DUMMY_REGIONS.contains(&main_location)
 }
 
 const CRUSH_ZONE: [&str; 9] = [

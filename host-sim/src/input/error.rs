@@ -188,19 +188,14 @@ pub enum InputErrorKind {
     },
     /// A header's time field disagrees with the time column of the data
     /// file it describes.
-    #[error(
-        "header field {field}: {header}, but the curve file {} {curve}",
-        .curve_file.display()
-    )]
+    #[error("header field {field}: {detail}")]
     HeaderDisagrees {
         /// The header field (`DELT`, `NFP`, `NLP`).
         field: &'static str,
-        /// What the header gives, with its unit.
-        header: String,
-        /// The data file.
-        curve_file: PathBuf,
-        /// What the data file's time column gives.
-        curve: String,
+        /// What the header gives, with its unit, and what the data file's
+        /// time column gives: `100 us (0.000100 s), but the curve file
+        /// v1.093 steps by 0.000080 s (80.000 us)`.
+        detail: String,
     },
     /// Fewer values than the header announces.
     #[error("truncated: {found} values, but {field} is {expected}")]

@@ -53,8 +53,9 @@
 //! `XUNITS`, values in `YUNITS`, SAE J211 signs (NHTSA's x is forward); the
 //! time axis is checked as for CSV (increasing, uniform within 1 %).
 //! Only the chosen channel's curve file must be there: NHTSA lets a user
-//! download some curves of a test. Zero padding after the record's end is
-//! cut (see [`super::padding`]).
+//! download some curves of a test. Trailing zeros are kept: the real EV5
+//! download at hand has none, and a synthetic pulse ends in zeros (the
+//! per-curve TSV reader, whose real file has padding, cuts it).
 //!
 //! **Vehicles** ([`ReadOptions::vehicle`]): a vehicle-to-vehicle test lists
 //! two vehicles (`VEHNO` 1 and 2); channels are chosen among the asked
@@ -420,9 +421,10 @@ fn check_curve(
             rec.line,
             InputErrorKind::HeaderDisagrees {
                 field,
-                header,
-                curve_file: curve_shown.to_path_buf(),
-                curve,
+                detail: format!(
+                    "{header}, but the curve file {} {curve}",
+                    curve_shown.display()
+                ),
             },
         )
     };
@@ -692,11 +694,10 @@ pub fn read_ev5(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, Inp
     );
     pulse.v0_mps = impact_speed(&shown, &header, ch.vehno)?;
     pulse.metadata = metadata(stem_of(&ev5), &header, ch);
-    pulse.channel_description = ch.description().to_owned();
+    ch.description().clone_into(&mut pulse.channel_description);
     pulse.channel_place = place;
     pulse.vehicle = ch.vehno;
     pulse.static_crush_m = static_crush(&header, ch.vehno);
-    super::padding::cut_padding(&mut pulse, options.keep_padding);
     Ok(pulse)
 }
 
@@ -791,11 +792,11 @@ fn choose(
         } else {
             let asked: Vec<String> = want.split_whitespace().map(normalized).collect();
             channels.iter().position(|c| {
-                let mut fields: Vec<String> = [c.sentyp(), c.senloc(), c.senatt(), c.axis()]
-                    .iter()
-                    .map(|f| normalized(f))
-                    .collect();
-                fields.extend(words(c.description()));
+                let raw = [c.sentyp(), c.senloc(), c.senatt(), c.axis()];
+                let mut fields: Vec<String> = raw.iter().map(|f| normalized(f)).collect();
+                for f in raw.iter().chain([&c.description()]) {
+                    fields.extend(words(f));
+                }
                 on_vehicle(c) && asked.iter().all(|w| fields.contains(w))
             })
         };

@@ -688,7 +688,7 @@ fn facts(code: &str, description: &str) -> ChannelFacts {
     ChannelFacts {
         acceleration: part(12, 14) == "AC" && c.starts_with(|ch: char| ch.is_ascii_digit()),
         x_axis: part(14, 15) == "X",
-        occupant: false,
+        occupant: channel_rule::iso_on_dummy(&part(2, 6)),
         redundant: false,
         words: w,
         iso_location: Some((part(2, 6), part(6, 8))),
@@ -741,7 +741,7 @@ fn choose(
         candidates: mine
             .iter()
             .zip(&facts)
-            .filter(|(_, f)| f.acceleration)
+            .filter(|(_, f)| f.is_structure_acceleration())
             .map(|(&i, _)| listing(&listed[i]))
             .collect(),
     })
