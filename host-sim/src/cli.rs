@@ -93,6 +93,11 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
         format: OutputFormat,
+        /// Judge every file: one without a synth model against the closed
+        /// form of its own samples (the exact double integral of the
+        /// first-order hold, in f64).
+        #[arg(long)]
+        closed_form: bool,
     },
     /// Evaluate every pulse file under the paths, in parallel.
     Batch {
@@ -160,9 +165,9 @@ pub struct EvalArgs {
     #[arg(long, value_name = "CODE")]
     pub channel: Option<String>,
     /// Vehicle of a test with several (EV5 `VEHNO`, ISO-MME test object):
-    /// default 1.
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
-    pub vehicle: Option<u32>,
+    /// a number (default 1), or `all` for each vehicle as its own result.
+    #[arg(long, value_name = "N|all", value_parser = parse_vehicle)]
+    pub vehicle: Option<VehicleArg>,
     /// Keep trailing zero padding (NHTSA files) instead of cutting it.
     #[arg(long)]
     pub keep_padding: bool,
@@ -175,6 +180,25 @@ pub struct EvalArgs {
     /// The reference predictor's velocity-change gate.
     #[arg(long, value_name = "SPEED", default_value = "3.7m/s")]
     pub fire_gate: Speed,
+}
+
+/// A parsed `--vehicle` value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VehicleArg {
+    /// One vehicle, numbered from 1.
+    One(u32),
+    /// Every vehicle of the test.
+    All,
+}
+
+fn parse_vehicle(s: &str) -> Result<VehicleArg, String> {
+    if s.eq_ignore_ascii_case("all") {
+        return Ok(VehicleArg::All);
+    }
+    match s.parse::<u32>() {
+        Ok(n) if n >= 1 => Ok(VehicleArg::One(n)),
+        _ => Err(format!("{s:?}: a vehicle number from 1, or `all`")),
+    }
 }
 
 /// A parsed `--cfc` value.
@@ -209,11 +233,55 @@ impl EvalArgs {
         })
     }
 
-    /// The reader options.
+    /// The reader options for each result a file gives: one, or with
+    /// `--vehicle all` one per vehicle of the test
+    /// ([`crate::input::vehicles`]).
+    pub fn read_options_for(
+        &self,
+        file: &std::path::Path,
+    ) -> Result<Vec<crate::input::ReadOptions>, crate::input::InputError> {
+        let one = self.read_options();
+        if self.vehicle != Some(VehicleArg::All) {
+            return Ok(vec![one]);
+        }
+        Ok(crate::input::vehicles(file)?
+            .into_iter()
+            .map(|v| crate::input::ReadOptions {
+                vehicle: v,
+                ..one.clone()
+            })
+            .collect())
+    }
+
+    /// What to read for each result: a file and its reader options, one
+    /// per file, or with `--vehicle all` one per vehicle (a file whose
+    /// vehicles cannot be listed gives its error in place of options).
+    pub fn jobs<'a>(
+        &self,
+        files: &'a [std::path::PathBuf],
+    ) -> Vec<(
+        &'a std::path::Path,
+        Result<crate::input::ReadOptions, crate::input::InputError>,
+    )> {
+        let mut jobs = Vec::new();
+        for file in files {
+            match self.read_options_for(file) {
+                Ok(reads) => jobs.extend(reads.into_iter().map(|r| (file.as_path(), Ok(r)))),
+                Err(e) => jobs.push((file.as_path(), Err(e))),
+            }
+        }
+        jobs
+    }
+
+    /// The reader options (for `--vehicle all`, those of vehicle 1: see
+    /// [`EvalArgs::read_options_for`]).
     pub fn read_options(&self) -> crate::input::ReadOptions {
         crate::input::ReadOptions {
             channel: self.channel.clone(),
-            vehicle: self.vehicle,
+            vehicle: match self.vehicle {
+                Some(VehicleArg::One(n)) => Some(n),
+                _ => None,
+            },
             keep_padding: self.keep_padding,
         }
     }
@@ -256,7 +324,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             files,
             eval,
             format,
-        } => commands::check::run(&files, &eval, format),
+            closed_form,
+        } => commands::check::run(&files, &eval, format, closed_form),
         Command::Batch {
             paths,
             eval,

@@ -22,7 +22,7 @@ const SLED: RGBColor = RGBColor(20, 60, 200);
 const CRUSH: RGBColor = RGBColor(120, 120, 120);
 
 /// The SVG's file name for `file`: its stem, made safe, with `.svg`.
-fn svg_name(file: &str) -> String {
+fn svg_name(file: &str, vehicle: Option<u32>) -> String {
     let stem = Path::new(file)
         .file_stem()
         .and_then(|s| s.to_str())
@@ -37,7 +37,10 @@ fn svg_name(file: &str) -> String {
             }
         })
         .collect();
-    format!("{safe}.svg")
+    match vehicle {
+        Some(v) if v > 1 => format!("{safe}_vehicle{v}.svg"),
+        _ => format!("{safe}.svg"),
+    }
 }
 
 fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
@@ -135,7 +138,7 @@ fn overlay<'a, 'b: 'a>(
 #[allow(clippy::too_many_lines)]
 pub fn write_svg(dir: &Path, e: &Evaluation, tr: &Traces) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let path = dir.join(svg_name(&e.file));
+    let path = dir.join(svg_name(&e.file, e.vehicle));
     let t_ms: Vec<f64> = tr.t_s.iter().map(|t| t * 1e3).collect();
     let t_end = t_ms.last().copied().unwrap_or(1.0);
     // Plot up to a little past the last time of interest.

@@ -2,9 +2,12 @@
 //!
 //! Files named on the command line are always read. Folders are searched
 //! recursively for pulse files by extension: `.csv`, `.tsv`, `.mme` (an
-//! ISO-MME test; its `Channel/` files are read through it), `.ev5` and
-//! `.zip`; other files there are counted and named on standard error, never
-//! dropped without a word. A file that fails is listed with its error in the
+//! ISO-MME test; its `Channel/` files are read through it), `.ev5` (an
+//! NHTSA test; its curve files, and per-curve TSV files beside it, are read
+//! through it) and `.zip`, and by name NHTSA's per-curve TSV files
+//! (`vNNNNNtsv.CCC`); other files there are counted and named on standard
+//! error, never dropped without a word. With `--vehicle all` each vehicle
+//! of a test is its own row. A file that fails is listed with its error in the
 //! summary, and the exit status is 1.
 
 use std::fmt::Write as _;
@@ -84,7 +87,9 @@ fn walk(dir: &Path, files: &mut Vec<PathBuf>, skipped: &mut Vec<PathBuf>) -> any
                 continue;
             }
             walk(&p, files, skipped)?;
-        } else if has_ext(&p, &PULSE_EXTENSIONS) {
+        } else if has_ext(&p, &PULSE_EXTENSIONS)
+            || (!is_test_folder && crate::input::nhtsa_tsv::name_pattern(&p).is_some())
+        {
             files.push(p);
         } else if !is_test_folder {
             skipped.push(p);
@@ -149,7 +154,6 @@ pub fn run(
         parse_only,
     } = *output;
     let options = eval.options()?;
-    let read = eval.read_options();
     let (files, skipped) = collect(paths)?;
     if !skipped.is_empty() {
         let names: Vec<String> = skipped
@@ -192,19 +196,34 @@ pub fn run(
     let done: Vec<(BatchItem, String)> = pool.install(|| {
         files
             .par_iter()
-            .map(|f| {
-                let item = if parse_only {
-                    parse(f, &read)
-                } else {
-                    one(f, &read, &options, plot_dir)
-                };
-                let rows = if json {
-                    String::new()
-                } else {
-                    summary_rows(&item)
+            .flat_map_iter(|f| {
+                // One result per vehicle with `--vehicle all`.
+                let reads = eval.read_options_for(f).map_err(|e| BatchItem::Failed {
+                    file: f.display().to_string(),
+                    error: e.to_string(),
+                });
+                let items: Vec<BatchItem> = match reads {
+                    Ok(reads) => reads
+                        .iter()
+                        .map(|read| {
+                            if parse_only {
+                                parse(f, read)
+                            } else {
+                                one(f, read, &options, plot_dir)
+                            }
+                        })
+                        .collect(),
+                    Err(failed) => vec![failed],
                 };
                 bar.inc(1);
-                (item, rows)
+                items.into_iter().map(|item| {
+                    let rows = if json {
+                        String::new()
+                    } else {
+                        summary_rows(&item)
+                    };
+                    (item, rows)
+                })
             })
             .collect()
     });
@@ -234,7 +253,8 @@ pub fn run(
         }
     }
     eprintln!(
-        "rttf-sim: {} files: {} evaluated, {failed} failed",
+        "rttf-sim: {} files, {} results: {} evaluated, {failed} failed",
+        files.len(),
         items.len(),
         items.len() - failed
     );

@@ -10,6 +10,14 @@
 //! noise. Any file
 //! is also compared with the sine and ESW models fitted to its `v0` and
 //! `c`, which is reported, not judged: a real pulse is neither.
+//!
+//! With `--closed-form` every file is judged: a `synth` file against its
+//! model as above, any other (a recorded test) against the closed-form
+//! double integral of its own samples. The core's rule (first-order hold,
+//! physics.md section 2) makes the sampled record piecewise linear, so its
+//! travel is an exact cubic in each interval: [`exact_time_to_travel`]
+//! solves it in `f64`, and the `f32` stream must agree within
+//! [`RECORD_TOLERANCE_S`].
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -47,6 +55,10 @@ pub struct FileCheck {
     pub file: String,
     /// The model recorded in the file, if `synth` wrote it.
     pub model: Option<String>,
+    /// What the file was judged against: `model` (the `synth` model),
+    /// `record` (the closed form of its own samples), or `null` (not
+    /// judged).
+    pub reference: Option<&'static str>,
     /// Per clearance (empty without a model).
     pub clearances: Vec<ClearanceCheck>,
     /// Whether every clearance passed (true without a model).
@@ -79,6 +91,34 @@ pub fn recorded_model(pulse: &RecordedPulse) -> anyhow::Result<Option<Model>> {
     build_model(kind, dv, num("duration_s")?, num("crush_m")?).map(Some)
 }
 
+/// Tolerance of the `f32` stream against the `f64` closed form of a
+/// recorded pulse's own samples, s (`check --closed-form`). Measured on the
+/// real tests in the README's table (CFC none, 60 and 180; 50 to 200 mm):
+/// at most 0.13 us.
+pub const RECORD_TOLERANCE_S: f64 = 1.0e-6;
+
+/// The first time (s from index 0) at which the travel of SAE J211
+/// accelerations `accel` (m/s^2, period `h`) reaches `delta` (m), on the
+/// first-order hold, solved in `f64` on each interval's cubic; `None` when
+/// the record ends first.
+pub fn exact_time_to_travel(accel: &[f64], h: f64, delta: f64) -> Option<f64> {
+    let (mut dv, mut s) = (0.0_f64, 0.0_f64);
+    for (k, w) in accel.windows(2).enumerate() {
+        let (d_a, d_b) = (-w[0], -w[1]);
+        let slope = (d_b - d_a) / h;
+        let s_at = |tau: f64| s + dv * tau + tau * tau * (0.5 * d_a + tau * slope / 6.0);
+        let s_b = s_at(h);
+        if s_b >= delta {
+            let tau = rttf_core::solve::bracketed_root(|t| s_at(t) - delta, 0.0, h, 0.0)
+                .map_or(h, |r| r.x);
+            return Some(k as f64 * h + tau);
+        }
+        dv += 0.5 * h * (d_a + d_b);
+        s = s_b;
+    }
+    None
+}
+
 /// Tolerance on the streamed time `t` (s) to a clearance for a sampled
 /// model (module docs): the core's own bound
 /// ([`rttf_core::models::streaming_tolerance_s`]), or five periods for a
@@ -91,22 +131,59 @@ pub fn tolerance_s(model: &Model, period: f64, noisy: bool, t: f64) -> f64 {
     }
 }
 
-/// Checks each file; exit 1 when a check fails, 2 when a file cannot be read.
-pub fn run(files: &[PathBuf], eval: &EvalArgs, format: OutputFormat) -> anyhow::Result<ExitCode> {
+/// What a file is checked against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Reference {
+    /// The model recorded by `synth`.
+    Model,
+    /// The closed form of the record's own samples (`--closed-form`).
+    Record,
+}
+
+/// Checks each file; exit 1 when a check fails, 2 when a file cannot be
+/// read. With `closed_form`, a file without a recorded model is judged
+/// against the closed form of its own samples.
+pub fn run(
+    files: &[PathBuf],
+    eval: &EvalArgs,
+    format: OutputFormat,
+    closed_form: bool,
+) -> anyhow::Result<ExitCode> {
     let options = eval.options()?;
-    let read = eval.read_options();
     let (mut failed, mut errors) = (0usize, 0usize);
-    for file in files {
+    let jobs = eval.jobs(files);
+    for (file, read) in jobs {
         let result = (|| -> anyhow::Result<(FileCheck, crate::evaluate::Evaluation)> {
-            let pulse = crate::evaluate::load(file, &read)?;
+            let pulse = crate::evaluate::load(file, &read?)?;
             let model = recorded_model(&pulse)?;
             let noisy = pulse
                 .meta("noise_g")
                 .and_then(|v| v.trim().parse::<f64>().ok())
                 .is_some_and(|n| n > 0.0);
             let period = pulse.sample_period_s;
+            let prepared = crate::evaluate::prepare(pulse.clone(), &options)?;
+            let record = prepared.pulse.samples_mps2[prepared.zero..].to_vec();
             let e = evaluate(pulse, &options)?;
             let clearances: Vec<ClearanceCheck> = match &model {
+                None if closed_form => e
+                    .clearances
+                    .iter()
+                    .map(|c| {
+                        let model_s = exact_time_to_travel(&record, period, c.clearance_m);
+                        let error_s = c.t_clearance_s.zip(model_s).map(|(a, b)| a - b);
+                        ClearanceCheck {
+                            clearance_m: c.clearance_m,
+                            streamed_s: c.t_clearance_s,
+                            model_s,
+                            error_s,
+                            tolerance_s: RECORD_TOLERANCE_S,
+                            pass: match error_s {
+                                Some(err) => err.abs() <= RECORD_TOLERANCE_S,
+                                None => c.t_clearance_s.is_none() && model_s.is_none(),
+                            },
+                        }
+                    })
+                    .collect(),
                 None => Vec::new(),
                 Some(m) => e
                     .clearances
@@ -134,6 +211,11 @@ pub fn run(files: &[PathBuf], eval: &EvalArgs, format: OutputFormat) -> anyhow::
             Ok((
                 FileCheck {
                     file: e.file.clone(),
+                    reference: match (&model, closed_form) {
+                        (Some(_), _) => Some(Reference::Model.name()),
+                        (None, true) => Some(Reference::Record.name()),
+                        (None, false) => None,
+                    },
                     model: model.map(|m| m.kind().name().to_string()),
                     clearances,
                     pass,
@@ -175,11 +257,13 @@ fn print_check(check: &FileCheck, e: &crate::evaluate::Evaluation, format: Outpu
         }
         OutputFormat::Csv | OutputFormat::Text => {
             print!("{}", report::text(e));
-            match &check.model {
-                None => println!(
-                    "  check: no model recorded in the file; compared with the fitted sine and ESW models above"
+            match (check.model.as_deref(), check.reference) {
+                (None, None) => println!(
+                    "  check: no model recorded in the file; compared with the fitted sine and ESW models above \
+                     (--closed-form judges it against the closed form of its own samples)"
                 ),
-                Some(m) => {
+                (m, _) => {
+                    let m = m.unwrap_or("record");
                     for c in &check.clearances {
                         println!(
                             "  check {m} {:.1} mm: streamed {}, closed form {}, error {}, tolerance {:.4} ms: {}",
@@ -196,6 +280,15 @@ fn print_check(check: &FileCheck, e: &crate::evaluate::Evaluation, format: Outpu
                     }
                 }
             }
+        }
+    }
+}
+
+impl Reference {
+    const fn name(self) -> &'static str {
+        match self {
+            Reference::Model => "model",
+            Reference::Record => "record",
         }
     }
 }

@@ -17,13 +17,14 @@ pub fn run(
     plot_dir: Option<&Path>,
 ) -> anyhow::Result<ExitCode> {
     let options = eval.options()?;
-    let read = eval.read_options();
     let mut failed = 0usize;
     if format == OutputFormat::Csv {
         println!("{}", report::CSV_HEADER);
     }
-    for (n, file) in files.iter().enumerate() {
-        let result = crate::evaluate::load(file, &read)
+    let jobs = eval.jobs(files);
+    for (n, (file, read)) in jobs.into_iter().enumerate() {
+        let result = read
+            .and_then(|read| crate::evaluate::load(file, &read))
             .map_err(anyhow::Error::from)
             .and_then(|p| Ok(evaluate_with_traces(p, &options, plot_dir.is_some())?));
         match result {

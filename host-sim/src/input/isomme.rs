@@ -452,6 +452,57 @@ fn list_channels(bundle: &mut Bundle, chn_rel: &str) -> Result<(PathBuf, Vec<Lis
     Ok((shown, listed))
 }
 
+/// The test objects (vehicles, by the first digit of the channel codes)
+/// that have channels in the ISO-MME test at `path`, in order; empty for a
+/// single channel file.
+pub fn test_objects(path: &Path) -> Result<Vec<u32>, InputError> {
+    let Some(Opened {
+        mut bundle,
+        mme,
+        chn,
+    }) = open_test(path)?
+    else {
+        return Ok(Vec::new());
+    };
+    let chn_rel = chn_of(&bundle, mme.as_deref(), chn, path)?;
+    let (_, listed) = list_channels(&mut bundle, &chn_rel)?;
+    let mut objects: Vec<u32> = listed
+        .iter()
+        .filter_map(|l| l.code.chars().next()?.to_digit(10))
+        .filter(|&d| d > 0)
+        .collect();
+    objects.sort_unstable();
+    objects.dedup();
+    Ok(objects)
+}
+
+/// The channel list of a test: the `.chn` given, else the one the `.mme`
+/// file names by its folder and stem; an error without either.
+fn chn_of(
+    bundle: &Bundle,
+    mme: Option<&str>,
+    chn: Option<String>,
+    path: &Path,
+) -> Result<String, InputError> {
+    if let Some(c) = chn {
+        return Ok(c);
+    }
+    let m = mme.ok_or_else(|| {
+        InputError::file(
+            path,
+            InputErrorKind::Structure("no .mme file in the test folder".into()),
+        )
+    })?;
+    let (dir, name) = split_parent(m);
+    let prefix = if dir.is_empty() {
+        String::new()
+    } else {
+        format!("{dir}/")
+    };
+    let stem = name.rsplit_once('.').map_or(name, |(s, _)| s);
+    find_chn(bundle, &prefix, stem, path)
+}
+
 /// Reads one channel of an ISO-MME test: `path` is the test folder, its
 /// `.mme` or `.chn` file, a `.zip` of the folder, or a single channel file.
 pub fn read_isomme(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, InputError> {
@@ -465,41 +516,18 @@ pub fn read_isomme(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, 
     };
 
     // The .mme file (test metadata), optional only when given a .chn.
-    let (prefix, mme_header, mme_path) = match &mme {
+    let chn_rel = chn_of(&bundle, mme.as_deref(), chn, path)?;
+    let (mme_header, mme_path) = match &mme {
         Some(m) => {
             let bytes = bundle.read(m)?;
             let shown = bundle.display(m);
             let text = decode_text(&shown, &bytes, true)?;
-            let header = parse_key_values(&shown, &text)?;
-            let (dir, _) = split_parent(m);
-            let prefix = if dir.is_empty() {
-                String::new()
-            } else {
-                format!("{dir}/")
-            };
-            (prefix, header, Some(shown))
+            (parse_key_values(&shown, &text)?, Some(shown))
         }
-        None if chn.is_some() => (String::new(), Vec::new(), None),
-        None => {
-            return Err(InputError::file(
-                path,
-                InputErrorKind::Structure("no .mme file in the test folder".into()),
-            ));
-        }
+        None => (Vec::new(), None),
     };
-    let stem = mme
-        .as_deref()
-        .map(|m| {
-            let name = split_parent(m).1;
-            name.rsplit_once('.').map_or(name, |(s, _)| s).to_owned()
-        })
-        .unwrap_or_default();
 
     // The channel list, and the chosen channel.
-    let chn_rel = match chn {
-        Some(c) => c,
-        None => find_chn(&bundle, &prefix, &stem, path)?,
-    };
     let (chn_shown, listed) = list_channels(&mut bundle, &chn_rel)?;
     let (chosen, place) =
         choose(&listed, options).map_err(|kind| InputError::file(&chn_shown, kind))?;

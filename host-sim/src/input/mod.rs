@@ -111,6 +111,22 @@ pub fn read_pulse(
     }
 }
 
+/// The vehicles of the test at `path`, for `--vehicle all`: EV5 `VEHNO`s
+/// (`Some(n)` each), ISO-MME test objects with channels; `[None]` for a
+/// format with one vehicle (CSV, a per-curve file).
+pub fn vehicles(path: &Path) -> Result<Vec<Option<u32>>, InputError> {
+    Ok(match detect_format(path)? {
+        Format::Ev5 if ev5::header_of_curve(path).is_none() => {
+            ev5::vehicles(path)?.into_iter().map(Some).collect()
+        }
+        Format::IsoMme => match isomme::test_objects(path)? {
+            objects if objects.is_empty() => vec![None],
+            objects => objects.into_iter().map(Some).collect(),
+        },
+        _ => vec![None],
+    })
+}
+
 /// Tells the format of `path`: by extension (`.csv`/`.tsv`/`.txt`,
 /// `.mme`/`.chn`, `.ev5`), by folder or `.zip` contents (a `.mme` file, an
 /// `.ev5` file, or a `.csv`), and otherwise by the name and first bytes
