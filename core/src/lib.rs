@@ -23,6 +23,10 @@
 //!   against, so they carry more precision than it does.
 //! * [`ridedown`], [`summary`]: the restrained occupant and pulse measures.
 //! * [`cfc`]: SAE J211-1 / ISO 6487 channel frequency class filters.
+//! * [`sensing`]: the fire-algorithm interface fed by the evaluator, its
+//!   per-event latch ([`sensing::Sensor`]) and the built-in algorithms
+//!   (`dv-gate`, `window`, `predicted`, `immunity`) with their parameter
+//!   tables.
 //!
 //! Units are SI inside (m, s, m/s^2); samples may be in g or m/s^2. Signs
 //! follow SAE J211-1 by default: a frontal deceleration is a negative x
@@ -50,6 +54,7 @@ pub mod kinematics;
 pub mod models;
 mod predictor;
 pub mod ridedown;
+pub mod sensing;
 pub mod solve;
 pub mod summary;
 pub mod units;

@@ -1,0 +1,182 @@
+//! `predicted`: predicted occupant displacement, gated by a severity estimate.
+
+use super::params::{AlgorithmKind, Param, ParamError, Unit, check, defaults};
+use super::window::DvHistory;
+use super::{FireAlgorithm, SensingInput};
+use crate::config::{DEFAULT_CLEARANCE_M, DEFAULT_INFLATION_S};
+
+const CLEARANCE: usize = 0;
+const HORIZON: usize = 1;
+const WINDOW: usize = 2;
+const SEVERITY: usize = 3;
+
+/// `predicted`: fire when the occupant's travel projected over the
+/// inflation time reaches the clearance and the crash is severe enough.
+///
+/// ```text
+/// fire   <=>  s_pred >= delta  and  dv_W >= v_sev
+/// s_pred  =   s + dv T_f + d_W T_f^2 / 2
+/// dv_W    =   dv(t) - dv(t - W)                  (dv = 0 before time zero)
+/// d_W     =   dv_W / min(t, W)                   (0 at t = 0)
+/// ```
+///
+/// The projection holds the *window-mean* deceleration `d_W` constant over
+/// the horizon instead of the instantaneous one: ringing and spikes of a
+/// fraction of `W` barely move it. The same window gives the severity
+/// estimate `dv_W` (the [`super::Window`] measure), which gates the fire.
+///
+/// | parameter | unit | default | range | what |
+/// |---|---|---|---|---|
+/// | `clearance` | m | 0.127 | 0.001 to 10 | free travel to the deployed bag, `delta` |
+/// | `horizon` | s | 0.030 | 0 to 0.1 | projection horizon: the bag's inflation time `T_f` |
+/// | `window` | s | 0.010 | 0.0005 to 0.1 | window of the severity and mean deceleration, `W` |
+/// | `severity` | m/s | 0.5 | 0 to 20 | velocity change over the window needed to fire, `v_sev` |
+///
+/// Good: it asks the question the criterion asks (will the occupant have
+/// moved `delta` one inflation time from now?), so on a steady pulse it
+/// fires near the RTTF whatever the pulse's level: early enough for a
+/// severe crash, not needlessly early for a mild one. Bad: the projection
+/// assumes the mean deceleration of the last `W` goes on; a rising pulse is
+/// projected late (by up to about the rise over `W`) and a falling one
+/// early, which can fire a stiff no-fire barrier whose travel would have
+/// reached `delta` had the pulse not ended; the severity gate exists for
+/// exactly that and for rough roads, whose windowed dv stays small, and it
+/// must be calibrated per vehicle. A short blow carries too little `dv` to
+/// project far. It needs 1 KB of history, as [`super::Window`].
+///
+/// ```
+/// use rttf_core::sensing::{FireAlgorithm, Predicted, SensingInput};
+/// // 20 g held from time zero, 10 kHz, defaults: s_pred = A (t^2/2 + t T_f
+/// // + T_f^2/2) = A (t + T_f)^2 / 2 reaches 0.127 m at
+/// // t + T_f = sqrt(2 0.127 / 196.13) = 35.99 ms, t = 5.99 ms: step 60
+/// // (dv_W = 1.17 m/s is above the severity by then).
+/// let mut p = Predicted::default();
+/// let d = 20.0 * 9.80665;
+/// let fired = (0..200u32).find(|&n| {
+///     let t = n as f32 * 1e-4;
+///     p.decide(&SensingInput::at(n, 1e-4, d, d * t, 0.5 * d * t * t))
+/// });
+/// assert_eq!(fired, Some(60));
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Predicted {
+    p: [f32; 4],
+    history: DvHistory,
+}
+
+impl Predicted {
+    /// The parameter table (SI units).
+    pub const PARAMS: [Param; 4] = [
+        Param {
+            name: "clearance",
+            unit: Unit::Metre,
+            default: DEFAULT_CLEARANCE_M,
+            min: 0.001,
+            max: 10.0,
+            doc: "free travel to the deployed bag",
+        },
+        Param {
+            name: "horizon",
+            unit: Unit::Second,
+            default: DEFAULT_INFLATION_S,
+            min: 0.0,
+            max: 0.1,
+            doc: "projection horizon: the bag's inflation time",
+        },
+        Param {
+            name: "window",
+            unit: Unit::Second,
+            default: 0.010,
+            min: 0.0005,
+            max: 0.1,
+            doc: "window of the severity and the mean deceleration",
+        },
+        Param {
+            name: "severity",
+            unit: Unit::MetrePerSecond,
+            default: 0.5,
+            min: 0.0,
+            max: 20.0,
+            doc: "velocity change over the window needed to fire",
+        },
+    ];
+
+    /// `predicted` with clearance (m), horizon (s), window (s) and severity
+    /// (m/s), checked against [`Predicted::PARAMS`].
+    pub fn new(
+        clearance_m: f32,
+        horizon_s: f32,
+        window_s: f32,
+        severity_mps: f32,
+    ) -> Result<Self, ParamError> {
+        let k = AlgorithmKind::Predicted;
+        Ok(Self {
+            p: [
+                check(k, CLEARANCE, clearance_m)?,
+                check(k, HORIZON, horizon_s)?,
+                check(k, WINDOW, window_s)?,
+                check(k, SEVERITY, severity_mps)?,
+            ],
+            history: DvHistory::new(),
+        })
+    }
+
+    /// The clearance, m.
+    pub fn clearance_m(&self) -> f32 {
+        self.p[CLEARANCE]
+    }
+
+    /// The projection horizon, s.
+    pub fn horizon_s(&self) -> f32 {
+        self.p[HORIZON]
+    }
+
+    /// The window, s.
+    pub fn window_s(&self) -> f32 {
+        self.p[WINDOW]
+    }
+
+    /// The severity threshold, m/s.
+    pub fn severity_mps(&self) -> f32 {
+        self.p[SEVERITY]
+    }
+
+    pub(crate) fn values(&self) -> &[f32] {
+        &self.p
+    }
+
+    pub(crate) fn set_value(&mut self, i: usize, value: f32) {
+        if let Some(x) = self.p.get_mut(i) {
+            *x = value;
+        }
+        self.history.reset();
+    }
+}
+
+impl Default for Predicted {
+    fn default() -> Self {
+        Self {
+            p: defaults(&Self::PARAMS),
+            history: DvHistory::new(),
+        }
+    }
+}
+
+impl FireAlgorithm for Predicted {
+    fn reset(&mut self) {
+        self.history.reset();
+    }
+
+    fn decide(&mut self, input: &SensingInput) -> bool {
+        let dv_w = self.history.push(self.p[WINDOW], input);
+        if !(dv_w >= self.p[SEVERITY]) {
+            return false;
+        }
+        let steps = self.history.span_steps().min(u64::from(input.step));
+        let span_s = steps as f32 * input.period_s;
+        let d_w = if span_s > 0.0 { dv_w / span_s } else { 0.0 };
+        let tf = self.p[HORIZON];
+        let s_pred = input.travel_m + tf * (input.delta_v_mps + 0.5 * tf * d_w);
+        s_pred >= self.p[CLEARANCE]
+    }
+}
