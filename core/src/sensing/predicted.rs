@@ -16,14 +16,16 @@ const SEVERITY: usize = 3;
 /// ```text
 /// fire   <=>  s_pred >= delta  and  dv_W >= v_sev
 /// s_pred  =   s + dv T_f + d_W T_f^2 / 2
-/// dv_W    =   dv(t) - dv(t - W)                  (dv = 0 before time zero)
-/// d_W     =   dv_W / min(t, W)                   (0 at t = 0)
+/// dv_W    =   dv(t) - dv(t - W)          (dv = 0 before time zero)
+/// d_W     =   dv_W / W
 /// ```
 ///
 /// The projection holds the *window-mean* deceleration `d_W` constant over
-/// the horizon instead of the instantaneous one: ringing and spikes of a
-/// fraction of `W` barely move it. The same window gives the severity
-/// estimate `dv_W` (the [`super::Window`] measure), which gates the fire.
+/// the horizon instead of the instantaneous one, and the same window gives
+/// the severity estimate `dv_W` (the [`super::Window`] measure), which
+/// gates the fire. Before time zero the vehicle is at rest, so early in the
+/// event the window's mean counts that rest too: a blow of a fraction of
+/// `W` moves `d_W` by only that fraction of its peak.
 ///
 /// | parameter | unit | default | range | what |
 /// |---|---|---|---|---|
@@ -34,29 +36,31 @@ const SEVERITY: usize = 3;
 ///
 /// Good: it asks the question the criterion asks (will the occupant have
 /// moved `delta` one inflation time from now?), so on a steady pulse it
-/// fires near the RTTF whatever the pulse's level: early enough for a
-/// severe crash, not needlessly early for a mild one. Bad: the projection
-/// assumes the mean deceleration of the last `W` goes on; a rising pulse is
-/// projected late (by up to about the rise over `W`) and a falling one
-/// early, which can fire a stiff no-fire barrier whose travel would have
-/// reached `delta` had the pulse not ended; the severity gate exists for
-/// exactly that and for rough roads, whose windowed dv stays small, and it
-/// must be calibrated per vehicle. A short blow carries too little `dv` to
-/// project far. It needs 1 KB of history, as [`super::Window`].
+/// fires near the RTTF whatever the pulse's level, and far earlier than a
+/// dv gate on a severe crash. A short blow carries too little `dv` over
+/// the window to project far: a 100 g blow of 1 ms does not fire the
+/// defaults. Bad: the window mean lags the pulse by about `W / 2`, so a
+/// pulse that starts with a step or rises is projected late (a 20 g
+/// square wave fires 2.2 ms after its RTTF with the defaults, below); a
+/// falling one is projected early, which can fire a stiff no-fire barrier
+/// whose travel would reach `delta` had the pulse not ended. The severity
+/// gate is there for that and for rough roads, whose windowed dv stays
+/// small, and must be calibrated per vehicle (the default only rejects
+/// misuse). It needs 1 KB of history, as [`super::Window`].
 ///
 /// ```
 /// use rttf_core::sensing::{FireAlgorithm, Predicted, SensingInput};
-/// // 20 g held from time zero, 10 kHz, defaults: s_pred = A (t^2/2 + t T_f
-/// // + T_f^2/2) = A (t + T_f)^2 / 2 reaches 0.127 m at
-/// // t + T_f = sqrt(2 0.127 / 196.13) = 35.99 ms, t = 5.99 ms: step 60
-/// // (dv_W = 1.17 m/s is above the severity by then).
+/// // 20 g (A = 196.13 m/s^2) held from time zero, 10 kHz, defaults. For
+/// // t < W: dv = A t, d_W = A t / W, so s_pred = A (t^2/2 + t T_f + t T_f^2 / (2 W))
+/// // = A (t^2/2 + 0.075 t) reaches 0.127 m at t = 8.19 ms: step 82
+/// // (dv_W = 1.6 m/s is above the severity by then). The RTTF is 5.99 ms.
 /// let mut p = Predicted::default();
 /// let d = 20.0 * 9.80665;
 /// let fired = (0..200u32).find(|&n| {
 ///     let t = n as f32 * 1e-4;
 ///     p.decide(&SensingInput::at(n, 1e-4, d, d * t, 0.5 * d * t * t))
 /// });
-/// assert_eq!(fired, Some(60));
+/// assert_eq!(fired, Some(82));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Predicted {
@@ -172,9 +176,9 @@ impl FireAlgorithm for Predicted {
         if !(dv_w >= self.p[SEVERITY]) {
             return false;
         }
-        let steps = self.history.span_steps().min(u64::from(input.step));
-        let span_s = steps as f32 * input.period_s;
-        let d_w = if span_s > 0.0 { dv_w / span_s } else { 0.0 };
+        // The window as rounded to whole samples (never 0 steps).
+        let span_s = self.history.span_steps() as f32 * input.period_s;
+        let d_w = dv_w / span_s;
         let tf = self.p[HORIZON];
         let s_pred = input.travel_m + tf * (input.delta_v_mps + 0.5 * tf * d_w);
         s_pred >= self.p[CLEARANCE]
