@@ -74,10 +74,10 @@ fn dv_gate_fires_at_the_reference_predictors_step_over_the_closed_form_grid() {
                                 fire, flag,
                                 "{kind} dv {dv} T {duration} at {rate} Hz, gate {gate}, {clearance} m"
                             );
-                            if let Some(r) = ev.clearance(0) {
-                                if r.fire_required_step.is_some() {
-                                    assert_eq!(r.fire_required_step, fire);
-                                }
+                            if let Some(r) = ev.clearance(0)
+                                && r.fire_required_step.is_some()
+                            {
+                                assert_eq!(r.fire_required_step, fire);
                             }
                             runs += 1;
                             fired += usize::from(fire.is_some());
