@@ -7,13 +7,16 @@
 //!   from `main` survives optimisation. The build succeeding is the proof.
 //! * At run time it streams a 20 g square wave through the evaluator and
 //!   exits 0 only if the time to 127 mm matches the closed form
-//!   `t = sqrt(2 delta / A)` = 35.9867 ms to 1 us.
+//!   `t = sqrt(2 delta / A)` = 35.9867 ms to 1 us, and if every built-in
+//!   fire algorithm ([`rttf_core::sensing`]), fed by the evaluator through a
+//!   latched `Sensor` (faults included), fires on it.
 //!
 //! Build with `cargo build --release` only: a debug build keeps panic paths
 //! (and the host's precompiled `core` wants an unwinder), so it cannot link.
 #![no_std]
 #![no_main]
 
+use rttf_core::sensing::{Algorithm, AlgorithmKind, Sensor};
 use rttf_core::{Config, Evaluator};
 
 unsafe extern "C" {
@@ -46,10 +49,46 @@ fn evaluate() -> bool {
     }
 }
 
+/// Every built-in fire algorithm, configured by name and by a parameter
+/// set, through a latched sensor on a 20 g square wave with a NaN sample
+/// and a gap: each must fire.
+fn sense() -> bool {
+    for kind in AlgorithmKind::ALL {
+        let mut algorithm = Algorithm::new(core::hint::black_box(kind));
+        let Some(first) = kind.params().first() else {
+            return false;
+        };
+        if algorithm
+            .set(first.name, core::hint::black_box(first.default))
+            .is_err()
+        {
+            return false;
+        }
+        let Ok(mut ev) = Evaluator::new(&Config::<1>::new(1.0e-4)) else {
+            return false;
+        };
+        let mut sensor = Sensor::new(algorithm);
+        let mut i = 0u32;
+        while i < 1000 {
+            let x = if i == 500 { f32::NAN } else { -20.0 };
+            ev.step(core::hint::black_box(x));
+            if i == 600 {
+                ev.report_gap(core::hint::black_box(7));
+            }
+            sensor.update(&ev);
+            i += 1;
+        }
+        if !sensor.fired() {
+            return false;
+        }
+    }
+    true
+}
+
 /// Entry point, called by the C start files (there is no Rust runtime).
 #[unsafe(no_mangle)]
 pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
-    if evaluate() { 0 } else { 1 }
+    if evaluate() && sense() { 0 } else { 1 }
 }
 
 #[panic_handler]

@@ -3,6 +3,7 @@
 
 use super::params::{AlgorithmKind, Param, ParamError, Unit, check, defaults};
 use super::{FireAlgorithm, SensingInput};
+use core::num::NonZeroU64;
 
 /// Slots in the `dv` history of [`Window`] and [`super::Predicted`] (a power of two): a window of up to
 /// `HISTORY_SLOTS - 2` samples is exact; a longer one is read from every
@@ -29,8 +30,9 @@ pub(crate) struct DvHistory {
     ring: [f32; HISTORY_SLOTS],
     /// Period the stride and span were derived for, s; 0 before the first.
     period: f32,
-    /// Steps between stored samples, `k >= 1`.
-    stride: u64,
+    /// Steps between stored samples, `k >= 1`: non-zero by type, so the
+    /// divisions by it have no division-by-zero panic path.
+    stride: NonZeroU64,
     /// Window length in steps, a multiple of `stride`, at least `stride`.
     span: u64,
     last_step: u64,
@@ -42,7 +44,7 @@ impl DvHistory {
         Self {
             ring: [0.0; HISTORY_SLOTS],
             period: 0.0,
-            stride: 1,
+            stride: NonZeroU64::MIN,
             span: 1,
             last_step: 0,
             last_dv: 0.0,
@@ -63,10 +65,10 @@ impl DvHistory {
         // A NaN or non-positive ratio is one sample; `as` saturates.
         let n = if n >= 1.0 { n as u64 } else { 1 };
         let n = n.min(1 << 32);
-        let stride = n.div_ceil(MAX_SPAN_SLOTS).max(1);
-        let slots = ((n + stride / 2) / stride).clamp(1, MAX_SPAN_SLOTS);
+        let stride = NonZeroU64::new(n.div_ceil(MAX_SPAN_SLOTS)).unwrap_or(NonZeroU64::MIN);
+        let slots = ((n + stride.get() / 2) / stride).clamp(1, MAX_SPAN_SLOTS);
         self.stride = stride;
-        self.span = slots * stride;
+        self.span = slots * stride.get();
         self.period = period_s;
     }
 
@@ -95,14 +97,15 @@ impl DvHistory {
     /// Stores the samples at multiples of the stride in `(last_step, n]`,
     /// linear between the last input and this one; at most one ring's worth.
     fn fill(&mut self, n: u64, dv: f32) {
-        let k = self.stride;
+        let nz = self.stride;
+        let k = nz.get();
         let (n0, dv0) = (self.last_step, self.last_dv);
-        let newest = n / k * k;
+        let newest = n / nz * k;
         let oldest = newest.saturating_sub((HISTORY_SLOTS as u64 - 1) * k);
-        let first = if n == n0 && n0 % k == 0 {
+        let first = if n == n0 && n0 % nz == 0 {
             n0
         } else {
-            (n0 / k + 1) * k
+            (n0 / nz + 1) * k
         };
         let mut j = first.max(oldest);
         while j <= n {
@@ -112,7 +115,7 @@ impl DvHistory {
                 let f = (j - n0) as f32 / (n - n0) as f32;
                 dv0 + (dv - dv0) * f
             };
-            self.ring[((j / k) & MASK) as usize] = v;
+            self.ring[((j / nz) & MASK) as usize] = v;
             j += k;
         }
         self.last_step = n;
@@ -124,8 +127,9 @@ impl DvHistory {
         let Some(q) = n.checked_sub(self.span) else {
             return 0.0; // before time zero: at rest
         };
-        let k = self.stride;
-        let lo = q / k;
+        let nz = self.stride;
+        let k = nz.get();
+        let lo = q / nz;
         let v_lo = self.ring[(lo & MASK) as usize];
         let frac = q - lo * k;
         if frac == 0 {
@@ -297,7 +301,7 @@ mod tests {
             let expected = if n < 1000 { n as f32 * 1e-3 } else { 1.0 };
             assert!((w - expected).abs() < 1e-3, "step {n}: {w}");
         }
-        assert_eq!((h.stride, h.span), (4, 1000));
+        assert_eq!((h.stride.get(), h.span), (4, 1000));
     }
 
     #[test]
