@@ -177,7 +177,9 @@ const THRESHOLD: usize = 1;
 /// tell a soft crash that needs a bag (a pole: low deceleration for long)
 /// from a rough-road ride; the threshold trades late fires on soft
 /// must-fire crashes against fires on stiff low-speed barriers (an 8 mph
-/// rigid barrier reaches about 0.9 m/s in 10 ms); it needs 1 KB of history
+/// spring-mass barrier test as stiff as the README's 14 mph one peaks at
+/// 0.88 m/s in 10 ms, the 14 mph one has 0.91 m/s at its RTTF of 30.8 ms);
+/// it needs 1 KB of history
 /// (a ring of [`HISTORY_SLOTS`] `f32`).
 ///
 /// ```
