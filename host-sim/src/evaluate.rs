@@ -499,12 +499,13 @@ pub fn evaluate_with_traces(
         .dynamic_crush_m
         .map(|c| (SpringMass::new(v0, c).ok(), Esw::new(v0, c).ok()));
     let inflation = options.inflation_s;
+    // Clearances are reported as asked (f64), not as their f32 in the core.
     let clearances = (0..clearances.len())
-        .filter_map(|i| ev.clearance(i))
-        .map(|r| {
+        .filter_map(|i| Some((options.clearances_m[i], ev.clearance(i)?)))
+        .map(|(asked, r)| {
             let t = r.t_clearance_s.map(f64::from);
             let estimate = |m: Option<&dyn PulseModel>| {
-                let tm = m.and_then(|m| m.time_to_travel(f64::from(r.clearance_m)));
+                let tm = m.and_then(|m| m.time_to_travel(asked));
                 ModelEstimate {
                     t_clearance_s: tm,
                     rttf_s: tm.map(|x| x - inflation),
@@ -522,10 +523,8 @@ pub fn evaluate_with_traces(
             ClearanceReport {
                 v_contact_mps: v_contact,
                 v_contact_ratio: v_contact.map(|v| v / v0),
-                clearance_crush_ratio: summary
-                    .dynamic_crush_m
-                    .map(|c| f64::from(r.clearance_m) / c),
-                clearance_m: f64::from(r.clearance_m),
+                clearance_crush_ratio: summary.dynamic_crush_m.map(|c| asked / c),
+                clearance_m: asked,
                 t_clearance_s: t,
                 rttf_s: t.map(|t| t - inflation),
                 rttf_known_step: r.known_step,

@@ -206,7 +206,7 @@ fn write_ev5(
         title.join(" ")
     );
     h.push_str("----- VEHICLE -----\n");
-    let _ = writeln!(h, "1{}|{kmh}|", "|".repeat(41));
+    let _ = writeln!(h, "1{}|{kmh}|", "|".repeat(40));
     h.push_str("----- INSTRUMENTATION -----\n");
     let _ = writeln!(
         h,

@@ -815,7 +815,12 @@ fn choose(
         .filter(|&i| on_vehicle(&channels[i]))
         .collect();
     if mine.is_empty() {
-        let mut all: Vec<u32> = channels.iter().filter_map(|c| c.vehno).collect();
+        // VEHNO 0 is the barrier's (its load cells), not a vehicle.
+        let mut all: Vec<u32> = channels
+            .iter()
+            .filter_map(|c| c.vehno)
+            .filter(|&v| v > 0)
+            .collect();
         all.sort_unstable();
         all.dedup();
         return Err(InputErrorKind::NoSuchVehicle {
