@@ -92,8 +92,11 @@ fi
 RECORDED=../../shared/data/recorded
 if [ -d "$RECORDED" ]; then
     PULSES+=("$RECORDED"/*.csv)
+elif [ -n "${RTTF_REQUIRE_SHARED_DATA:-}" ]; then
+    echo "FAILED: no recorded pulses at $RECORDED, and RTTF_REQUIRE_SHARED_DATA is set" >&2
+    exit 1
 else
-    echo "skip: no recorded pulses at $RECORDED (the shared data folder is absent)"
+    echo "SKIPPED: no recorded pulses at $RECORDED (the shared data folder is absent)"
 fi
 
 compare_with_reference() { # FILE: C example output == Rust reference output, byte for byte

@@ -76,6 +76,65 @@ fn worked_case_14_mph_barrier_comes_out_of_evaluate() {
     assert!((f(&e["v0_mps"]) - 14.0 * MPH).abs() < 1e-9);
     // Rebound: the total velocity change is 2 v0.
     assert!((f(&e["delta_v_mps"]) - 2.0 * 14.0 * MPH).abs() < 1e-3);
+
+    // The peers' summary figures, against the spring-mass closed form:
+    // the sine is elastic (e = 1, rebound at v0), its peak v0 w = v0^2/c
+    // at tm, its mean deceleration v0/tm = 2 v0 w / pi.
+    let (v0, w) = (14.0 * MPH, 14.0 * MPH / (10.0 * INCH));
+    assert!((f(&e["restitution"]) - 1.0).abs() < 1e-3);
+    assert!((f(&e["rebound_velocity_mps"]) - v0).abs() < 1e-3);
+    assert!((f(&e["peak_decel_mps2"]) / (v0 * w) - 1.0).abs() < 1e-6);
+    assert!((f(&e["t_peak_decel_s"]) - model.t_dynamic_crush().unwrap()).abs() <= 1e-4);
+    assert!((f(&e["mean_decel_mps2"]) / (2.0 * v0 * w / std::f64::consts::PI) - 1.0).abs() < 1e-4);
+    assert!(e["static_crush_m"].is_null());
+    // Contact: V* = dv(t_delta) = v0 (1 - cos p) with p = w t_delta, and
+    // delta/c = 0.5 and 0.6 (the 6 in bag is reached after tm: V* > v0).
+    for (i, ratio) in [(0, 0.5), (1, 0.6)] {
+        let p = w * model.time_to_travel(ratio * 10.0 * INCH).unwrap();
+        let v_star = v0 * (1.0 - p.cos());
+        assert!((f(&c[i]["v_contact_mps"]) - v_star).abs() < 1e-4, "{}", c[i]);
+        assert!((f(&c[i]["v_contact_ratio"]) - v_star / v0).abs() < 1e-4);
+        assert!((f(&c[i]["clearance_crush_ratio"]) - ratio).abs() < 1e-3);
+    }
+    assert!(f(&c[1]["v_contact_ratio"]) > 1.0);
+    // Clearances are reported as asked, not as their f32.
+    assert_eq!(f(&c[0]["clearance_m"]), 5.0 * INCH);
+    assert!(e["channel_description"].is_null() && e["channel_place"].is_null());
+}
+
+#[test]
+fn esw_contact_velocity_holds_the_ridedown_identity() {
+    // physics.md section 4: for an ESW, V*/v0 = t*/tm = sqrt(delta/c).
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("esw.csv");
+    sim()
+        .args(["synth", "esw", "--delta-v", "30mph", "--crush", "24in", "-o"])
+        .arg(&file)
+        .assert()
+        .success();
+    let e = &json(&[
+        "evaluate",
+        file.to_str().unwrap(),
+        "--clearance",
+        "127mm",
+        "--clearance",
+        "300mm",
+    ])[0];
+    for c in e["clearances"].as_array().unwrap() {
+        let ratio = f(&c["clearance_crush_ratio"]);
+        assert!((ratio - f(&c["clearance_m"]) / (24.0 * INCH)).abs() < 1e-4);
+        assert!(
+            (f(&c["v_contact_ratio"]) - ratio.sqrt()).abs() < 1e-3,
+            "{c}"
+        );
+    }
+    // The square wave's level is its mean deceleration, and it is its peak.
+    let a = (30.0 * MPH).powi(2) / (2.0 * 24.0 * INCH);
+    assert!((f(&e["mean_decel_mps2"]) / a - 1.0).abs() < 1e-3);
+    assert!((f(&e["peak_decel_mps2"]) / a - 1.0).abs() < 1e-6);
+    // No rebound, but for the first-order hold of the end step off the
+    // sample grid: at most A h / (2 v0) = 5.5e-4.
+    assert!(f(&e["restitution"]) <= a * 1e-4 / (2.0 * 30.0 * MPH), "{}", e["restitution"]);
 }
 
 #[test]
@@ -505,8 +564,13 @@ fn the_recorded_iihs_pulse_evaluates_when_it_is_present() {
         "../shared/data/recorded/iihs_CEP1705_2017_honda_accord_small_overlap_passenger_ACXD.csv",
     );
     if !file.exists() {
+        assert!(
+            std::env::var_os("RTTF_REQUIRE_SHARED_DATA").is_none(),
+            "{} is absent, and RTTF_REQUIRE_SHARED_DATA is set",
+            file.display()
+        );
         eprintln!(
-            "skipped: {} is absent (the recorded pulse is not shipped)",
+            "SKIPPED: {} is absent (the recorded pulse is not shipped)",
             file.display()
         );
         return;
