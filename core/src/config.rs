@@ -130,7 +130,8 @@ pub struct Config<const N: usize> {
     /// Bag inflation time, s.
     pub inflation_s: f32,
     /// Sensor full scale in the input unit: a sample whose magnitude is at or
-    /// beyond it counts as saturated. `f32::INFINITY` for none.
+    /// beyond it counts as saturated. `f32::INFINITY` for none (the evaluator
+    /// still clips at [`crate::evaluator::MAX_DECEL_MPS2`]).
     pub full_scale: f32,
     /// Impact speed, m/s, for the vehicle displacement; `None` to skip it.
     pub impact_speed_mps: Option<f32>,

@@ -102,6 +102,25 @@ pub struct Evaluator<const N: usize> {
     faults: FaultCounters,
 }
 
+/// Largest deceleration magnitude the evaluator integrates, m/s^2 (about
+/// 102 000 g, far beyond any crash accelerometer): a finite sample beyond
+/// it, whatever the configured full scale, counts as saturated and is
+/// clipped, so that no finite input can overflow the integrals (a corrupt
+/// `-1e38 g` sample would otherwise make `dv` and `s` infinite for the rest
+/// of the event, unflagged).
+pub const MAX_DECEL_MPS2: f32 = 1.0e6;
+
+/// The full scale the evaluator applies, in the input unit: the configured
+/// one, or less where [`MAX_DECEL_MPS2`] is reached first.
+fn effective_full_scale(configured: f32, to_decel: f32) -> f32 {
+    let limit = MAX_DECEL_MPS2 / libm::fabsf(to_decel);
+    if configured < limit {
+        configured
+    } else {
+        limit
+    }
+}
+
 fn steps(duration_s: f32, period_s: f32) -> u32 {
     let n = duration_s / period_s + 0.5;
     if n >= u32::MAX as f32 {
@@ -126,7 +145,7 @@ impl<const N: usize> Evaluator<N> {
             period: t,
             to_decel: config.deceleration_factor(),
             inflation: config.inflation_s,
-            full_scale: config.full_scale,
+            full_scale: effective_full_scale(config.full_scale, config.deceleration_factor()),
             v0: config.impact_speed_mps.unwrap_or(0.0),
             threshold: config.event_threshold_mps2,
             gate: config.fire_gate_mps,

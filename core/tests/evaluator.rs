@@ -328,3 +328,37 @@ fn invalid_configurations_are_typed_errors() {
     let end = Config::<1>::new(T).with_event_end(0.5, 0.1);
     assert_eq!(Evaluator::new(&end).err(), Some(ConfigError::EventTiming));
 }
+
+#[test]
+fn a_huge_finite_sample_is_clipped_and_counted_not_integrated_to_infinity() {
+    // -1e38 g is finite in f32 but overflows to -inf in m/s^2: with the
+    // default (infinite) full scale it must still be clipped at
+    // MAX_DECEL_MPS2 and counted, in both the single-step and block paths.
+    use rttf_core::evaluator::MAX_DECEL_MPS2;
+    let config = rttf_core::Config::<1>::new(1.0e-4);
+    for block in [false, true] {
+        let mut ev = rttf_core::Evaluator::new(&config).unwrap();
+        let mut samples = vec![-20.0_f32; 300];
+        samples[100] = -1.0e38;
+        if block {
+            ev.step_block(&samples);
+        } else {
+            for &x in &samples {
+                ev.step(x);
+            }
+        }
+        let k = ev.kinematics();
+        assert!(k.delta_v.is_finite() && k.travel.is_finite(), "{k:?}");
+        assert_eq!(ev.faults().saturated, 1);
+        assert!(ev.degraded());
+        // One sample of MAX_DECEL_MPS2 adds h * MAX to dv (two half-steps
+        // of the hold), on top of the 20 g square wave.
+        let expected =
+            299.0 * 1.0e-4 * 20.0 * 9.806_65 + 1.0e-4 * (MAX_DECEL_MPS2 - 20.0 * 9.806_65);
+        assert!(
+            (k.delta_v - expected).abs() < 1e-3 * expected,
+            "{} vs {expected}",
+            k.delta_v
+        );
+    }
+}

@@ -92,7 +92,11 @@ fn worked_case_14_mph_barrier_comes_out_of_evaluate() {
     for (i, ratio) in [(0, 0.5), (1, 0.6)] {
         let p = w * model.time_to_travel(ratio * 10.0 * INCH).unwrap();
         let v_star = v0 * (1.0 - p.cos());
-        assert!((f(&c[i]["v_contact_mps"]) - v_star).abs() < 1e-4, "{}", c[i]);
+        assert!(
+            (f(&c[i]["v_contact_mps"]) - v_star).abs() < 1e-4,
+            "{}",
+            c[i]
+        );
         assert!((f(&c[i]["v_contact_ratio"]) - v_star / v0).abs() < 1e-4);
         assert!((f(&c[i]["clearance_crush_ratio"]) - ratio).abs() < 1e-3);
     }
@@ -108,7 +112,15 @@ fn esw_contact_velocity_holds_the_ridedown_identity() {
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("esw.csv");
     sim()
-        .args(["synth", "esw", "--delta-v", "30mph", "--crush", "24in", "-o"])
+        .args([
+            "synth",
+            "esw",
+            "--delta-v",
+            "30mph",
+            "--crush",
+            "24in",
+            "-o",
+        ])
         .arg(&file)
         .assert()
         .success();
@@ -134,7 +146,11 @@ fn esw_contact_velocity_holds_the_ridedown_identity() {
     assert!((f(&e["peak_decel_mps2"]) / a - 1.0).abs() < 1e-6);
     // No rebound, but for the first-order hold of the end step off the
     // sample grid: at most A h / (2 v0) = 5.5e-4.
-    assert!(f(&e["restitution"]) <= a * 1e-4 / (2.0 * 30.0 * MPH), "{}", e["restitution"]);
+    assert!(
+        f(&e["restitution"]) <= a * 1e-4 / (2.0 * 30.0 * MPH),
+        "{}",
+        e["restitution"]
+    );
 }
 
 #[test]
