@@ -221,7 +221,7 @@ struct CsvRow<'a> {
     clearance_crush_ratio: Option<f64>,
 }
 
-/// The CSV header of [`csv_rows`]: the names of [`CsvRow`]'s fields.
+/// The CSV header of [`csv_rows`]: the names of its row type's fields, in order.
 pub const CSV_HEADER: &str = "file,channel,samples,sample_rate_hz,v0_mps,v0_source,delta_v_mps,dynamic_crush_m,t_dynamic_crush_s,t_centroid_s,olc_g,inflation_s,clearance_m,t_clearance_s,rttf_s,fire_required_s,margin_s,sine_t_clearance_s,esw_t_clearance_s,degraded,channel_description,vehicle,peak_decel_mps2,t_peak_decel_s,rebound_velocity_mps,restitution,mean_decel_mps2,static_crush_m,v_contact_mps,v_contact_ratio,clearance_crush_ratio";
 
 /// A CSV field, quoted where it must be (RFC 4180: a delimiter, a quote,

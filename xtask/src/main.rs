@@ -1,6 +1,7 @@
 //! `cargo xtask`: the one command that builds and tests all of rttf.
 //!
-//! * `cargo xtask test`: formatting, clippy, the host workspace's tests, the
+//! * `cargo xtask test`: formatting, clippy, docs and unused dependencies on
+//!   every workspace (`scripts/lint.sh`), the host workspace's tests, the
 //!   freestanding `no_std`/panic-freedom proof, the firmware (host tests,
 //!   Cortex-M build, QEMU self-test and hardware-in-loop replays) and the C
 //!   interface (host and bare-metal C programs). Installs the cross toolchain
@@ -45,22 +46,20 @@ fn script(dir: &Path, path: &str, args: &[&str]) -> Command {
 fn host_steps(root: &Path) -> Vec<Step> {
     vec![
         Step {
-            name: "format (cargo fmt --check)",
-            command: cargo(root, &["fmt", "--all", "--", "--check"]),
+            name: "format, every workspace (cargo fmt --check)",
+            command: script(root, "scripts/lint.sh", &["fmt"]),
         },
         Step {
-            name: "lint (cargo clippy -D warnings)",
-            command: cargo(
-                root,
-                &[
-                    "clippy",
-                    "--workspace",
-                    "--all-targets",
-                    "--",
-                    "-D",
-                    "warnings",
-                ],
-            ),
+            name: "lint, every workspace (cargo clippy -D warnings)",
+            command: script(root, "scripts/lint.sh", &["clippy"]),
+        },
+        Step {
+            name: "docs, every workspace (cargo doc, warnings and broken links denied)",
+            command: script(root, "scripts/lint.sh", &["doc"]),
+        },
+        Step {
+            name: "unused dependencies (cargo machete)",
+            command: script(root, "scripts/lint.sh", &["deps"]),
         },
         Step {
             name: "host workspace tests",
