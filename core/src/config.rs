@@ -67,25 +67,53 @@ pub enum TimeOrigin {
 
 /// Errors from [`Config::validate`]; each names one out-of-range field.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum ConfigError {
     /// Sample period not finite or outside 10 us to 1 ms (100 kHz to 1 kHz).
-    SamplePeriod,
+    SamplePeriod = 0,
     /// No clearance, or a clearance not finite and positive (or above 10 m).
-    Clearance,
+    Clearance = 1,
     /// More clearances than the evaluator's capacity `N`.
-    TooManyClearances,
+    TooManyClearances = 2,
     /// Inflation time not finite or outside 0 to 1 s.
-    InflationTime,
+    InflationTime = 3,
     /// Full scale not positive (use `f32::INFINITY` for none).
-    FullScale,
+    FullScale = 4,
     /// Impact speed not finite or outside 0 to 100 m/s.
-    ImpactSpeed,
+    ImpactSpeed = 5,
     /// Event threshold not finite or not positive.
-    EventThreshold,
+    EventThreshold = 6,
     /// Debounce, end-quiet time or maximum event length out of range.
-    EventTiming,
+    EventTiming = 7,
     /// Fire gate (velocity change) not finite or negative.
-    FireGate,
+    FireGate = 8,
+}
+
+impl ConfigError {
+    /// Every variant, in code order.
+    pub const ALL: [ConfigError; 9] = [
+        ConfigError::SamplePeriod,
+        ConfigError::Clearance,
+        ConfigError::TooManyClearances,
+        ConfigError::InflationTime,
+        ConfigError::FullScale,
+        ConfigError::ImpactSpeed,
+        ConfigError::EventThreshold,
+        ConfigError::EventTiming,
+        ConfigError::FireGate,
+    ];
+
+    /// The error's stable code (its explicit discriminant, 0 to 8): what
+    /// the replay link and the C interface carry. Codes are never reused
+    /// or renumbered; a new variant takes the next code.
+    pub const fn code(self) -> u8 {
+        self as u8
+    }
+
+    /// The error of a code, `None` for a code no variant has.
+    pub fn from_code(code: u8) -> Option<Self> {
+        Self::ALL.iter().copied().find(|e| e.code() == code)
+    }
 }
 
 impl core::fmt::Display for ConfigError {

@@ -2,6 +2,7 @@
 
 /// Input faults seen by the evaluator since construction or reset.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct FaultCounters {
     /// NaN samples (replaced by the last deceleration).
     pub nan: u32,

@@ -362,3 +362,26 @@ fn a_huge_finite_sample_is_clipped_and_counted_not_integrated_to_infinity() {
         );
     }
 }
+
+#[test]
+fn config_error_codes_are_stable() {
+    use rttf_core::ConfigError as E;
+    // The wire and C codes: renumbering one breaks a deployed peer.
+    let codes = [
+        (E::SamplePeriod, 0),
+        (E::Clearance, 1),
+        (E::TooManyClearances, 2),
+        (E::InflationTime, 3),
+        (E::FullScale, 4),
+        (E::ImpactSpeed, 5),
+        (E::EventThreshold, 6),
+        (E::EventTiming, 7),
+        (E::FireGate, 8),
+    ];
+    assert_eq!(codes.len(), E::ALL.len());
+    for (e, code) in codes {
+        assert_eq!(e.code(), code);
+        assert_eq!(E::from_code(code), Some(e));
+    }
+    assert_eq!(E::from_code(9), None);
+}

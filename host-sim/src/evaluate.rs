@@ -140,30 +140,6 @@ pub struct ClearanceReport {
     pub closed_form: ClosedForm,
 }
 
-/// Fault counts from the core, for the report.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct Faults {
-    /// NaN samples.
-    pub nan: u32,
-    /// Infinite samples.
-    pub infinite: u32,
-    /// Saturated samples.
-    pub saturated: u32,
-    /// Gaps reported.
-    pub gaps: u32,
-}
-
-impl From<&FaultCounters> for Faults {
-    fn from(f: &FaultCounters) -> Self {
-        Self {
-            nan: f.nan,
-            infinite: f.infinite,
-            saturated: f.saturated,
-            gaps: f.gaps,
-        }
-    }
-}
-
 /// Everything `evaluate` reports for one file (SI units, times from the
 /// file's time zero). The JSON form of this struct is the contract other
 /// tools rely on: keys are never renamed.
@@ -229,8 +205,9 @@ pub struct Evaluation {
     pub fire_at_s: Option<f64>,
     /// Per clearance.
     pub clearances: Vec<ClearanceReport>,
-    /// Input faults the core counted.
-    pub faults: Faults,
+    /// Input faults the core counted (its own counters: NaN, infinite,
+    /// saturated samples, gaps and the samples missing in them).
+    pub faults: FaultCounters,
     /// Whether a fault touched the result.
     pub degraded: bool,
     /// Things the user should know (`v0` guessed, bias, ...).
@@ -526,7 +503,10 @@ pub fn evaluate_with_traces(
                 clearance_crush_ratio: summary.dynamic_crush_m.map(|c| asked / c),
                 clearance_m: asked,
                 t_clearance_s: t,
-                rttf_s: t.map(|t| t - inflation),
+                // The product's answer is the core's own (f32) RTTF, as the
+                // firmware computes it; `check --closed-form` holds it to the
+                // f64 closed form of the record.
+                rttf_s: r.rttf_s.map(f64::from),
                 rttf_known_step: r.known_step,
                 fire_required_step: r.fire_required_step,
                 fire_required_s: r.fire_required_step.map(|n| f64::from(n) * period),
@@ -565,7 +545,7 @@ pub fn evaluate_with_traces(
         inflation_s: inflation,
         fire_at_s: options.fire_at_s,
         clearances,
-        faults: Faults::from(ev.faults()),
+        faults: *ev.faults(),
         degraded: ev.degraded(),
         warnings,
     };

@@ -168,8 +168,8 @@ pub fn text(e: &Evaluation) -> String {
         let f = &e.faults;
         let _ = writeln!(
             s,
-            "  DEGRADED: {} NaN, {} infinite, {} saturated samples, {} gaps",
-            f.nan, f.infinite, f.saturated, f.gaps
+            "  DEGRADED: {} NaN, {} infinite, {} saturated samples, {} gaps ({} samples missing)",
+            f.nan, f.infinite, f.saturated, f.gaps, f.missing_samples
         );
     }
     for w in &e.warnings {

@@ -195,8 +195,8 @@ fn every_recorded_test_evaluates_as_the_readme_table_says() {
         }
         near(f(&e["olc_g"]), row.olc_g, 0.1, "OLC");
         near(f(&e["restitution"]), row.e, 0.001, "e");
-        // RTTF = t(127 mm) - 30 ms, exactly as reported.
-        assert!((f(&c["rttf_s"]) - (f(&c["t_clearance_s"]) - 0.030)).abs() < 1e-9);
+        // RTTF = t(127 mm) - 30 ms, as the core computes it in f32.
+        assert!((f(&c["rttf_s"]) - (f(&c["t_clearance_s"]) - 0.030)).abs() < 1e-8);
     }
 }
 
