@@ -67,9 +67,6 @@ impl CfcFilter {
 /// Case-insensitive.
 pub fn parse_cfc(text: &str) -> Result<Option<CfcFilter>, String> {
     let t = text.trim().to_ascii_lowercase();
-    if t == "none" || t == "off" {
-        return Ok(None);
-    }
     let (variant, rest) = if let Some(r) = t.strip_prefix("iso:") {
         (CfcVariant::Iso6487, r)
     } else if let Some(r) = t.strip_prefix("j211:") {
@@ -77,12 +74,28 @@ pub fn parse_cfc(text: &str) -> Result<Option<CfcFilter>, String> {
     } else {
         (CfcVariant::J211, t.as_str())
     };
-    let rest = rest.strip_prefix("cfc").unwrap_or(rest).trim();
-    let hz: f64 = rest.parse().map_err(|_| {
-        format!("CFC {text:?}: expected none, 60, 180, 600, 1000 or a frequency in Hz")
-    })?;
-    let class = CfcClass::from_hz(hz).map_err(|e| format!("CFC {text:?}: {e}"))?;
-    Ok(Some(CfcFilter { class, variant }))
+    Ok(parse_cfc_class(rest)
+        .map_err(|e| format!("CFC {text:?}: {e}"))?
+        .map(|class| CfcFilter { class, variant }))
+}
+
+/// Parses a CFC class as command lines and files write it: `60`, `CFC 180`,
+/// `cfc180`, a frequency in Hz, or no filter (`none`, `off`, `NOVALUE`,
+/// `raw`, `unfiltered`, `0`, empty). Case-insensitive. The one CFC-name
+/// parser: `--cfc` and the CSV and ISO-MME readers use it.
+pub fn parse_cfc_class(text: &str) -> Result<Option<CfcClass>, String> {
+    let v = text.trim().to_ascii_lowercase();
+    if matches!(
+        v.as_str(),
+        "none" | "off" | "novalue" | "raw" | "unfiltered" | "0" | ""
+    ) {
+        return Ok(None);
+    }
+    let rest = v.strip_prefix("cfc").unwrap_or(&v).trim();
+    let hz: f64 = rest
+        .parse()
+        .map_err(|_| "expected none, 60, 180, 600, 1000 or a frequency in Hz".to_string())?;
+    CfcClass::from_hz(hz).map(Some).map_err(|e| e.to_string())
 }
 
 /// End padding, samples, for a class at a sample period:

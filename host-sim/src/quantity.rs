@@ -1,6 +1,10 @@
-//! Quantities with units on the command line: `127mm`, `5in`, `30ms`,
-//! `14mph`, `22.5km/h`, `10kHz`, `0.5g`. Each parses to SI (m, s, m/s, Hz,
-//! m/s^2); a number without a unit is an error that lists the units.
+//! Quantities with units: `127mm`, `5in`, `30ms`, `14mph`, `22.5km/h`,
+//! `10kHz`, `0.5g`. Each parses to SI (m, s, m/s, Hz, m/s^2); on the command
+//! line a number without a unit is an error that lists the units.
+//!
+//! The unit tables here are the only ones: the file readers look the units
+//! of their headers up in the same tables ([`UnitTable::factor`]), and split
+//! a value from its unit with the same [`split`].
 
 use std::fmt;
 use std::str::FromStr;
@@ -17,8 +21,92 @@ pub struct QuantityError {
     example: &'static str,
 }
 
-/// Splits `"22.5km/h"` into `(22.5, "km/h")`; the unit is lower-cased.
-fn split(s: &str) -> Option<(f64, String)> {
+/// Units of one dimension: `(name, SI per unit)`, names lower case.
+#[derive(Clone, Copy, Debug)]
+pub struct UnitTable(pub &'static [(&'static str, f64)]);
+
+impl UnitTable {
+    /// SI per unit of `unit` (case and white space ignored), if the table
+    /// has it.
+    pub fn factor(&self, unit: &str) -> Option<f64> {
+        let u: String = unit
+            .chars()
+            .filter(|c| !c.is_whitespace())
+            .collect::<String>()
+            .to_lowercase();
+        self.0.iter().find(|(name, _)| *name == u).map(|&(_, f)| f)
+    }
+}
+
+/// Lengths, m.
+pub const LENGTH: UnitTable = UnitTable(&[
+    ("mm", 1e-3),
+    ("cm", 1e-2),
+    ("m", 1.0),
+    ("in", INCH),
+    ("\"", INCH),
+    ("ft", 12.0 * INCH),
+]);
+/// Durations, s (`sec`, `msec` as EV5 headers write them).
+pub const TIME: UnitTable = UnitTable(&[
+    ("s", 1.0),
+    ("sec", 1.0),
+    ("secs", 1.0),
+    ("second", 1.0),
+    ("seconds", 1.0),
+    ("ms", 1e-3),
+    ("msec", 1e-3),
+    ("msecs", 1e-3),
+    ("millisecond", 1e-3),
+    ("milliseconds", 1e-3),
+    ("us", 1e-6),
+    ("µs", 1e-6),
+]);
+/// Speeds, m/s.
+pub const SPEED: UnitTable = UnitTable(&[
+    ("m/s", 1.0),
+    ("mps", 1.0),
+    ("ms-1", 1.0),
+    ("m/sec", 1.0),
+    ("km/h", KMH),
+    ("kph", KMH),
+    ("kmh", KMH),
+    ("kmph", KMH),
+    ("mph", MPH),
+]);
+/// Frequencies, Hz.
+pub const FREQUENCY: UnitTable = UnitTable(&[("hz", 1.0), ("khz", 1e3)]);
+/// Accelerations, m/s^2: `g` and its spellings (`g's` as NHTSA writes it),
+/// and m/s^2 as labs write it (`m/s**2`, `m/(s*s)`, ...).
+pub const ACCELERATION: UnitTable = UnitTable(&[
+    ("g", G0),
+    ("gs", G0),
+    ("g's", G0),
+    ("g’s", G0),
+    ("gn", G0),
+    ("g0", G0),
+    ("mps2", 1.0),
+    ("m/s2", 1.0),
+    ("m/s^2", 1.0),
+    ("m/s**2", 1.0),
+    ("m/s²", 1.0),
+    ("ms2", 1.0),
+    ("ms-2", 1.0),
+    ("ms^-2", 1.0),
+    ("m/sec2", 1.0),
+    ("m/sec^2", 1.0),
+    ("m/sec**2", 1.0),
+    ("m/ss", 1.0),
+    ("m/(s*s)", 1.0),
+    ("m/(s^2)", 1.0),
+    ("m/(s**2)", 1.0),
+    ("m/s/s", 1.0),
+]);
+
+/// Splits `"22.5km/h"` into `(22.5, "km/h")`; the unit is lower-cased and
+/// trimmed (possibly empty). An `e` starts an exponent only when a digit or
+/// sign follows it; the number must be finite.
+pub fn split(s: &str) -> Option<(f64, String)> {
     let s = s.trim();
     let end = s
         .char_indices()
@@ -41,7 +129,7 @@ fn split(s: &str) -> Option<(f64, String)> {
 }
 
 macro_rules! quantity {
-    ($(#[$doc:meta])* $name:ident, $kind:literal, $units:literal, $example:literal, { $($unit:literal => $factor:expr),+ $(,)? }) => {
+    ($(#[$doc:meta])* $name:ident, $kind:literal, $units:literal, $example:literal, $table:expr) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
         pub struct $name(pub f64);
@@ -64,10 +152,7 @@ macro_rules! quantity {
                     example: $example,
                 };
                 let (value, unit) = split(s).ok_or_else(err)?;
-                let factor: f64 = match unit.as_str() {
-                    $($unit => $factor,)+
-                    _ => return Err(err()),
-                };
+                let factor = $table.factor(&unit).ok_or_else(err)?;
                 Ok(Self(value * factor))
             }
         }
@@ -76,28 +161,23 @@ macro_rules! quantity {
 
 quantity!(
     /// A length, m.
-    Length, "length", "mm, cm, m, in, ft", "127mm or 5in",
-    { "mm" => 1e-3, "cm" => 1e-2, "m" => 1.0, "in" => INCH, "\"" => INCH, "ft" => 12.0 * INCH }
+    Length, "length", "mm, cm, m, in, ft", "127mm or 5in", LENGTH
 );
 quantity!(
     /// A duration, s.
-    Duration, "duration", "s, ms, us", "30ms",
-    { "s" => 1.0, "ms" => 1e-3, "us" => 1e-6, "µs" => 1e-6 }
+    Duration, "duration", "s, ms, us", "30ms", TIME
 );
 quantity!(
     /// A speed, m/s.
-    Speed, "speed", "m/s, km/h, kph, mph", "14mph or 22.5km/h",
-    { "m/s" => 1.0, "mps" => 1.0, "km/h" => KMH, "kph" => KMH, "kmh" => KMH, "mph" => MPH }
+    Speed, "speed", "m/s, km/h, kph, mph", "14mph or 22.5km/h", SPEED
 );
 quantity!(
     /// A frequency, Hz.
-    Frequency, "frequency", "Hz, kHz", "10kHz",
-    { "hz" => 1.0, "khz" => 1e3 }
+    Frequency, "frequency", "Hz, kHz", "10kHz", FREQUENCY
 );
 quantity!(
     /// An acceleration, m/s^2.
-    Acceleration, "acceleration", "g, m/s2, m/s^2", "0.5g",
-    { "g" => G0, "m/s2" => 1.0, "m/s^2" => 1.0, "mps2" => 1.0 }
+    Acceleration, "acceleration", "g, m/s2, m/s^2", "0.5g", ACCELERATION
 );
 
 impl fmt::Display for Length {

@@ -99,9 +99,8 @@ fn walk(dir: &Path, files: &mut Vec<PathBuf>, skipped: &mut Vec<PathBuf>) -> any
 }
 
 fn has_ext(p: &Path, exts: &[&str]) -> bool {
-    p.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| exts.iter().any(|x| e.eq_ignore_ascii_case(x)))
+    p.to_str()
+        .is_some_and(|name| exts.iter().any(|x| crate::input::has_ext(name, x)))
 }
 
 fn one(

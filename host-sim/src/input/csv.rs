@@ -607,7 +607,8 @@ impl Preamble {
         ) {
             let (v, value_unit) = number_and_unit(value)
                 .ok_or_else(|| bad("not a number (write e.g. `# v0_mps: 15.6`)"))?;
-            let ((Some(unit), "") | (None, unit)) = (key_unit.as_deref(), value_unit) else {
+            let ((Some(unit), "") | (None, unit)) = (key_unit.as_deref(), value_unit.as_str())
+            else {
                 return Err(bad("unit given twice"));
             };
             if unit.is_empty() {
@@ -622,41 +623,27 @@ impl Preamble {
         } else if name == "staticcrush" {
             let (v, value_unit) = number_and_unit(value)
                 .ok_or_else(|| bad("not a number (write e.g. `# static_crush_mm: 518`)"))?;
-            let ((Some(unit), "") | (None, unit)) = (key_unit.as_deref(), value_unit) else {
+            let ((Some(unit), "") | (None, unit)) = (key_unit.as_deref(), value_unit.as_str())
+            else {
                 return Err(bad("unit given twice"));
             };
-            let scale = match unit {
-                "m" => 1.0,
-                "mm" => 1.0e-3,
-                "in" => rttf_core::units::INCH,
-                "" => return Err(bad("no unit: write static_crush_m or static_crush_mm")),
-                _ => return Err(bad("unknown length unit (m, mm, in)")),
-            };
+            if unit.is_empty() {
+                return Err(bad("no unit: write static_crush_m or static_crush_mm"));
+            }
+            let scale = crate::quantity::LENGTH
+                .factor(unit)
+                .ok_or_else(|| bad("unknown length unit (mm, cm, m, in, ft)"))?;
             if !(v.is_finite() && v >= 0.0) {
                 return Err(bad("a crush is not negative"));
             }
             self.static_crush_m = Some(v * scale);
         } else if name == "cfc" {
-            self.cfc = parse_cfc_value(value)
-                .map_err(|()| bad("expected a CFC class (60, 180, 600, 1000) or none"))?;
+            self.cfc = crate::filter::parse_cfc_class(value)
+                .map_err(|_| bad("expected a CFC class (60, 180, 600, 1000) or none"))?;
         }
         self.pairs.push((key.to_owned(), value.to_owned()));
         Ok(())
     }
-}
-
-/// `60`, `CFC 180`, `none` -> the class applied.
-pub(crate) fn parse_cfc_value(value: &str) -> Result<Option<CfcClass>, ()> {
-    let v = value.trim().to_ascii_lowercase();
-    if matches!(
-        v.as_str(),
-        "none" | "novalue" | "raw" | "unfiltered" | "0" | ""
-    ) {
-        return Ok(None);
-    }
-    let v = v.strip_prefix("cfc").unwrap_or(&v).trim();
-    let hz: f64 = v.parse().map_err(|_| ())?;
-    CfcClass::from_hz(hz).map(Some).map_err(|_| ())
 }
 
 #[cfg(test)]
@@ -730,9 +717,11 @@ mod tests {
 
     #[test]
     fn cfc_values() {
-        assert_eq!(parse_cfc_value("60"), Ok(Some(CfcClass::Cfc60)));
-        assert_eq!(parse_cfc_value("CFC 180"), Ok(Some(CfcClass::Cfc180)));
-        assert_eq!(parse_cfc_value("none"), Ok(None));
-        assert!(parse_cfc_value("soft").is_err());
+        use crate::filter::parse_cfc_class;
+        assert_eq!(parse_cfc_class("60"), Ok(Some(CfcClass::Cfc60)));
+        assert_eq!(parse_cfc_class("CFC 180"), Ok(Some(CfcClass::Cfc180)));
+        assert_eq!(parse_cfc_class("none"), Ok(None));
+        assert_eq!(parse_cfc_class("NOVALUE"), Ok(None));
+        assert!(parse_cfc_class("soft").is_err());
     }
 }

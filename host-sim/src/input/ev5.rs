@@ -319,17 +319,18 @@ fn parse_header(shown: &Path, text: &str) -> Result<Header, InputError> {
 fn units(shown: &Path, ch: &Channel) -> Result<(f64, RecordedUnit), InputError> {
     let rec = &ch.record;
     let xunits = rec.get(6);
-    let time_scale = match normalized(xunits).as_str() {
-        "" | "S" | "SEC" | "SECS" | "SECONDS" => 1.0,
-        "MS" | "MSEC" | "MSECS" | "MILLISECONDS" => 1.0e-3,
-        _ => {
-            let kind = InputErrorKind::UnknownUnit {
-                column: "XUNITS".into(),
-                unit: xunits.to_owned(),
-                expected: "SEC or MSEC",
-            };
-            return Err(InputError::at(shown, rec.line, kind));
-        }
+    // Empty is taken as seconds, as NHTSA's files mean it.
+    let time_scale = match xunits.trim() {
+        "" => Some(1.0),
+        u => super::time_unit(u),
+    };
+    let Some(time_scale) = time_scale else {
+        let kind = InputErrorKind::UnknownUnit {
+            column: "XUNITS".into(),
+            unit: xunits.to_owned(),
+            expected: "SEC or MSEC",
+        };
+        return Err(InputError::at(shown, rec.line, kind));
     };
     let yunits = rec.get(7);
     let unit = accel_unit(yunits).ok_or_else(|| {

@@ -28,71 +28,37 @@ pub(crate) fn split_unit(header: &str) -> (String, Option<String>) {
     (h.to_ascii_lowercase(), None)
 }
 
-/// Acceleration units: `g` (also `gs`, `g's`, `gn`) and m/s^2 (`mps2`,
-/// `m/s2`, `m/s^2`, `m/s**2`, `m/s²`, `ms2`, `ms-2`, `m s-2`, `m/sec^2`,
-/// and `m/(s*s)` as ISO-MME files from some labs write it).
-/// Case-insensitive.
+/// The unit of an acceleration header (`g`, `G'S`, `m/s**2`, ... as in
+/// [`crate::quantity::ACCELERATION`]), case-insensitive.
 pub(crate) fn accel_unit(unit: &str) -> Option<RecordedUnit> {
-    let u: String = unit
-        .trim()
-        .chars()
-        .filter(|c| !c.is_whitespace())
-        .collect::<String>()
-        .to_ascii_lowercase();
-    match u.as_str() {
-        "g" | "gs" | "g's" | "g’s" | "gn" | "g0" => Some(RecordedUnit::G),
-        "mps2" | "m/s2" | "m/s^2" | "m/s**2" | "m/s²" | "ms2" | "ms-2" | "ms^-2" | "m/sec2"
-        | "m/sec^2" | "m/sec**2" | "m/ss" | "m/(s*s)" | "m/(s^2)" | "m/(s**2)" | "m/s/s" => {
-            Some(RecordedUnit::MetrePerSecondSquared)
-        }
-        _ => None,
-    }
+    let f = crate::quantity::ACCELERATION.factor(unit)?;
+    Some(if f == 1.0 {
+        RecordedUnit::MetrePerSecondSquared
+    } else {
+        RecordedUnit::G
+    })
 }
 
 /// The accepted acceleration units, for messages.
 pub(crate) const ACCEL_UNITS: &str = "g or m/s^2 (mps2, m/s2, m/s**2)";
 
-/// Time units: seconds (`s`, `sec`, `secs`, `seconds`) or milliseconds
-/// (`ms`, `msec`, `milliseconds`): returns seconds per unit.
+/// Seconds per time unit ([`crate::quantity::TIME`]).
 pub(crate) fn time_unit(unit: &str) -> Option<f64> {
-    match unit.trim().to_ascii_lowercase().as_str() {
-        "s" | "sec" | "secs" | "second" | "seconds" => Some(1.0),
-        "ms" | "msec" | "msecs" | "millisecond" | "milliseconds" => Some(1.0e-3),
-        _ => None,
-    }
+    crate::quantity::TIME.factor(unit)
 }
 
 /// The accepted time units, for messages.
 pub(crate) const TIME_UNITS: &str = "s or ms";
 
-/// Speed units: m/s (`mps`, `m/s`, `ms-1`), km/h (`kmh`, `km/h`, `kph`),
-/// mph: returns m/s per unit.
+/// m/s per speed unit ([`crate::quantity::SPEED`]).
 pub(crate) fn speed_unit(unit: &str) -> Option<f64> {
-    match unit.trim().to_ascii_lowercase().as_str() {
-        "mps" | "m/s" | "ms-1" | "m/sec" => Some(1.0),
-        "kmh" | "km/h" | "kph" | "kmph" => Some(rttf_core::units::KMH),
-        "mph" => Some(rttf_core::units::MPH),
-        _ => None,
-    }
+    crate::quantity::SPEED.factor(unit)
 }
 
-/// Parses a number with an optional trailing unit, e.g. `56`, `56 km/h`,
-/// `15.6m/s`. Returns the number and the unit text (possibly empty).
-pub(crate) fn number_and_unit(text: &str) -> Option<(f64, &str)> {
-    let t = text.trim();
-    let end = t
-        .char_indices()
-        .find(|&(_, c)| !(c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E')))
-        .map_or(t.len(), |(i, _)| i);
-    // "e" may start a unit rather than an exponent; back off until it parses.
-    let mut k = end;
-    while k > 0 {
-        if let Ok(v) = t[..k].parse::<f64>() {
-            return Some((v, t[k..].trim()));
-        }
-        k -= 1;
-    }
-    None
+/// A number with an optional trailing unit, e.g. `56`, `56 km/h`,
+/// `15.6m/s`: [`crate::quantity::split`].
+pub(crate) fn number_and_unit(text: &str) -> Option<(f64, String)> {
+    crate::quantity::split(text)
 }
 
 /// Glob match, ASCII case-insensitive: `?` is any one character, `*` any run.
@@ -170,9 +136,9 @@ mod tests {
         assert_eq!(accel_unit("N"), None);
         assert_eq!(time_unit("MS"), Some(1e-3));
         assert_eq!(speed_unit("km/h"), Some(1.0 / 3.6));
-        assert_eq!(number_and_unit("56 km/h"), Some((56.0, "km/h")));
-        assert_eq!(number_and_unit("15.6m/s"), Some((15.6, "m/s")));
-        assert_eq!(number_and_unit("-1.5e-2"), Some((-0.015, "")));
+        assert_eq!(number_and_unit("56 km/h"), Some((56.0, "km/h".into())));
+        assert_eq!(number_and_unit("15.6m/s"), Some((15.6, "m/s".into())));
+        assert_eq!(number_and_unit("-1.5e-2"), Some((-0.015, String::new())));
         assert_eq!(number_and_unit("x"), None);
     }
 

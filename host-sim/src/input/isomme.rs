@@ -53,7 +53,6 @@ use rttf_core::cfc::CfcClass;
 
 use super::bundle::{Bundle, split_parent};
 use super::channel_rule::{self, ChannelFacts, words};
-use super::csv::parse_cfc_value;
 use super::{
     InputError, InputErrorKind, ReadOptions, accel_unit, decode_text, glob_match, has_ext,
     number_and_unit, speed_unit, with_file_bytes,
@@ -187,7 +186,7 @@ pub fn parse_channel_file(path: &Path, bytes: &[u8]) -> Result<ChannelFile, Inpu
         .filter(|h| given(&h.value))
         .map(|h| h.value.clone());
     let cfc = match find(&header, "Channel frequency class").filter(|h| given(&h.value)) {
-        Some(h) => parse_cfc_value(&h.value).map_err(|()| {
+        Some(h) => crate::filter::parse_cfc_class(&h.value).map_err(|_| {
             InputError::at(
                 path,
                 h.line,
@@ -809,7 +808,7 @@ fn impact_speed(
     let scale = if unit.is_empty() {
         1.0
     } else {
-        speed_unit(unit).ok_or_else(bad)?
+        speed_unit(&unit).ok_or_else(bad)?
     };
     if !(v.is_finite() && v >= 0.0) {
         return Err(bad());
