@@ -39,6 +39,58 @@ pub struct StepOutcome {
     pub event_ended: bool,
 }
 
+impl core::ops::BitOrAssign for StepOutcome {
+    /// The union of two outcomes (what a block of steps changed).
+    #[inline]
+    fn bitor_assign(&mut self, o: Self) {
+        self.reached |= o.reached;
+        self.fire_required |= o.fire_required;
+        self.event_started |= o.event_started;
+        self.event_ended |= o.event_ended;
+    }
+}
+
+impl core::ops::BitOr for StepOutcome {
+    type Output = Self;
+    /// The union of two outcomes.
+    #[inline]
+    fn bitor(mut self, o: Self) -> Self {
+        self |= o;
+        self
+    }
+}
+
+/// The event-end rule for one step of `n` samples at deceleration `d`: a
+/// step at or over the threshold makes the event active and restarts the
+/// quiet count; below it, once active, the quiet count grows by `n`
+/// (saturating). Returns whether it reached `quiet_n`: the event ends
+/// (the count stays below `quiet_n` until then, so one-sample steps never
+/// get near `u32::MAX`).
+#[inline(always)]
+fn count_quiet(
+    d: f32,
+    threshold: f32,
+    n: u32,
+    quiet_n: u32,
+    active: &mut bool,
+    run: &mut u32,
+) -> bool {
+    if d >= threshold {
+        *active = true;
+        *run = 0;
+        false
+    } else if *active {
+        *run = if n == 1 {
+            run.wrapping_add(1)
+        } else {
+            run.saturating_add(n)
+        };
+        *run >= quiet_n
+    } else {
+        false
+    }
+}
+
 /// Result for one clearance of the current (or latched) event.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ClearanceResult {
@@ -246,11 +298,7 @@ impl<const N: usize> Evaluator<N> {
                     continue;
                 }
             }
-            let o = self.step(x);
-            out.reached |= o.reached;
-            out.fire_required |= o.fire_required;
-            out.event_started |= o.event_started;
-            out.event_ended |= o.event_ended;
+            out |= self.step(x);
             rest = tail;
         }
         out
@@ -309,16 +357,9 @@ impl<const N: usize> Evaluator<N> {
                     gate_watch = watch(self);
                 }
             }
-            // As in `advance`: quiet time counts once the event was active.
-            if d >= threshold {
-                active = true;
-                run = 0;
-            } else if active {
-                run += 1;
-                if run >= quiet_n {
-                    consumed = i + 1;
-                    break;
-                }
+            if count_quiet(d, threshold, 1, quiet_n, &mut active, &mut run) {
+                consumed = i + 1;
+                break;
             }
         }
         self.kin = kin;
@@ -397,18 +438,15 @@ impl<const N: usize> Evaluator<N> {
         }
         self.integrate(d, n, &mut out);
         // Event end: quiet after the event was active, or too long.
-        if d >= self.threshold {
-            self.active = true;
-            self.run = 0;
-        } else if self.active {
-            // As for `step`: `run < quiet_n` here, the event ends at `quiet_n`.
-            self.run = if n == 1 {
-                self.run.wrapping_add(1)
-            } else {
-                self.run.saturating_add(n)
-            };
-        }
-        if self.run >= self.quiet_n || self.step >= self.max_n {
+        let quiet = count_quiet(
+            d,
+            self.threshold,
+            n,
+            self.quiet_n,
+            &mut self.active,
+            &mut self.run,
+        );
+        if quiet || self.step >= self.max_n {
             self.end_event(&mut out);
         }
         out
