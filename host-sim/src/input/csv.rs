@@ -206,7 +206,7 @@ pub fn parse_csv(
     // The time axis is checked on the fly against the first step; only a
     // file that strays from it is checked again, exactly, against the
     // median step (`uniform_step`), which also finds the offending line.
-    let (mut t_first, mut previous, mut first_step) = (0.0, 0.0, 0.0);
+    let mut axis = TimeAxis::default();
     let mut strays = false;
     loop {
         match rdr.read_byte_record(&mut rec) {
@@ -221,26 +221,11 @@ pub fn parse_csv(
         let a = number(&rec[ai])
             .map_err(|nf| number_error(path, line, &headers[ai], &rec[ai], nf))?
             * cols.accel_scale;
-        match values.len() {
-            0 => t_first = t,
-            n => {
-                if t <= previous {
-                    let kind = if t == previous {
-                        InputErrorKind::DuplicateTime(t)
-                    } else {
-                        InputErrorKind::NonMonotonicTime { time: t, previous }
-                    };
-                    return Err(InputError::at(path, line, kind));
-                }
-                let step = t - previous;
-                if n == 1 {
-                    first_step = step;
-                } else if (step - first_step).abs() > 0.01 * first_step {
-                    strays = true;
-                }
-            }
+        match axis.push(values.len(), t) {
+            Step::Uniform => {}
+            Step::Strays => strays = true,
+            Step::NotAfter => return Err(InputError::at(path, line, axis.not_after(t))),
         }
-        previous = t;
         values.push(a);
     }
     let n = values.len();
@@ -268,10 +253,66 @@ pub fn parse_csv(
         &cols,
         Parsed {
             values,
-            t_first,
-            t_last: previous,
+            t_first: axis.first,
+            t_last: axis.last,
         },
     ))
+}
+
+/// The time axis as rows arrive: strictly increasing, each step within 1 %
+/// of the first one. The one rule of both of the reader's paths: the fast
+/// path gives up at the first fault, the general one reports a time that
+/// is not after the previous one at its row and checks a file that strays
+/// exactly against the median step.
+#[derive(Default)]
+struct TimeAxis {
+    first: f64,
+    last: f64,
+    first_step: f64,
+}
+
+/// What [`TimeAxis::push`] found.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Step {
+    /// On the axis.
+    Uniform,
+    /// After the previous time, but more than 1 % off the first step.
+    Strays,
+    /// Not after the previous time.
+    NotAfter,
+}
+
+impl TimeAxis {
+    /// Takes the time of row `n` (0-based), s.
+    #[inline(always)]
+    fn push(&mut self, n: usize, t: f64) -> Step {
+        let mut found = Step::Uniform;
+        match n {
+            0 => self.first = t,
+            _ if t <= self.last => return Step::NotAfter,
+            1 => self.first_step = t - self.last,
+            _ => {
+                if ((t - self.last) - self.first_step).abs() > 0.01 * self.first_step {
+                    found = Step::Strays;
+                }
+            }
+        }
+        self.last = t;
+        found
+    }
+
+    /// The error for a time `t` that [`TimeAxis::push`] found not after the
+    /// previous one.
+    fn not_after(&self, t: f64) -> InputErrorKind {
+        if t == self.last {
+            InputErrorKind::DuplicateTime(t)
+        } else {
+            InputErrorKind::NonMonotonicTime {
+                time: t,
+                previous: self.last,
+            }
+        }
+    }
 }
 
 /// Samples read from a body: accelerations (scaled) and the first and last
@@ -332,7 +373,7 @@ fn fast_body(body: &Body<'_>, cols: &Columns, fields: usize) -> Option<Parsed> {
     let mut pos = memchr::memchr(b'\n', bytes)? + 1;
     let mut values = Vec::with_capacity(count_newlines(bytes) + 1);
     let (ti, ai) = (cols.time, cols.accel);
-    let (mut t_first, mut previous, mut first_step) = (0.0, 0.0, 0.0);
+    let mut axis = TimeAxis::default();
     while let Some(&c) = bytes.get(pos) {
         match c {
             b'\n' => {
@@ -377,27 +418,15 @@ fn fast_body(body: &Body<'_>, cols: &Columns, fields: usize) -> Option<Parsed> {
             Some(b'\r') if bytes.get(pos + 1) == Some(&b'\n') => pos += 2,
             Some(_) => return None,
         }
-        match values.len() {
-            0 => t_first = t,
-            n => {
-                if t <= previous {
-                    return None;
-                }
-                let step = t - previous;
-                if n == 1 {
-                    first_step = step;
-                } else if (step - first_step).abs() > 0.01 * first_step {
-                    return None;
-                }
-            }
+        if axis.push(values.len(), t) != Step::Uniform {
+            return None;
         }
-        previous = t;
         values.push(a);
     }
     (values.len() >= 2).then_some(Parsed {
         values,
-        t_first,
-        t_last: previous,
+        t_first: axis.first,
+        t_last: axis.last,
     })
 }
 
