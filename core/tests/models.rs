@@ -299,6 +299,9 @@ fn from_duration_and_centroid_ratios() {
             ModelKind::Tesw => 0.6,
             ModelKind::FrontTriangle => 1.0 / 3.0,
             ModelKind::RearTriangle => 2.0 / 3.0,
+            ModelKind::Kelvin | ModelKind::Maxwell | ModelKind::StandardSolid => {
+                unreachable!("not in ModelKind::ALL")
+            }
         };
         assert!((m.centroid_ratio().unwrap() - expect).abs() < 1e-13, "{k}");
         // The peak is the largest sampled deceleration.

@@ -216,6 +216,16 @@ impl From<ModelError> for rttf_status {
             ModelError::Duration => rttf_status::RTTF_E_MODEL_DURATION,
             ModelError::CentroidRatio => rttf_status::RTTF_E_MODEL_CENTROID_RATIO,
             ModelError::Overdetermined | ModelError::UnknownKind => rttf_status::RTTF_E_MODEL_KIND,
+            // The impact models are not built through the C interface yet.
+            ModelError::KelvinCentroidRatio => rttf_status::RTTF_E_MODEL_CENTROID_RATIO,
+            ModelError::Mass
+            | ModelError::DampingRatio
+            | ModelError::Frequency
+            | ModelError::Stiffness
+            | ModelError::DampingCoefficient
+            | ModelError::NoSeparation
+            | ModelError::Ratio
+            | ModelError::Buffer => rttf_status::RTTF_E_RANGE,
         }
     }
 }

@@ -44,15 +44,43 @@
 //!
 //! (`c`, `tm` and `tc/tm` for the last four with the default `v0 = dv`.)
 //!
-//! [`Model`] wraps them all, with [`ModelKind`] naming them on a command line.
+//! Lumped-parameter impact models (physics.md section 6): a vehicle of mass
+//! `m` against a rigid barrier through a massless linear structure, the
+//! contact ending when the force returns to zero, with a rebound of
+//! restitution `e` ([`PulseModel::restitution`]) at the separation time
+//! ([`PulseModel::separation_time`]):
+//!
+//! | model | type | parameters | pulse | `tc/tm` | step at 0 |
+//! |---|---|---|---|---|---|
+//! | Kelvin (spring, damper in parallel) | [`Kelvin`] | `v0, z, f` or `v0, C, tm` | closed form | `0.368..0.637` | if `z > 0` |
+//! | Maxwell (spring, damper in series) | [`Maxwell`] | `v0, z, f` or `m, k, c` | exact state space | below `2/pi` | no |
+//! | standard solid (`k1` parallel to Maxwell `k2, c`) | [`StandardSolid`] | `v0, m, k1, k2, c` | exact state space | | no |
+//! | two vehicles head-on (two Kelvin in series) | [`V2v`], [`V2vPulse`] | `m1, m2`, two fronts, `vr` | exact state space | | if `c1 c2 > 0` |
+//!
+//! [`scaling`] has the test weight and speed scaling of a recorded pulse.
+//!
+//! [`Model`] wraps the barrier models, with [`ModelKind`] naming them on a
+//! command line.
 
 mod esw;
+mod kelvin;
+mod maxwell;
+pub mod scaling;
 mod shapes;
+mod solid;
 mod spring_mass;
+mod state_space;
+mod v2v;
 
 pub use esw::{Esw, Tesw};
+pub use kelvin::{
+    Kelvin, MAX_DAMPING_RATIO, MAX_FREQUENCY_HZ, MIN_FREQUENCY_HZ, kelvin_centroid_ratio,
+};
+pub use maxwell::Maxwell;
 pub use shapes::{FrontTriangle, Halfsine, Haversine, RearTriangle};
+pub use solid::StandardSolid;
 pub use spring_mass::SpringMass;
+pub use v2v::{V2v, V2vPulse, V2vResultant, V2vVehicle};
 
 use crate::solve::bracketed_root;
 
@@ -75,6 +103,20 @@ pub const DEFAULT_TESW_RATIO: f64 = 0.6;
 /// Slack on the TESW ratio bounds `[1/3, 2/3]` for rounding in `c/(v0 tm)`;
 /// a ratio within it of a bound is clamped to the bound.
 pub const TESW_RATIO_SLACK: f64 = 1.0e-12;
+/// Lowest centroid ratio `tc/tm` of an underdamped Kelvin model, `1/e`
+/// (its limit as `z -> 1`; not attained).
+pub const KELVIN_RATIO_MIN: f64 = 0.367_879_441_171_442_33;
+/// Highest centroid ratio `tc/tm` of a Kelvin model, `2/pi` (at `z = 0`).
+pub const KELVIN_RATIO_MAX: f64 = core::f64::consts::FRAC_2_PI;
+/// Lowest accepted mass, kg.
+pub const MIN_MASS_KG: f64 = 1.0e-6;
+/// Highest accepted mass, kg (large enough to stand for a rigid, immovable
+/// partner).
+pub const MAX_MASS_KG: f64 = 1.0e15;
+/// Lowest accepted scaling ratio (mass or speed).
+pub const MIN_RATIO: f64 = 1.0e-6;
+/// Highest accepted scaling ratio (mass or speed).
+pub const MAX_RATIO: f64 = 1.0e6;
 
 /// Why a model could not be built.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -94,6 +136,33 @@ pub enum ModelError {
     Overdetermined,
     /// Unknown model name (see [`ModelKind::name`]).
     UnknownKind,
+    /// Mass not finite or outside [`MIN_MASS_KG`]..=[`MAX_MASS_KG`].
+    Mass,
+    /// Damping ratio `z` not finite or outside
+    /// `0..=`[`MAX_DAMPING_RATIO`]: the model needs an underdamped
+    /// structure (`z < 1`).
+    DampingRatio,
+    /// Natural frequency not finite or outside
+    /// [`MIN_FREQUENCY_HZ`]..=[`MAX_FREQUENCY_HZ`].
+    Frequency,
+    /// Stiffness not finite or not positive (a standard solid's parallel
+    /// spring `k1` may be 0).
+    Stiffness,
+    /// Damping coefficient not finite or negative (a Maxwell or standard
+    /// solid damper: not positive).
+    DampingCoefficient,
+    /// A barrier test's `tc/tm = C/(v0 tm)` outside
+    /// ([`KELVIN_RATIO_MIN`], [`KELVIN_RATIO_MAX`]] = (0.368, 0.637]: no
+    /// underdamped Kelvin model has it.
+    KelvinCentroidRatio,
+    /// The contact force never returns to zero within the search horizon:
+    /// the structure is too heavily damped to let go.
+    NoSeparation,
+    /// Scaling ratio (mass or speed) not finite or outside
+    /// [`MIN_RATIO`]..=[`MAX_RATIO`].
+    Ratio,
+    /// The output buffer is shorter than the scaled pulse.
+    Buffer,
 }
 
 impl core::fmt::Display for ModelError {
@@ -105,8 +174,25 @@ impl core::fmt::Display for ModelError {
             ModelError::CentroidRatio => "TESW centroid ratio tc/tm must lie in [1/3, 2/3]",
             ModelError::Overdetermined => "this model is not defined by these parameters",
             ModelError::UnknownKind => {
-                "unknown model (sine, esw, tesw, halfsine, haversine, front-triangle, rear-triangle)"
+                "unknown model (sine, esw, tesw, halfsine, haversine, front-triangle, rear-triangle, kelvin, maxwell, standard-solid)"
             }
+            ModelError::Mass => "mass must be finite, 1e-6 to 1e15 kg",
+            ModelError::DampingRatio => {
+                "damping ratio z must be finite, 0 <= z < 1 (the model needs an underdamped structure)"
+            }
+            ModelError::Frequency => "natural frequency must be finite, 1e-6 to 1e6 Hz",
+            ModelError::Stiffness => "stiffness must be finite and positive (N/m)",
+            ModelError::DampingCoefficient => {
+                "damping coefficient must be finite and non-negative (N s/m; positive for a Maxwell damper)"
+            }
+            ModelError::KelvinCentroidRatio => {
+                "tc/tm = C/(v0 tm) must lie in (0.368, 0.637] (1/e to 2/pi): no underdamped Kelvin model has this crush and time"
+            }
+            ModelError::NoSeparation => {
+                "the contact force never returns to zero: the structure is too heavily damped to separate"
+            }
+            ModelError::Ratio => "scaling ratio must be finite, 1e-6 to 1e6",
+            ModelError::Buffer => "output buffer is shorter than the scaled pulse",
         })
     }
 }
@@ -222,6 +308,28 @@ pub trait PulseModel {
         self.time_to_travel(delta).map(|t| t - inflation)
     }
 
+    /// End of contact, s: the time after which `d = 0`. By default the
+    /// pulse length [`PulseModel::duration`]; the impact models give the
+    /// time the contact force returns to zero.
+    fn separation_time(&self) -> Option<f64> {
+        Some(self.duration())
+    }
+
+    /// Coefficient of restitution `e = -v(ts) / v0` (the rebound speed over
+    /// the impact speed), in `[0, 1]`; `None` when the vehicle never comes
+    /// to rest (`dv(T) < v0`). By default `dv(T)/v0 - 1`: 0 for a pulse that
+    /// just stops the vehicle (ESW, and the shapes with `v0 = dv`), 1 for
+    /// the spring-mass model.
+    fn restitution(&self) -> Option<f64> {
+        let v0 = self.impact_speed();
+        let e = self.total_delta_v() / v0 - 1.0;
+        if e >= -1.0e-12 {
+            Some(libm::fmax(e, 0.0))
+        } else {
+            None
+        }
+    }
+
     /// The deceleration a sampled record of the pulse holds at `t`, m/s^2:
     /// [`PulseModel::decel`], except exactly at an end step, where it is the
     /// mean of the two sides (what an ideal anti-aliased sensor gives), so
@@ -285,10 +393,18 @@ pub enum ModelKind {
     FrontTriangle,
     /// Rear-loaded triangle ([`RearTriangle`]), `rear-triangle`.
     RearTriangle,
+    /// Kelvin barrier model ([`Kelvin`]), `kelvin`.
+    Kelvin,
+    /// Maxwell barrier model ([`Maxwell`]), `maxwell`.
+    Maxwell,
+    /// Standard solid barrier model ([`StandardSolid`]), `standard-solid`.
+    StandardSolid,
 }
 
 impl ModelKind {
-    /// Every kind, in a stable order.
+    /// Every pulse-shape kind, in a stable order: the kinds built from two
+    /// of `dv`, `c`, `T` (the grids, tables and tests that iterate over it
+    /// rely on that). The impact models are in [`ModelKind::IMPACT`].
     pub const ALL: [ModelKind; 7] = [
         ModelKind::Sine,
         ModelKind::Esw,
@@ -299,8 +415,19 @@ impl ModelKind {
         ModelKind::RearTriangle,
     ];
 
+    /// The lumped-parameter impact kinds: `kelvin` (built from a barrier
+    /// test's `v0`, `C`, `tm` by [`Model::from_delta_v_crush_duration`]),
+    /// `maxwell` and `standard-solid` (built from their own parameters:
+    /// [`Maxwell::new`], [`StandardSolid::from_elements`]).
+    pub const IMPACT: [ModelKind; 3] = [
+        ModelKind::Kelvin,
+        ModelKind::Maxwell,
+        ModelKind::StandardSolid,
+    ];
+
     /// The stable lower-case command-line name: `sine`, `esw`, `tesw`,
-    /// `halfsine`, `haversine`, `front-triangle`, `rear-triangle`.
+    /// `halfsine`, `haversine`, `front-triangle`, `rear-triangle`, `kelvin`,
+    /// `maxwell`, `standard-solid`.
     pub const fn name(self) -> &'static str {
         match self {
             ModelKind::Sine => "sine",
@@ -310,6 +437,9 @@ impl ModelKind {
             ModelKind::Haversine => "haversine",
             ModelKind::FrontTriangle => "front-triangle",
             ModelKind::RearTriangle => "rear-triangle",
+            ModelKind::Kelvin => "kelvin",
+            ModelKind::Maxwell => "maxwell",
+            ModelKind::StandardSolid => "standard-solid",
         }
     }
 
@@ -317,6 +447,7 @@ impl ModelKind {
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL
             .into_iter()
+            .chain(Self::IMPACT)
             .find(|k| k.name().eq_ignore_ascii_case(name))
     }
 }
@@ -352,6 +483,12 @@ pub enum Model {
     FrontTriangle(FrontTriangle),
     /// Rear-loaded triangle.
     RearTriangle(RearTriangle),
+    /// Kelvin barrier model.
+    Kelvin(Kelvin),
+    /// Maxwell barrier model.
+    Maxwell(Maxwell),
+    /// Standard solid barrier model.
+    StandardSolid(StandardSolid),
 }
 
 macro_rules! each_model {
@@ -364,6 +501,9 @@ macro_rules! each_model {
             Model::Haversine($m) => $body,
             Model::FrontTriangle($m) => $body,
             Model::RearTriangle($m) => $body,
+            Model::Kelvin($m) => $body,
+            Model::Maxwell($m) => $body,
+            Model::StandardSolid($m) => $body,
         }
     };
 }
@@ -379,6 +519,9 @@ impl Model {
             Model::Haversine(_) => ModelKind::Haversine,
             Model::FrontTriangle(_) => ModelKind::FrontTriangle,
             Model::RearTriangle(_) => ModelKind::RearTriangle,
+            Model::Kelvin(_) => ModelKind::Kelvin,
+            Model::Maxwell(_) => ModelKind::Maxwell,
+            Model::StandardSolid(_) => ModelKind::StandardSolid,
         }
     }
 
@@ -391,6 +534,8 @@ impl Model {
     /// * `tesw`: `v0 = dv`, `tm = duration`, `r = `[`DEFAULT_TESW_RATIO`]
     ///   ([`Tesw::from_ratio`]).
     /// * the others: `dv` over `duration`, `v0 = dv` (`new`).
+    /// * `kelvin`, `maxwell`, `standard-solid`: not defined by two values,
+    ///   [`ModelError::Overdetermined`].
     pub fn from_delta_v_duration(
         kind: ModelKind,
         delta_v: f64,
@@ -408,6 +553,9 @@ impl Model {
                 Model::FrontTriangle(FrontTriangle::new(delta_v, duration)?)
             }
             ModelKind::RearTriangle => Model::RearTriangle(RearTriangle::new(delta_v, duration)?),
+            ModelKind::Kelvin | ModelKind::Maxwell | ModelKind::StandardSolid => {
+                return Err(ModelError::Overdetermined);
+            }
         })
     }
 
@@ -418,6 +566,8 @@ impl Model {
     /// * `tesw`: `v0 = dv`, `r = `[`DEFAULT_TESW_RATIO`], so
     ///   `tm = c / (r v0)` ([`Tesw::new`]).
     /// * the others: `v0 = dv`, duration solved from `c` (`from_crush`).
+    /// * `kelvin`, `maxwell`, `standard-solid`: not defined by two values,
+    ///   [`ModelError::Overdetermined`].
     pub fn from_delta_v_crush(
         kind: ModelKind,
         delta_v: f64,
@@ -437,12 +587,21 @@ impl Model {
             ModelKind::RearTriangle => {
                 Model::RearTriangle(RearTriangle::from_crush(delta_v, crush)?)
             }
+            ModelKind::Kelvin | ModelKind::Maxwell | ModelKind::StandardSolid => {
+                return Err(ModelError::Overdetermined);
+            }
         })
     }
 
-    /// A TESW from `v0 = dv` (m/s), crush `c` (m) and `tm = duration` (s)
-    /// ([`Tesw::new`]); any other kind is fixed by two of these and gives
-    /// [`ModelError::Overdetermined`].
+    /// From `v0 = dv` (m/s), crush `c` (m) and `tm = duration` (s):
+    ///
+    /// * `tesw`: [`Tesw::new`];
+    /// * `kelvin`: identified from the barrier test
+    ///   ([`Kelvin::from_barrier_test`]; [`ModelError::KelvinCentroidRatio`]
+    ///   when `c/(v0 tm)` is outside (0.368, 0.637]).
+    ///
+    /// Any other kind is fixed by two of these (or by other parameters) and
+    /// gives [`ModelError::Overdetermined`].
     pub fn from_delta_v_crush_duration(
         kind: ModelKind,
         delta_v: f64,
@@ -451,6 +610,9 @@ impl Model {
     ) -> Result<Self, ModelError> {
         match kind {
             ModelKind::Tesw => Ok(Model::Tesw(Tesw::new(delta_v, crush, duration)?)),
+            ModelKind::Kelvin => Ok(Model::Kelvin(Kelvin::from_barrier_test(
+                delta_v, crush, duration,
+            )?)),
             _ => Err(ModelError::Overdetermined),
         }
     }
@@ -505,6 +667,12 @@ impl PulseModel for Model {
     fn time_to_travel(&self, delta: f64) -> Option<f64> {
         each_model!(self, m => m.time_to_travel(delta))
     }
+    fn separation_time(&self) -> Option<f64> {
+        each_model!(self, m => m.separation_time())
+    }
+    fn restitution(&self) -> Option<f64> {
+        each_model!(self, m => m.restitution())
+    }
 }
 
 macro_rules! impl_from_model {
@@ -525,7 +693,64 @@ impl_from_model!(
     Haversine => Haversine,
     FrontTriangle => FrontTriangle,
     RearTriangle => RearTriangle,
+    Kelvin => Kelvin,
+    Maxwell => Maxwell,
+    StandardSolid => StandardSolid,
 );
+
+/// `PulseModel` for a model whose kinematics are a `state_space::Contact3`
+/// in the field `sys`.
+macro_rules! contact3_pulse_model {
+    ($ty:ty) => {
+        impl PulseModel for $ty {
+            fn decel(&self, t: f64) -> f64 {
+                self.sys.decel(t)
+            }
+            fn delta_v(&self, t: f64) -> f64 {
+                self.sys.delta_v(t)
+            }
+            fn vehicle_displacement(&self, t: f64) -> f64 {
+                self.sys.displacement(t)
+            }
+            fn sled_displacement(&self, t: f64) -> f64 {
+                self.sys.sled(t)
+            }
+            fn impact_speed(&self) -> f64 {
+                self.sys.v0()
+            }
+            fn duration(&self) -> f64 {
+                self.sys.separation()
+            }
+            fn total_delta_v(&self) -> f64 {
+                let [_, _, _, dv, _] = self.sys.end_state();
+                dv
+            }
+            fn peak_decel(&self) -> f64 {
+                self.sys.peak().0
+            }
+            fn dynamic_crush(&self) -> Option<f64> {
+                self.sys.tm().map(|t| self.sys.displacement(t))
+            }
+            fn t_dynamic_crush(&self) -> Option<f64> {
+                self.sys.tm()
+            }
+            fn starts_with_step(&self) -> bool {
+                self.sys.decel(0.0) > 0.0
+            }
+            fn ends_with_step(&self) -> bool {
+                false
+            }
+            fn separation_time(&self) -> Option<f64> {
+                Some(self.sys.separation())
+            }
+            fn restitution(&self) -> Option<f64> {
+                let [_, v_end, _, _, _] = self.sys.end_state();
+                (v_end <= 0.0).then(|| -v_end / self.sys.v0())
+            }
+        }
+    };
+}
+pub(crate) use contact3_pulse_model;
 
 // ---------------------------------------------------------------------------
 // Shared helpers.
@@ -549,6 +774,14 @@ pub(crate) fn check_length(c: f64) -> Result<f64, ModelError> {
 
 pub(crate) fn check_time(t: f64) -> Result<f64, ModelError> {
     check(t, MIN_TIME_S, MAX_TIME_S, ModelError::Duration)
+}
+
+pub(crate) fn check_mass(m: f64) -> Result<f64, ModelError> {
+    check(m, MIN_MASS_KG, MAX_MASS_KG, ModelError::Mass)
+}
+
+pub(crate) fn check_ratio(r: f64) -> Result<f64, ModelError> {
+    check(r, MIN_RATIO, MAX_RATIO, ModelError::Ratio)
 }
 
 /// Where a time falls relative to a pulse on `[0, end]`.
@@ -664,7 +897,7 @@ mod tests {
 
     #[test]
     fn kind_names_round_trip() {
-        for k in ModelKind::ALL {
+        for k in ModelKind::ALL.into_iter().chain(ModelKind::IMPACT) {
             assert_eq!(k.name().parse::<ModelKind>(), Ok(k));
             assert_eq!(ModelKind::from_name(&k.name().to_uppercase()), Some(k));
             assert_eq!(format!("{k}"), k.name());

@@ -68,6 +68,20 @@ impl SpringMass {
     pub fn omega(&self) -> f64 {
         self.w
     }
+
+    /// The same spring carrying the mass `r m` (test weight change), same
+    /// `v0`: `w' = w / sqrt(r)`, so `C' = C sqrt(r)`, `tm' = tm sqrt(r)` and
+    /// the peak deceleration `/ sqrt(r)`.
+    pub fn with_mass_ratio(&self, r: f64) -> Result<Self, ModelError> {
+        let r = super::check_ratio(r)?;
+        Self::build(self.v0, self.w / libm::sqrt(r))
+    }
+
+    /// The same spring at another impact speed `v0` (m/s): `C` scales with
+    /// `v0`, the times do not change.
+    pub fn with_impact_speed(&self, v0: f64) -> Result<Self, ModelError> {
+        Self::build(check_speed(v0)?, self.w)
+    }
 }
 
 impl PulseModel for SpringMass {
@@ -140,5 +154,13 @@ impl PulseModel for SpringMass {
 
     fn ends_with_step(&self) -> bool {
         false
+    }
+
+    fn separation_time(&self) -> Option<f64> {
+        Some(self.t_end)
+    }
+
+    fn restitution(&self) -> Option<f64> {
+        Some(1.0)
     }
 }
