@@ -10,12 +10,20 @@
 //!   `t = sqrt(2 delta / A)` = 35.9867 ms to 1 us, and if every built-in
 //!   fire algorithm ([`rttf_core::sensing`]), fed by the evaluator through a
 //!   latched `Sensor` (faults included), fires on it.
+//! * It builds every impact model of [`rttf_core::models`] (Kelvin from a
+//!   barrier test, Maxwell, standard solid, vehicle-to-vehicle, the scaling
+//!   of a recorded pulse) from opaque inputs, bad ones included, and checks
+//!   physics.md's Kelvin time to 127 mm (36.56 ms) and V2V restitution
+//!   (0.4569).
 //!
 //! Build with `cargo build --release` only: a debug build keeps panic paths
 //! (and the host's precompiled `core` wants an unwinder), so it cannot link.
 #![no_std]
 #![no_main]
 
+use core::hint::black_box;
+use rttf_core::models::scaling::scale_pulse;
+use rttf_core::models::{Kelvin, Maxwell, Model, ModelKind, PulseModel, StandardSolid, V2v};
 use rttf_core::sensing::{Algorithm, AlgorithmKind, Sensor};
 use rttf_core::{Config, Evaluator};
 
@@ -85,10 +93,93 @@ fn sense() -> bool {
     true
 }
 
+/// Every query of a pulse model at an opaque time and clearance.
+fn exercise<M: PulseModel>(m: &M, t: f64) -> f64 {
+    let mut acc = m.decel(t) + m.delta_v(t) + m.vehicle_displacement(t) + m.sled_displacement(t);
+    acc += m.peak_decel() + m.total_delta_v() + m.duration();
+    acc += m.dynamic_crush().unwrap_or(0.0) + m.t_dynamic_crush().unwrap_or(0.0);
+    acc += m.separation_time().unwrap_or(0.0) + m.restitution().unwrap_or(0.0);
+    acc + m.time_to_travel(black_box(0.127)).unwrap_or(0.0)
+}
+
+/// The impact models, with physics.md's check values.
+fn impact_models() -> bool {
+    const MPH: f64 = 0.447_04;
+    let t = black_box(0.05);
+    let Ok(k1) = Kelvin::from_barrier_test(black_box(35.0 * MPH), black_box(0.6), black_box(0.075))
+    else {
+        return false;
+    };
+    let Ok(k2) = Kelvin::from_barrier_test(black_box(35.0 * MPH), black_box(0.55), black_box(0.07))
+    else {
+        return false;
+    };
+    // A tc/tm no Kelvin model has, a z >= 1, a negative mass: errors.
+    if Kelvin::from_barrier_test(black_box(10.0), black_box(0.2), black_box(0.1)).is_ok()
+        || Kelvin::new(black_box(10.0), black_box(1.0), black_box(3.0)).is_ok()
+        || V2v::new(black_box(-1.0), &k1, 1.0, &k2, 1.0).is_ok()
+    {
+        return false;
+    }
+    let kelvin_ok = match k1.time_to_travel(black_box(0.127)) {
+        Some(t) => (t - 0.036_56).abs() < 5e-6,
+        None => false,
+    };
+    let Ok(v2v) = V2v::new(
+        black_box(1500.0),
+        &k1,
+        black_box(2200.0),
+        &k2,
+        black_box(25.0),
+    ) else {
+        return false;
+    };
+    let v2v_ok = (v2v.restitution() - 0.4569).abs() < 5e-5;
+    let Ok(maxwell) = Maxwell::new(black_box(15.0), black_box(0.3), black_box(4.0)) else {
+        return false;
+    };
+    let Ok(solid) = StandardSolid::from_elements(
+        black_box(15.0),
+        black_box(1500.0),
+        black_box(4e5),
+        black_box(4e5),
+        black_box(3e4),
+    ) else {
+        return false;
+    };
+    let Ok(by_name) = Model::from_delta_v_crush_duration(
+        black_box(ModelKind::Kelvin),
+        black_box(35.0 * MPH),
+        black_box(0.6),
+        black_box(0.075),
+    ) else {
+        return false;
+    };
+    let mut acc = exercise(&k1, t) + exercise(&maxwell, t) + exercise(&solid, t);
+    acc += exercise(&v2v.pulse1(), t) + exercise(&v2v.pulse2(), t) + exercise(&by_name, t);
+    for v in v2v.vehicles() {
+        acc += v.delta_v_mps + v.energy_j + v.ebs_mps + v.crush_m;
+    }
+    if let Some(r) = v2v.resultant() {
+        acc += r.restitution_error;
+    }
+    if let Ok(k) = k1.with_mass_ratio(black_box(1.3)) {
+        acc += exercise(&k, t);
+    }
+    let samples = black_box([0.0, 10.0, 20.0, 10.0, 0.0]);
+    let mut out = [0.0; 8];
+    let scaled = scale_pulse(&samples, black_box(2.0), black_box(1.1), &mut out);
+    kelvin_ok && v2v_ok && acc.is_finite() && scaled == Ok(6)
+}
+
 /// Entry point, called by the C start files (there is no Rust runtime).
 #[unsafe(no_mangle)]
 pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
-    if evaluate() && sense() { 0 } else { 1 }
+    if evaluate() && sense() && impact_models() {
+        0
+    } else {
+        1
+    }
 }
 
 #[panic_handler]
