@@ -20,7 +20,9 @@
 //!   has in hardware), O(1) per sample, fixed memory, every fault counted.
 //! * [`models`]: closed forms (spring-mass, ESW, TESW, halfsine, haversine,
 //!   triangles) in `f64`: they are the reference the streaming core is judged
-//!   against, so they carry more precision than it does.
+//!   against, so they carry more precision than it does; and the
+//!   lumped-parameter impact models (Kelvin, Maxwell, standard solid,
+//!   vehicle-to-vehicle) with their test weight and speed scaling.
 //! * [`ridedown`], [`summary`]: the restrained occupant and pulse measures.
 //! * [`cfc`]: SAE J211-1 / ISO 6487 channel frequency class filters.
 //! * [`sensing`]: the fire-algorithm interface fed by the evaluator, its

@@ -58,6 +58,17 @@ pub fn kelvin_centroid_ratio(z: f64) -> f64 {
 /// (`expm1`, `1 - cos`, `x - sin`), so they keep their digits at small `t`.
 /// After `ts` the vehicle leaves the barrier at `-e v0` (`d = 0`). With
 /// `z = 0` it is the spring-mass model ([`super::SpringMass`]).
+///
+/// ```
+/// use rttf_core::models::{Kelvin, PulseModel};
+/// // physics.md: 35 mph barrier test, C = 600 mm at tm = 75 ms.
+/// let m = Kelvin::from_barrier_test(35.0 * 0.447_04, 0.600, 0.075).unwrap();
+/// assert!((m.damping_ratio() - 0.2835).abs() < 5e-5);
+/// assert!((m.frequency_hz() - 2.840).abs() < 5e-4);
+/// assert!((m.restitution().unwrap() - 0.468).abs() < 5e-4);
+/// assert!((m.total_delta_v() - 22.97).abs() < 5e-3);
+/// assert!((m.time_to_travel(0.127).unwrap() - 0.03656).abs() < 5e-6);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kelvin {
     v0: f64,

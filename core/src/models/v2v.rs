@@ -75,6 +75,20 @@ pub struct V2vResultant {
 /// so its `s_i = double integral of d_i` gives that vehicle's occupant
 /// travel and RTTF, and its dynamic crush is its displacement in that frame
 /// (`mu u_max / m_i`; the structural crush is [`V2vVehicle::crush_m`]).
+///
+/// ```
+/// use rttf_core::models::{Kelvin, PulseModel, V2v};
+/// let mph = 0.447_04;
+/// let a = Kelvin::from_barrier_test(35.0 * mph, 0.600, 0.075).unwrap();
+/// let b = Kelvin::from_barrier_test(35.0 * mph, 0.550, 0.070).unwrap();
+/// let crash = V2v::new(1500.0, &a, 2200.0, &b, 90.0 / 3.6).unwrap();
+/// assert!((crash.restitution() - 0.4569).abs() < 5e-5);
+/// assert!((crash.separation_time() - 0.1460).abs() < 5e-5);
+/// let [v1, v2] = crash.vehicles();
+/// assert!((v1.delta_v_mps - 21.66).abs() < 5e-3 && (v2.delta_v_mps - 14.77).abs() < 5e-3);
+/// let rttf1 = crash.pulse1().required_time_to_fire(0.127, 0.030).unwrap();
+/// assert!((rttf1 - 0.00665).abs() < 5e-6);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct V2v {
     rel: Contact3,
