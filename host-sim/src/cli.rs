@@ -8,7 +8,7 @@ use rttf_core::models::ModelKind;
 
 use crate::evaluate::{EvalOptions, MAX_CLEARANCES};
 use crate::filter::{CfcFilter, parse_cfc};
-use crate::quantity::{Acceleration, Duration, Frequency, Length, Speed};
+use crate::quantity::{Acceleration, Duration, Frequency, Length, Mass, Speed};
 use crate::report::OutputFormat;
 
 /// The rttf host simulator: crash pulses in, checked required time to fire
@@ -142,6 +142,9 @@ pub enum Command {
     /// Stream recorded pulses to a device (QEMU, serial port or TCP) and
     /// compare its results with the host's, step for step.
     Replay(crate::commands::replay::ReplayArgs),
+    /// Two vehicles head-on, each front a Kelvin element (from its barrier
+    /// test or its damping and frequency): each vehicle's pulse and RTTF.
+    V2v(V2vCli),
 }
 
 /// The evaluation options shared by `evaluate`, `check`, `batch`, `replay`.
@@ -357,5 +360,111 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             format,
         ),
         Command::Replay(args) => commands::replay::run(&args),
+        Command::V2v(args) => commands::v2v::run(&args.into_args()?),
+    }
+}
+
+/// `rttf-sim v2v` options.
+#[derive(Debug, Args)]
+pub struct V2vCli {
+    /// Mass of vehicle 1 (e.g. 1500kg, 3300lb).
+    #[arg(long, value_name = "M")]
+    mass1: Mass,
+    /// Mass of vehicle 2.
+    #[arg(long, value_name = "M")]
+    mass2: Mass,
+    /// Closing speed.
+    #[arg(long, value_name = "SPEED")]
+    closing_speed: Speed,
+    /// Vehicle 1's barrier test: dynamic crush.
+    #[arg(long, value_name = "LEN", requires_all = ["tm1", "test_speed1"], conflicts_with_all = ["damping1", "frequency1"])]
+    crush1: Option<Length>,
+    /// Vehicle 1's barrier test: time of dynamic crush.
+    #[arg(long, value_name = "DUR")]
+    tm1: Option<Duration>,
+    /// Vehicle 1's barrier test: speed.
+    #[arg(long, value_name = "SPEED")]
+    test_speed1: Option<Speed>,
+    /// Vehicle 1's front: damping ratio z (instead of a barrier test).
+    #[arg(long, value_name = "Z", requires = "frequency1")]
+    damping1: Option<f64>,
+    /// Vehicle 1's front: natural frequency.
+    #[arg(long, value_name = "FREQ")]
+    frequency1: Option<Frequency>,
+    /// Vehicle 2's barrier test: dynamic crush.
+    #[arg(long, value_name = "LEN", requires_all = ["tm2", "test_speed2"], conflicts_with_all = ["damping2", "frequency2"])]
+    crush2: Option<Length>,
+    /// Vehicle 2's barrier test: time of dynamic crush.
+    #[arg(long, value_name = "DUR")]
+    tm2: Option<Duration>,
+    /// Vehicle 2's barrier test: speed.
+    #[arg(long, value_name = "SPEED")]
+    test_speed2: Option<Speed>,
+    /// Vehicle 2's front: damping ratio z.
+    #[arg(long, value_name = "Z", requires = "frequency2")]
+    damping2: Option<f64>,
+    /// Vehicle 2's front: natural frequency.
+    #[arg(long, value_name = "FREQ")]
+    frequency2: Option<Frequency>,
+    /// Clearance; repeat for several (default 127mm).
+    #[arg(long, value_name = "LEN")]
+    clearance: Vec<Length>,
+    /// Inflation time.
+    #[arg(long, value_name = "DUR", default_value = "30ms")]
+    inflation: Duration,
+    /// Sample rate of the written pulses.
+    #[arg(long, value_name = "FREQ", default_value = "10kHz")]
+    rate: Frequency,
+    /// Write each vehicle's pulse (vehicle1.csv, vehicle2.csv) here.
+    #[arg(short, long, value_name = "DIR")]
+    output: Option<PathBuf>,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+}
+
+impl V2vCli {
+    fn into_args(self) -> anyhow::Result<crate::commands::v2v::V2vArgs> {
+        use crate::commands::v2v::{Front, V2vArgs};
+        let front = |n: usize,
+                     test: (Option<Length>, Option<Duration>, Option<Speed>),
+                     kelvin: (Option<f64>, Option<Frequency>)|
+         -> anyhow::Result<Front> {
+            match (test, kelvin) {
+                ((Some(c), Some(tm), Some(v)), _) => Ok(Front::BarrierTest {
+                    speed_mps: v.si(),
+                    crush_m: c.si(),
+                    tm_s: tm.si(),
+                }),
+                (_, (Some(z), Some(f))) => Ok(Front::Kelvin {
+                    damping: z,
+                    frequency_hz: f.si(),
+                }),
+                _ => anyhow::bail!(
+                    "vehicle {n}: give --crush{n} --tm{n} --test-speed{n}, or --damping{n} --frequency{n}"
+                ),
+            }
+        };
+        Ok(V2vArgs {
+            masses_kg: [self.mass1.si(), self.mass2.si()],
+            fronts: [
+                front(
+                    1,
+                    (self.crush1, self.tm1, self.test_speed1),
+                    (self.damping1, self.frequency1),
+                )?,
+                front(
+                    2,
+                    (self.crush2, self.tm2, self.test_speed2),
+                    (self.damping2, self.frequency2),
+                )?,
+            ],
+            closing_speed_mps: self.closing_speed.si(),
+            clearances_m: self.clearance.iter().map(|c| c.si()).collect(),
+            inflation_s: self.inflation.si(),
+            rate_hz: self.rate.si(),
+            output: self.output,
+            format: self.format,
+        })
     }
 }

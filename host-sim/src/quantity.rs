@@ -100,6 +100,12 @@ quantity!(
     { "g" => G0, "m/s2" => 1.0, "m/s^2" => 1.0, "mps2" => 1.0 }
 );
 
+quantity!(
+    /// A mass, kg.
+    Mass, "mass", "kg, t, lb", "1500kg or 3300lb",
+    { "kg" => 1.0, "t" => 1000.0, "lb" => 0.453_592_37, "lbs" => 0.453_592_37 }
+);
+
 impl fmt::Display for Length {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{:.1} mm", self.0 * 1e3)
@@ -122,6 +128,8 @@ mod tests {
         assert_eq!("1e4Hz".parse::<Frequency>().unwrap().si(), 10_000.0);
         assert!(("0.5g".parse::<Acceleration>().unwrap().si() - 4.903_325).abs() < 1e-12);
         assert_eq!("-2.5e-1m".parse::<Length>().unwrap().si(), -0.25);
+        assert_eq!("1500kg".parse::<Mass>().unwrap().si(), 1500.0);
+        assert!(("3300lb".parse::<Mass>().unwrap().si() - 1_496.854_821).abs() < 1e-6);
     }
 
     #[test]

@@ -6,3 +6,4 @@ pub mod evaluate;
 pub mod replay;
 pub mod ridedown;
 pub mod synth;
+pub mod v2v;

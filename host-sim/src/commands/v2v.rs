@@ -1,0 +1,288 @@
+//! `rttf-sim v2v`: two vehicles head-on, each front a Kelvin element
+//! (physics.md section 6), each vehicle's pulse and RTTF.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context;
+use rttf_core::models::{Kelvin, PulseModel, V2v, V2vPulse};
+use rttf_core::units::G0;
+use serde::Serialize;
+
+use crate::report::OutputFormat;
+
+/// How one vehicle's front is given.
+#[derive(Clone, Copy, Debug)]
+pub enum Front {
+    /// Identified from its rigid barrier test: speed (m/s), dynamic crush
+    /// (m), its time (s).
+    BarrierTest {
+        /// Barrier test speed, m/s.
+        speed_mps: f64,
+        /// Dynamic crush, m.
+        crush_m: f64,
+        /// Time of dynamic crush, s.
+        tm_s: f64,
+    },
+    /// Damping ratio and natural frequency (Hz).
+    Kelvin {
+        /// Damping ratio z.
+        damping: f64,
+        /// Natural frequency, Hz.
+        frequency_hz: f64,
+    },
+}
+
+/// The `v2v` inputs, in SI units.
+#[derive(Clone, Debug)]
+pub struct V2vArgs {
+    /// Masses, kg.
+    pub masses_kg: [f64; 2],
+    /// Fronts.
+    pub fronts: [Front; 2],
+    /// Closing speed, m/s.
+    pub closing_speed_mps: f64,
+    /// Clearances, m.
+    pub clearances_m: Vec<f64>,
+    /// Inflation time, s.
+    pub inflation_s: f64,
+    /// Sample rate of the written pulses, Hz.
+    pub rate_hz: f64,
+    /// Folder for the pulses.
+    pub output: Option<PathBuf>,
+    /// Output format.
+    pub format: OutputFormat,
+}
+
+/// One clearance of one vehicle.
+#[derive(Debug, Serialize)]
+pub struct ClearanceReport {
+    /// Clearance, m.
+    pub clearance_m: f64,
+    /// Time the occupant's free travel reaches it, s.
+    pub t_clearance_s: Option<f64>,
+    /// Required time to fire, s.
+    pub rttf_s: Option<f64>,
+}
+
+/// One vehicle.
+#[derive(Debug, Serialize)]
+pub struct VehicleReport {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Front damping ratio z.
+    pub damping_ratio: f64,
+    /// Front natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// Velocity change, m/s.
+    pub delta_v_mps: f64,
+    /// Peak deceleration, m/s^2.
+    pub peak_decel_mps2: f64,
+    /// Time of the peak, s.
+    pub t_peak_s: f64,
+    /// Structural crush at maximum approach, m.
+    pub crush_m: f64,
+    /// Share of the approach.
+    pub crush_share: f64,
+    /// Energy absorbed up to maximum approach, J.
+    pub energy_j: f64,
+    /// Equivalent barrier speed, m/s.
+    pub ebs_mps: f64,
+    /// RTTF per clearance.
+    pub clearances: Vec<ClearanceReport>,
+}
+
+/// The resultant-Kelvin approximation.
+#[derive(Debug, Serialize)]
+pub struct ResultantReport {
+    /// Its restitution.
+    pub restitution: f64,
+    /// Minus the series solution's.
+    pub restitution_error: f64,
+    /// Its dv per vehicle, m/s.
+    pub delta_v_mps: [f64; 2],
+    /// Minus the series solution's, m/s.
+    pub delta_v_error_mps: [f64; 2],
+}
+
+/// The `v2v` report (SI units; JSON keys are a contract).
+#[derive(Debug, Serialize)]
+pub struct V2vReport {
+    /// Closing speed, m/s.
+    pub closing_speed_mps: f64,
+    /// Coefficient of restitution.
+    pub restitution: f64,
+    /// Separation time, s.
+    pub t_separation_s: f64,
+    /// Maximum approach, m.
+    pub max_approach_m: f64,
+    /// Its time, s.
+    pub t_max_approach_s: f64,
+    /// The two vehicles.
+    pub vehicles: [VehicleReport; 2],
+    /// The resultant single Kelvin element, if underdamped.
+    pub resultant: Option<ResultantReport>,
+}
+
+fn front(f: Front, n: usize) -> anyhow::Result<Kelvin> {
+    match f {
+        Front::BarrierTest {
+            speed_mps,
+            crush_m,
+            tm_s,
+        } => Kelvin::from_barrier_test(speed_mps, crush_m, tm_s)
+            .map_err(|e| anyhow::anyhow!("vehicle {n}'s barrier test: {e}")),
+        Front::Kelvin {
+            damping,
+            frequency_hz,
+        } => Kelvin::new(10.0, damping, frequency_hz)
+            .map_err(|e| anyhow::anyhow!("vehicle {n}'s front: {e}")),
+    }
+}
+
+fn write_pulse(
+    dir: &Path,
+    n: usize,
+    p: &V2vPulse,
+    mass: f64,
+    rate: f64,
+) -> anyhow::Result<PathBuf> {
+    let period = 1.0 / rate;
+    let last = ((p.duration() + 0.05) / period).ceil() as i64;
+    let mut s = String::new();
+    s.push_str("# rttf-sim v2v: vehicle pulse F/m, SAE J211 sign (deceleration negative)\n");
+    let _ = writeln!(
+        s,
+        "# vehicle: {n}\n# mass_kg: {mass}\n# v0_mps: {}",
+        p.impact_speed()
+    );
+    s.push_str("time_s,accel_g\n");
+    for i in 0..=last {
+        let t = i as f64 * period;
+        let _ = writeln!(s, "{},{}", t, -p.decel(t) / G0 + 0.0);
+    }
+    fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let path = dir.join(format!("vehicle{n}.csv"));
+    fs::write(&path, s).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path)
+}
+
+/// Computes and prints the `v2v` report, writing the pulses with `-o`.
+pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
+    let [f1, f2] = args.fronts;
+    let (k1, k2) = (front(f1, 1)?, front(f2, 2)?);
+    let [m1, m2] = args.masses_kg;
+    let crash = V2v::new(m1, &k1, m2, &k2, args.closing_speed_mps)
+        .map_err(|e| anyhow::anyhow!("v2v: {e}"))?;
+    if !(args.rate_hz.is_finite() && (1_000.0..=100_000.0).contains(&args.rate_hz)) {
+        anyhow::bail!("--rate must be 1 kHz to 100 kHz, not {} Hz", args.rate_hz);
+    }
+    let clearances: &[f64] = if args.clearances_m.is_empty() {
+        &[0.127]
+    } else {
+        &args.clearances_m
+    };
+    let pulses = [crash.pulse1(), crash.pulse2()];
+    let vehicle = |i: usize, k: &Kelvin| {
+        let v = crash.vehicles()[i];
+        let p = &pulses[i];
+        VehicleReport {
+            mass_kg: v.mass_kg,
+            damping_ratio: k.damping_ratio(),
+            frequency_hz: k.frequency_hz(),
+            delta_v_mps: v.delta_v_mps,
+            peak_decel_mps2: v.peak_decel_mps2,
+            t_peak_s: v.t_peak_s,
+            crush_m: v.crush_m,
+            crush_share: v.crush_share,
+            energy_j: v.energy_j,
+            ebs_mps: v.ebs_mps,
+            clearances: clearances
+                .iter()
+                .map(|&c| ClearanceReport {
+                    clearance_m: c,
+                    t_clearance_s: p.time_to_travel(c),
+                    rttf_s: p.required_time_to_fire(c, args.inflation_s),
+                })
+                .collect(),
+        }
+    };
+    let report = V2vReport {
+        closing_speed_mps: crash.closing_speed(),
+        restitution: crash.restitution(),
+        t_separation_s: crash.separation_time(),
+        max_approach_m: crash.max_approach(),
+        t_max_approach_s: crash.t_max_approach(),
+        vehicles: [vehicle(0, &k1), vehicle(1, &k2)],
+        resultant: crash.resultant().map(|r| ResultantReport {
+            restitution: r.restitution,
+            restitution_error: r.restitution_error,
+            delta_v_mps: r.delta_v_mps,
+            delta_v_error_mps: r.delta_v_error_mps,
+        }),
+    };
+    if let Some(dir) = &args.output {
+        for (i, p) in pulses.iter().enumerate() {
+            let path = write_pulse(dir, i + 1, p, args.masses_kg[i], args.rate_hz)?;
+            eprintln!("rttf-sim: wrote {}", path.display());
+        }
+    }
+    match args.format {
+        OutputFormat::Json => println!("{}", serde_json::to_string(&report)?),
+        OutputFormat::Text | OutputFormat::Csv => print_text(&report),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn ms(t: Option<f64>) -> String {
+    t.map_or_else(|| "-".to_string(), |t| format!("{:.2} ms", t * 1e3))
+}
+
+fn print_text(r: &V2vReport) {
+    println!(
+        "head-on at {:.2} m/s: e = {:.4}, separation {:.1} ms, max approach {:.1} mm at {:.1} ms",
+        r.closing_speed_mps,
+        r.restitution,
+        r.t_separation_s * 1e3,
+        r.max_approach_m * 1e3,
+        r.t_max_approach_s * 1e3
+    );
+    for (i, v) in r.vehicles.iter().enumerate() {
+        println!(
+            "vehicle {} ({:.0} kg, z {:.4}, f {:.3} Hz): dv {:.2} m/s, peak {:.1} m/s^2 ({:.1} g) at {:.1} ms, crush {:.1} mm ({:.0} %), energy {:.1} kJ, EBS {:.2} m/s",
+            i + 1,
+            v.mass_kg,
+            v.damping_ratio,
+            v.frequency_hz,
+            v.delta_v_mps,
+            v.peak_decel_mps2,
+            v.peak_decel_mps2 / G0,
+            v.t_peak_s * 1e3,
+            v.crush_m * 1e3,
+            v.crush_share * 100.0,
+            v.energy_j / 1e3,
+            v.ebs_mps
+        );
+        for c in &v.clearances {
+            println!(
+                "  clearance {:.1} mm: reached at {}, RTTF {}",
+                c.clearance_m * 1e3,
+                ms(c.t_clearance_s),
+                ms(c.rttf_s)
+            );
+        }
+    }
+    if let Some(res) = &r.resultant {
+        println!(
+            "resultant Kelvin element: e = {:.4} (error {:+.2e}), dv {:.2} / {:.2} m/s (errors {:+.2e} / {:+.2e} m/s)",
+            res.restitution,
+            res.restitution_error,
+            res.delta_v_mps[0],
+            res.delta_v_mps[1],
+            res.delta_v_error_mps[0],
+            res.delta_v_error_mps[1]
+        );
+    }
+}

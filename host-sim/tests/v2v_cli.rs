@@ -1,0 +1,135 @@
+//! `rttf-sim v2v` end to end, against physics.md section 6's V2V check
+//! values (oracle: numerical integration) and the written pulses against the
+//! printed figures.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+const CHECK: [&str; 18] = [
+    "v2v",
+    "--mass1",
+    "1500kg",
+    "--mass2",
+    "2200kg",
+    "--closing-speed",
+    "90km/h",
+    "--crush1",
+    "600mm",
+    "--tm1",
+    "75ms",
+    "--test-speed1",
+    "35mph",
+    "--crush2",
+    "550mm",
+    "--tm2",
+    "70ms",
+    "--test-speed2",
+];
+
+fn sim() -> Command {
+    Command::cargo_bin("rttf-sim").unwrap()
+}
+
+fn close(v: &Value, want: f64, tol: f64) -> bool {
+    v.as_f64().is_some_and(|x| (x - want).abs() <= tol)
+}
+
+#[test]
+fn v2v_json_has_the_physics_md_check_values_and_writes_both_pulses() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = sim()
+        .args(CHECK)
+        .args(["35mph", "--format", "json", "-o"])
+        .arg(dir.path())
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let r: Value = serde_json::from_slice(&out).unwrap();
+    assert!(close(&r["restitution"], 0.4569, 5e-5), "{r}");
+    assert!(close(&r["t_separation_s"], 0.1460, 5e-5), "{r}");
+    assert!(r["max_approach_m"].as_f64().unwrap() > 0.0);
+    assert!(r["t_max_approach_s"].as_f64().unwrap() < 0.1460);
+    let v = &r["vehicles"];
+    for (i, (dv, peak, rttf)) in [(21.66, 220.2, 0.00665), (14.77, 150.1, 0.01396)]
+        .into_iter()
+        .enumerate()
+    {
+        assert!(close(&v[i]["delta_v_mps"], dv, 5e-3), "{}", v[i]);
+        assert!(close(&v[i]["peak_decel_mps2"], peak, 0.05), "{}", v[i]);
+        assert!(close(&v[i]["clearances"][0]["clearance_m"], 0.127, 1e-12));
+        assert!(
+            close(&v[i]["clearances"][0]["rttf_s"], rttf, 5e-6),
+            "{}",
+            v[i]
+        );
+        for key in ["mass_kg", "t_peak_s", "crush_m", "energy_j", "ebs_mps"] {
+            assert!(v[i][key].is_f64(), "{key}");
+        }
+    }
+    // Momentum: m1 dv1 = m2 dv2.
+    let p1 = 1500.0 * v[0]["delta_v_mps"].as_f64().unwrap();
+    let p2 = 2200.0 * v[1]["delta_v_mps"].as_f64().unwrap();
+    assert!((p1 - p2).abs() < 1e-9 * p1);
+    assert!(r["resultant"]["restitution_error"].as_f64().unwrap().abs() < 1e-3);
+    assert!(r["resultant"]["delta_v_error_mps"][0].is_f64());
+    // The written pulse of vehicle 1 integrates to its dv (trapezoid, 10 kHz).
+    let csv = std::fs::read_to_string(dir.path().join("vehicle1.csv")).unwrap();
+    let a: Vec<f64> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("time"))
+        .map(|l| l.split(',').nth(1).unwrap().parse::<f64>().unwrap())
+        .collect();
+    let dv: f64 = a
+        .windows(2)
+        .map(|w| -(w[0] + w[1]) / 2.0 * 9.806_65e-4)
+        .sum();
+    assert!((dv - 21.66).abs() < 0.05, "{dv}");
+    assert!(dir.path().join("vehicle2.csv").exists());
+}
+
+#[test]
+fn v2v_text_and_errors() {
+    sim()
+        .args(CHECK)
+        .arg("35mph")
+        .assert()
+        .success()
+        .stdout(predicates::str::contains("e = 0.4569"))
+        .stdout(predicates::str::contains("RTTF 6.65 ms"))
+        .stdout(predicates::str::contains("RTTF 13.96 ms"));
+    // A barrier test no Kelvin model has: the typed error, exit 2.
+    let mut bad = CHECK;
+    bad[8] = "200mm"; // --crush1
+    sim()
+        .args(bad)
+        .arg("35mph")
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("(0.368, 0.637]"));
+    // A front given by damping and frequency; a mass in pounds.
+    sim()
+        .args([
+            "v2v",
+            "--mass1",
+            "3300lb",
+            "--mass2",
+            "1500kg",
+            "--closing-speed",
+            "50km/h",
+        ])
+        .args([
+            "--damping1",
+            "0.2",
+            "--frequency1",
+            "3Hz",
+            "--damping2",
+            "1.2",
+            "--frequency2",
+            "3Hz",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("damping ratio"));
+}
