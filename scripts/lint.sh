@@ -45,12 +45,16 @@ case "${1:-}" in
         for w in "${WORKSPACES[@]}"; do run_in "$w" cargo doc --locked --workspace --no-deps; done
         ;;
     deps)
-        if ! cargo machete --version >/dev/null 2>&1; then
+        # Called as a program with the folder to scan, not as a cargo
+        # subcommand: under `cargo xtask` the subcommand form took its own
+        # name for the folder.
+        machete="${CARGO_HOME:-$HOME/.cargo}/bin/cargo-machete"
+        if ! "$machete" --version >/dev/null 2>&1; then
             echo "-- installing cargo-machete $MACHETE_VERSION"
             cargo install --locked --version "$MACHETE_VERSION" cargo-machete || exit 1
         fi
         # One run covers every Cargo.toml below the root (all workspaces).
-        run_in . cargo machete
+        run_in . "$machete" .
         ;;
     *)
         echo "usage: scripts/lint.sh fmt|clippy|doc|deps" >&2

@@ -214,10 +214,11 @@ impl From<ModelError> for rttf_status {
             ModelError::Speed => rttf_status::RTTF_E_MODEL_SPEED,
             ModelError::Crush => rttf_status::RTTF_E_MODEL_CRUSH,
             ModelError::Duration => rttf_status::RTTF_E_MODEL_DURATION,
-            ModelError::CentroidRatio => rttf_status::RTTF_E_MODEL_CENTROID_RATIO,
+            ModelError::CentroidRatio | ModelError::KelvinCentroidRatio => {
+                rttf_status::RTTF_E_MODEL_CENTROID_RATIO
+            }
             ModelError::Overdetermined | ModelError::UnknownKind => rttf_status::RTTF_E_MODEL_KIND,
             // The impact models are not built through the C interface yet.
-            ModelError::KelvinCentroidRatio => rttf_status::RTTF_E_MODEL_CENTROID_RATIO,
             ModelError::Mass
             | ModelError::DampingRatio
             | ModelError::Frequency

@@ -74,6 +74,13 @@ pub const SPEED: UnitTable = UnitTable(&[
     ("kmph", KMH),
     ("mph", MPH),
 ]);
+/// Masses, kg (1 lb = 0.45359237 kg exactly).
+pub const MASS: UnitTable = UnitTable(&[
+    ("kg", 1.0),
+    ("t", 1000.0),
+    ("lb", 0.453_592_37),
+    ("lbs", 0.453_592_37),
+]);
 /// Frequencies, Hz.
 pub const FREQUENCY: UnitTable = UnitTable(&[("hz", 1.0), ("khz", 1e3)]);
 /// Accelerations, m/s^2: `g` and its spellings (`g's` as NHTSA writes it),
@@ -182,8 +189,7 @@ quantity!(
 
 quantity!(
     /// A mass, kg.
-    Mass, "mass", "kg, t, lb", "1500kg or 3300lb",
-    { "kg" => 1.0, "t" => 1000.0, "lb" => 0.453_592_37, "lbs" => 0.453_592_37 }
+    Mass, "mass", "kg, t, lb", "1500kg or 3300lb", MASS
 );
 
 impl fmt::Display for Length {
