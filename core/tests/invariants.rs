@@ -146,9 +146,17 @@ proptest! {
                 ev.command_fire();
             }
         }
+        // Every sample is conditioned and counted, whatever the phase: each
+        // NaN and infinity once, and each finite sample at or beyond the
+        // full scale the evaluator applies (the configured one, or
+        // MAX_DECEL_MPS2 in g) once.
         let f = ev.faults();
-        let non_finite = samples.iter().filter(|x| !x.is_finite()).count() as u32;
-        prop_assert!(f.nan + f.infinite <= non_finite);
+        let count = |p: &dyn Fn(f32) -> bool| samples.iter().filter(|&&x| p(x)).count() as u32;
+        prop_assert_eq!(f.nan, count(&|x: f32| x.is_nan()));
+        prop_assert_eq!(f.infinite, count(&|x: f32| x.is_infinite()));
+        let limit = full_scale.min(rttf_core::evaluator::MAX_DECEL_MPS2 / rttf_core::units::G0_F32);
+        prop_assert_eq!(f.saturated, count(&|x: f32| x.is_finite() && x.abs() >= limit));
+        prop_assert_eq!(f.gaps, gaps.iter().filter(|&&(at, n)| at < samples.len() && n > 0).count() as u32);
         for i in 0..3 {
             let r = ev.clearance(i).unwrap();
             if let Some(t) = r.t_clearance_s {
@@ -184,6 +192,79 @@ proptest! {
                 ev.step(x);
             }
             let _ = ev.clearance(0);
+        }
+    }
+
+    #[test]
+    fn step_block_equals_step_on_faulty_streams(
+        samples in pulse(),
+        faults in prop::collection::vec(
+            (0usize..2000, prop_oneof![
+                Just(f32::NAN),
+                Just(f32::INFINITY),
+                Just(f32::NEG_INFINITY),
+                Just(-1.0e38_f32),
+                Just(-250.0_f32),
+                Just(250.0_f32),
+            ]),
+            0..12,
+        ),
+        gaps in prop::collection::vec((0usize..2000, 1u32..50), 0..4),
+        cuts in prop::collection::vec(0usize..2000, 0..8),
+        threshold_origin in any::<bool>(),
+    ) {
+        // The block path's fault exits (NaN, infinities, saturation, a
+        // sample that would overflow) and reported gaps must give exactly
+        // what sample-by-sample stepping gives.
+        let mut samples = samples;
+        for &(at, x) in &faults {
+            if let Some(s) = samples.get_mut(at) {
+                *s = x;
+            }
+        }
+        let origin = if threshold_origin { TimeOrigin::Threshold } else { TimeOrigin::FirstSample };
+        let config = Config::<2>::new(T)
+            .with_clearances(&[0.127, 0.1524])
+            .with_full_scale(200.0)
+            .with_origin(origin);
+        // Gaps land before the sample at their index, in both runs; the
+        // block run is also cut at each gap and at random places.
+        let mut marks: Vec<usize> = gaps.iter().map(|&(at, _)| at.min(samples.len())).collect();
+        marks.extend(cuts.iter().map(|&c| c.min(samples.len())));
+        marks.push(samples.len());
+        marks.sort_unstable();
+        marks.dedup();
+        let gap_at = |i: usize| gaps.iter().filter(|&&(at, _)| at == i).map(|&(_, n)| n).collect::<Vec<_>>();
+        let mut one = Evaluator::new(&config).unwrap();
+        let mut seen_one = Vec::new();
+        for (i, &x) in samples.iter().enumerate() {
+            for n in gap_at(i) {
+                seen_one.push(one.report_gap(n));
+            }
+            seen_one.push(one.step(x));
+        }
+        let mut block = Evaluator::new(&config).unwrap();
+        let mut start = 0;
+        let mut union_block = rttf_core::StepOutcome::default();
+        for &m in &marks {
+            union_block |= block.step_block(&samples[start..m]);
+            if m < samples.len() {
+                for n in gap_at(m) {
+                    union_block |= block.report_gap(n);
+                }
+            }
+            start = m;
+        }
+        let union_one = seen_one.into_iter().fold(rttf_core::StepOutcome::default(), |a, b| a | b);
+        prop_assert_eq!(union_one, union_block);
+        prop_assert_eq!(one.kinematics(), block.kinematics());
+        prop_assert_eq!(one.faults(), block.faults());
+        prop_assert_eq!(one.degraded(), block.degraded());
+        prop_assert_eq!(one.phase(), block.phase());
+        prop_assert_eq!(one.step_index(), block.step_index());
+        prop_assert_eq!(one.events(), block.events());
+        for i in 0..2 {
+            prop_assert_eq!(one.clearance(i), block.clearance(i));
         }
     }
 }
