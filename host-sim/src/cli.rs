@@ -142,6 +142,101 @@ pub enum Command {
     /// Stream recorded pulses to a device (QEMU, serial port or TCP) and
     /// compare its results with the host's, step for step.
     Replay(crate::commands::replay::ReplayArgs),
+    /// Judge fire times over a vehicle's test matrix: each event's class,
+    /// RTTF, fire time, margin and verdict (exit 1 on a false fire, a miss
+    /// or a late must-fire).
+    Score {
+        /// The matrix and scoring options.
+        #[command(flatten)]
+        card: ScorecardArgs,
+        /// Fire times from a built-in algorithm: `NAME[:k=v,...]` (dv-gate,
+        /// window, predicted, immunity), values with units (`window=10ms`).
+        #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg,
+              conflicts_with_all = ["algorithm_lib", "qemu"])]
+        algorithm: Option<rttf_core::sensing::Algorithm>,
+        /// Fire times from a C plug-in algorithm (a shared library).
+        #[arg(long, value_name = "LIB", conflicts_with = "qemu")]
+        algorithm_lib: Option<PathBuf>,
+        /// Fire times from the firmware in QEMU, every event replayed.
+        #[arg(long, value_name = "ELF")]
+        qemu: Option<PathBuf>,
+    },
+    /// Choose a built-in algorithm's thresholds over a matrix: no no-fire
+    /// violation first, then the largest worst must-fire margin; prints the
+    /// parameters and their scorecard.
+    Calibrate {
+        /// The matrix and scoring options.
+        #[command(flatten)]
+        card: ScorecardArgs,
+        /// The algorithm: `NAME[:k=v,...]`; given parameters that are not
+        /// calibrated keep their values.
+        #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg)]
+        algorithm: rttf_core::sensing::Algorithm,
+    },
+}
+
+/// The matrix and the options `score` and `calibrate` share.
+#[derive(Debug, Clone, Args)]
+pub struct ScorecardArgs {
+    /// The matrix: a CSV with columns file, mode, impact_speed_mps and
+    /// optionally class and fire_s.
+    pub matrix: PathBuf,
+    /// Events with no class at or below this impact speed are no-fire.
+    #[arg(long, value_name = "SPEED")]
+    pub no_fire_below: Option<Speed>,
+    /// Events with no class at or above this impact speed are must-fire.
+    #[arg(long, value_name = "SPEED")]
+    pub must_fire_above: Option<Speed>,
+    /// Repeat every event under perturbations and score its worst case,
+    /// e.g. `gain=0.9..1.1,noise=0.5g,seeds=10` (keys: gain, offset, noise,
+    /// rate, saturation, drop, wake, seeds, seed); repeatable.
+    #[arg(long = "perturb", value_name = "SPEC")]
+    pub perturb: Vec<String>,
+    /// Clearance of the RTTF (the first is used).
+    #[arg(long = "clearance", value_name = "LEN", default_value = "127mm")]
+    pub clearances: Vec<Length>,
+    /// Bag inflation time.
+    #[arg(long, value_name = "DUR", default_value = "30ms")]
+    pub inflation: Duration,
+    /// CFC filter before evaluation (as for `evaluate`).
+    #[arg(long, value_name = "CLASS", default_value = "none", value_parser = parse_cfc_arg)]
+    pub cfc: CfcChoice,
+    /// A must-fire event is on time up to this long after its RTTF.
+    #[arg(long, value_name = "DUR", default_value = "0ms")]
+    pub tolerance: Duration,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    pub format: OutputFormat,
+    /// Write the scatter of fire time against RTTF as DIR/scorecard.svg.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+}
+
+impl ScorecardArgs {
+    /// The scoring options.
+    pub fn options(&self) -> anyhow::Result<crate::scorecard::ScoreOptions> {
+        let perturbations =
+            crate::scorecard::perturb::expand(&self.perturb).map_err(|e| anyhow::anyhow!(e))?;
+        let tolerance = self.tolerance.si();
+        if !(tolerance >= 0.0) {
+            anyhow::bail!("--tolerance must not be negative");
+        }
+        Ok(crate::scorecard::ScoreOptions {
+            clearance_m: self.clearances.first().map_or(0.127, |c| c.si()),
+            inflation_s: self.inflation.si(),
+            cfc: self.cfc.0,
+            tolerance_s: tolerance,
+            rules: crate::scorecard::ClassRules {
+                no_fire_below_mps: self.no_fire_below.map(Speed::si),
+                must_fire_above_mps: self.must_fire_above.map(Speed::si),
+            },
+            perturbations,
+        })
+    }
+}
+
+fn parse_algorithm_arg(s: &str) -> Result<rttf_core::sensing::Algorithm, String> {
+    crate::scorecard::parse_algorithm(s).map_err(|e| e.to_string())
 }
 
 /// The evaluation options shared by `evaluate`, `check`, `batch`, `replay`.
@@ -357,5 +452,35 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             format,
         ),
         Command::Replay(args) => commands::replay::run(&args),
+        Command::Score {
+            card,
+            algorithm,
+            algorithm_lib,
+            qemu,
+        } => {
+            use crate::scorecard::FireSource;
+            let source = match (algorithm, algorithm_lib, qemu) {
+                (Some(a), _, _) => Some(FireSource::Builtin(a)),
+                (_, Some(l), _) => Some(FireSource::Plugin(l)),
+                (_, _, Some(q)) => Some(FireSource::Qemu(q)),
+                _ => None,
+            };
+            commands::score::run(&commands::score::ScoreArgs {
+                options: card.options()?,
+                matrix: card.matrix,
+                source,
+                format: card.format,
+                plot: card.plot,
+            })
+        }
+        Command::Calibrate { card, algorithm } => {
+            commands::calibrate::run(&commands::calibrate::CalibrateArgs {
+                options: card.options()?,
+                matrix: card.matrix,
+                algorithm,
+                format: card.format,
+                plot: card.plot,
+            })
+        }
     }
 }

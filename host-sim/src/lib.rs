@@ -23,6 +23,7 @@ pub mod plot;
 pub mod pulse;
 pub mod quantity;
 pub mod report;
+pub mod scorecard;
 
 pub use filter::{CfcFilter, apply_cfc, filter_phaseless, filter_pulse, parse_cfc};
 pub use input::{Format, InputError, InputErrorKind, ReadOptions, detect_format, read_pulse};

@@ -1,8 +1,10 @@
 //! One module per subcommand of `rttf-sim`.
 
 pub mod batch;
+pub mod calibrate;
 pub mod check;
 pub mod evaluate;
 pub mod replay;
 pub mod ridedown;
+pub mod score;
 pub mod synth;

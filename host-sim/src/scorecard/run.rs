@@ -1,0 +1,411 @@
+//! Running a matrix: each event read and conditioned as `evaluate` does,
+//! its RTTF from the core, and its fire time from one of the fire sources.
+//!
+//! A built-in algorithm runs on the very samples the evaluator integrates:
+//! a `rttf_core::Evaluator` is stepped sample by sample and a latched
+//! `Sensor` updated after each step; the fire time is `fire_step * period`
+//! from the core's time zero, which `evaluate::prepare` puts at the file's
+//! time zero.
+
+use std::path::PathBuf;
+
+use rayon::prelude::*;
+use rttf_core::sensing::{Algorithm, FireAlgorithm, Sensor};
+use rttf_core::{AccelUnit, Config, Evaluator};
+use serde::Serialize;
+
+use super::class::{Class, ClassRules};
+use super::matrix::{Matrix, MatrixRow};
+use super::perturb::{self, Perturbation};
+use super::verdict::Outcome;
+use crate::evaluate::{EvalOptions, prepare};
+use crate::filter::CfcFilter;
+
+/// Where fire times come from.
+#[derive(Clone, Debug)]
+pub enum FireSource {
+    /// The matrix's `fire_s` column: what the device under test reported.
+    Column,
+    /// A built-in algorithm (`--algorithm NAME[:k=v,...]`).
+    Builtin(Algorithm),
+    /// A C plug-in (`--algorithm-lib`): a shared library that implements
+    /// the fire-algorithm ABI of `ffi/`.
+    Plugin(PathBuf),
+    /// The firmware in QEMU (`--qemu ELF`), every event replayed.
+    Qemu(PathBuf),
+}
+
+impl FireSource {
+    /// What the report says the fire times are.
+    pub fn describe(&self) -> String {
+        match self {
+            FireSource::Column => "the matrix's fire_s column".into(),
+            FireSource::Builtin(a) => super::spec_text(a),
+            FireSource::Plugin(p) => format!("plug-in {}", p.display()),
+            FireSource::Qemu(p) => format!("firmware {} in QEMU", p.display()),
+        }
+    }
+}
+
+/// How a matrix is scored.
+#[derive(Clone, Debug)]
+pub struct ScoreOptions {
+    /// Clearance for the RTTF, m (the first `--clearance`).
+    pub clearance_m: f64,
+    /// Inflation time, s.
+    pub inflation_s: f64,
+    /// CFC filter before evaluation.
+    pub cfc: Option<CfcFilter>,
+    /// On-time tolerance, s.
+    pub tolerance_s: f64,
+    /// Class rules.
+    pub rules: ClassRules,
+    /// Perturbations, the nominal case first.
+    pub perturbations: Vec<Perturbation>,
+}
+
+impl Default for ScoreOptions {
+    fn default() -> Self {
+        Self {
+            clearance_m: f64::from(rttf_core::config::DEFAULT_CLEARANCE_M),
+            inflation_s: f64::from(rttf_core::config::DEFAULT_INFLATION_S),
+            cfc: None,
+            tolerance_s: 0.0,
+            rules: ClassRules::default(),
+            perturbations: vec![Perturbation::NOMINAL],
+        }
+    }
+}
+
+/// The samples a sensor at one rate sees, with its core configuration.
+#[derive(Clone, Debug)]
+pub struct Base {
+    /// Rate, Hz; `None` the record's own.
+    pub rate_hz: Option<f64>,
+    /// Samples from time zero, m/s^2, SAE J211.
+    pub stream: Vec<f32>,
+    /// Period, s.
+    pub period_s: f64,
+    /// The core's configuration.
+    pub config: Config<1>,
+}
+
+/// One event, read, conditioned and evaluated.
+#[derive(Clone, Debug)]
+pub struct Event {
+    /// Its matrix row.
+    pub row: MatrixRow,
+    /// Its class.
+    pub class: Class,
+    /// Whether the class came from the speed rules.
+    pub class_from_rule: bool,
+    /// Time to the clearance, s.
+    pub t_clearance_s: Option<f64>,
+    /// RTTF, s from time zero.
+    pub rttf_s: Option<f64>,
+    /// Largest velocity change, m/s.
+    pub delta_v_mps: f64,
+    /// The record's own rate first, then one per perturbation rate.
+    pub bases: Vec<Base>,
+}
+
+impl Event {
+    /// The base stream for `rate_hz`.
+    pub fn base(&self, rate_hz: Option<f64>) -> &Base {
+        self.bases
+            .iter()
+            .find(|b| b.rate_hz == rate_hz)
+            .unwrap_or(&self.bases[0])
+    }
+}
+
+fn config_for(period_s: f64, options: &ScoreOptions, v0: f64, len: usize) -> Config<1> {
+    let duration = (len as f64 * period_s) as f32 + 1.0;
+    let mut c = Config::<1>::new(period_s as f32)
+        .with_unit(AccelUnit::MetrePerSecondSquared)
+        .with_clearances(&[options.clearance_m as f32])
+        .with_inflation(options.inflation_s as f32)
+        .with_event_end(duration.min(60.0), duration.min(60.0));
+    if v0 > 0.0 {
+        c = c.with_impact_speed(v0 as f32);
+    }
+    c
+}
+
+/// Reads, classes and evaluates every event of `matrix` (in parallel).
+/// Errors name the matrix, the row's line and the column.
+pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Vec<Event>> {
+    options
+        .rules
+        .validate()
+        .map_err(|e| anyhow::anyhow!(e))?;
+    let mut rates: Vec<f64> = Vec::new();
+    for p in &options.perturbations {
+        if let Some(r) = p.rate_hz
+            && !rates.contains(&r)
+        {
+            rates.push(r);
+        }
+    }
+    // Classes first: an unclassed row is an error before any file is read.
+    let mut classes = Vec::with_capacity(matrix.rows.len());
+    for row in &matrix.rows {
+        let (class, from_rule) = match row.class {
+            Some(c) => (c, false),
+            None => {
+                let c = options.rules.classify(row.impact_speed_mps).ok_or_else(|| {
+                    matrix.error(
+                        row.line,
+                        "class",
+                        format!(
+                            "no class, and no rule covers {:.3} m/s ({:.1} mph): {}",
+                            row.impact_speed_mps,
+                            row.impact_speed_mps / rttf_core::units::MPH,
+                            options.rules.describe()
+                        ),
+                    )
+                })?;
+                (c, true)
+            }
+        };
+        classes.push((class, from_rule));
+    }
+    matrix
+        .rows
+        .par_iter()
+        .zip(classes)
+        .map(|(row, (class, class_from_rule))| {
+            let at = |what: String| matrix.error(row.line, "file", what);
+            let pulse = crate::evaluate::load(&row.path, &crate::input::ReadOptions::default())
+                .map_err(|e| at(e.to_string()))?;
+            let eval = EvalOptions {
+                clearances_m: vec![options.clearance_m],
+                inflation_s: options.inflation_s,
+                cfc: options.cfc,
+                v0_mps: (row.impact_speed_mps > 0.0).then_some(row.impact_speed_mps),
+                ..EvalOptions::default()
+            };
+            let prepared = prepare(pulse, &eval).map_err(|e| at(e.to_string()))?;
+            let period = prepared.pulse.sample_period_s;
+            let samples = &prepared.pulse.samples_mps2[prepared.zero..];
+            let stream = prepared.stream();
+            let config = config_for(period, options, prepared.v0, stream.len());
+            config
+                .validate()
+                .map_err(|e| at(format!("cannot configure the core: {e}")))?;
+            // The judge: the clean stream through the core.
+            let mut ev = Evaluator::new(&config).map_err(|e| at(e.to_string()))?;
+            let mut buf = [0.0_f32; 256];
+            for chunk in stream.chunks(buf.len()) {
+                buf[..chunk.len()].copy_from_slice(chunk);
+                ev.step_block(&buf[..chunk.len()]);
+            }
+            let t_clearance_s = ev
+                .clearance(0)
+                .and_then(|r| r.t_clearance_s)
+                .map(f64::from);
+            let mut bases = vec![Base {
+                rate_hz: None,
+                stream,
+                period_s: period,
+                config,
+            }];
+            for &r in &rates {
+                let (s, p) = perturb::resample(samples, period, r);
+                let config = config_for(p, options, prepared.v0, s.len());
+                config.validate().map_err(|e| {
+                    at(format!("--perturb rate={r} Hz cannot configure the core: {e}"))
+                })?;
+                bases.push(Base {
+                    rate_hz: Some(r),
+                    stream: s,
+                    period_s: p,
+                    config,
+                });
+            }
+            Ok(Event {
+                row: row.clone(),
+                class,
+                class_from_rule,
+                t_clearance_s,
+                rttf_s: t_clearance_s.map(|t| t - options.inflation_s),
+                delta_v_mps: prepared.summary.max_delta_v_mps,
+                bases,
+            })
+        })
+        .collect::<Result<Vec<_>, super::matrix::MatrixError>>()
+        .map_err(anyhow::Error::from)
+}
+
+/// The fire time of every (event, perturbation) pair under `algorithm`,
+/// `[event][perturbation]`, in parallel (rayon).
+pub fn fire_times<A>(
+    events: &[&Event],
+    algorithm: &A,
+    perturbations: &[Perturbation],
+) -> Vec<Vec<Option<f64>>>
+where
+    A: FireAlgorithm + Clone + Send + Sync,
+{
+    let np = perturbations.len().max(1);
+    let flat: Vec<Option<f64>> = (0..events.len() * np)
+        .into_par_iter()
+        .with_min_len(16)
+        .map_init(
+            || Sensor::new(algorithm.clone()),
+            |sensor, k| {
+                let (e, p) = (events[k / np], &perturbations[k % np]);
+                let base = e.base(p.rate_hz);
+                perturb::run(
+                    sensor,
+                    &base.config,
+                    &base.stream,
+                    base.period_s,
+                    p,
+                    e.row.line,
+                )
+            },
+        )
+        .collect();
+    flat.chunks(np).map(<[_]>::to_vec).collect()
+}
+
+/// One event's score: its worst case over the perturbations.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EventScore {
+    /// The matrix's `file` cell.
+    pub file: String,
+    /// The row's line in the matrix.
+    pub line: u64,
+    /// Class.
+    pub class: Class,
+    /// `matrix` or `rule`.
+    pub class_source: &'static str,
+    /// Mode.
+    pub mode: String,
+    /// Impact speed, m/s.
+    pub impact_speed_mps: f64,
+    /// Largest velocity change, m/s.
+    pub delta_v_mps: f64,
+    /// Time to the clearance, s.
+    pub t_clearance_s: Option<f64>,
+    /// RTTF, s.
+    pub rttf_s: Option<f64>,
+    /// Fire time of the worst case, s.
+    pub fire_s: Option<f64>,
+    /// `rttf - fire` of the worst case, s.
+    pub margin_s: Option<f64>,
+    /// Verdict of the worst case.
+    pub verdict: super::verdict::Verdict,
+    /// Fire time without perturbation, s.
+    pub nominal_fire_s: Option<f64>,
+    /// The perturbation of the worst case (`null`: unperturbed).
+    pub worst_case: Option<String>,
+    /// Runs of this event.
+    pub runs: usize,
+}
+
+/// Scores `events` from their fire times `[event][perturbation]`.
+pub fn score_events(
+    events: &[&Event],
+    fires: &[Vec<Option<f64>>],
+    perturbations: &[Perturbation],
+    tolerance_s: f64,
+) -> Vec<EventScore> {
+    events
+        .iter()
+        .zip(fires)
+        .map(|(e, f)| {
+            let outcomes: Vec<Outcome> = f
+                .iter()
+                .map(|&t| Outcome::new(e.class, e.rttf_s, t, tolerance_s))
+                .collect();
+            let mut worst = 0;
+            for (i, o) in outcomes.iter().enumerate().skip(1) {
+                if o.worse_than(&outcomes[worst], e.class) {
+                    worst = i;
+                }
+            }
+            let o = outcomes[worst];
+            let label = perturbations
+                .get(worst)
+                .filter(|p| !p.is_nominal())
+                .map(Perturbation::label);
+            EventScore {
+                file: e.row.file.clone(),
+                line: e.row.line,
+                class: e.class,
+                class_source: if e.class_from_rule { "rule" } else { "matrix" },
+                mode: e.row.mode.clone(),
+                impact_speed_mps: e.row.impact_speed_mps,
+                delta_v_mps: e.delta_v_mps,
+                t_clearance_s: e.t_clearance_s,
+                rttf_s: e.rttf_s,
+                fire_s: o.fire_s,
+                margin_s: o.margin_s,
+                verdict: o.verdict,
+                nominal_fire_s: f.first().copied().flatten(),
+                worst_case: label,
+                runs: f.len(),
+            }
+        })
+        .collect()
+}
+
+/// Scores a loaded matrix from `source`.
+pub fn score(
+    events: &[Event],
+    source: &FireSource,
+    options: &ScoreOptions,
+) -> anyhow::Result<Vec<EventScore>> {
+    let refs: Vec<&Event> = events.iter().collect();
+    let fires = match source {
+        FireSource::Column => {
+            if options.perturbations.len() > 1 {
+                anyhow::bail!(
+                    "--perturb needs a fire algorithm (--algorithm, --algorithm-lib or --qemu): \
+                     the matrix's fire_s column cannot be perturbed"
+                );
+            }
+            events.iter().map(|e| vec![e.row.fire_s]).collect()
+        }
+        FireSource::Builtin(a) => fire_times(&refs, a, &options.perturbations),
+        FireSource::Plugin(p) => anyhow::bail!(
+            "--algorithm-lib {}: C plug-in algorithms are not available in this build yet \
+             (the loader, host-sim/src/scorecard/plugin.rs, is being written)",
+            p.display()
+        ),
+        FireSource::Qemu(p) => anyhow::bail!(
+            "--qemu {}: replaying a matrix through the firmware is not available in this build \
+             yet (it needs the firmware to run a fire algorithm)",
+            p.display()
+        ),
+    };
+    Ok(score_events(
+        &refs,
+        &fires,
+        &options.perturbations,
+        options.tolerance_s,
+    ))
+}
+
+/// Reads the matrix, loads its events and scores them: the whole of
+/// `rttf-sim score` but the report.
+pub fn score_matrix(
+    path: &std::path::Path,
+    source: Option<FireSource>,
+    options: &ScoreOptions,
+) -> anyhow::Result<(Vec<EventScore>, FireSource)> {
+    let matrix = super::matrix::read_matrix(path)?;
+    let source = match source {
+        Some(s) => s,
+        None if matrix.has_fire_column => FireSource::Column,
+        None => anyhow::bail!(
+            "{}: no fire times: the matrix has no fire_s column, and none of --algorithm \
+             (a built-in), --algorithm-lib (a C plug-in) or --qemu (the firmware) was given",
+            path.display()
+        ),
+    };
+    let events = load_events(&matrix, options)?;
+    Ok((score(&events, &source, options)?, source))
+}

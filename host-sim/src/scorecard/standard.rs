@@ -1,0 +1,1 @@
+//! The standard matrix (placeholder).
