@@ -173,6 +173,48 @@ pub enum Command {
         #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg)]
         algorithm: rttf_core::sensing::Algorithm,
     },
+    /// Write a synthetic test matrix of one vehicle (barriers 8 to 35 mph,
+    /// angle, pole, offset deformable barrier, misuse) with its matrix.csv.
+    Matrix {
+        /// Output folder: DIR/matrix.csv and DIR/events/*.csv.
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+        /// The vehicle's barrier test: impact speed (with --crush and --tm).
+        #[arg(long, value_name = "SPEED", requires_all = ["crush", "tm"], conflicts_with = "frequency")]
+        v0: Option<Speed>,
+        /// The barrier test's dynamic crush.
+        #[arg(long, value_name = "LEN", requires = "v0")]
+        crush: Option<Length>,
+        /// The barrier test's time of dynamic crush.
+        #[arg(long, value_name = "DUR", requires = "v0")]
+        tm: Option<Duration>,
+        /// Structure: natural frequency of the front structure (with --damping).
+        #[arg(long, value_name = "FREQ", requires = "damping")]
+        frequency: Option<Frequency>,
+        /// Structure: damping factor, 0 to 1.
+        #[arg(long, value_name = "Z", requires = "frequency")]
+        damping: Option<f64>,
+        /// Restitution at 35 mph (default: the NHTSA 10146 test's 0.158, or
+        /// the --from file's).
+        #[arg(long, value_name = "E")]
+        restitution: Option<f64>,
+        /// Restitution at 8 mph (an assumption: low-speed tests rebound more).
+        #[arg(long, value_name = "E", default_value_t = crate::scorecard::standard::LOW_SPEED_RESTITUTION)]
+        low_speed_restitution: f64,
+        /// Scale this recorded barrier pulse by speed (linear structure,
+        /// a' = (v'/v) a) for the barrier events, instead of the model.
+        #[arg(long, value_name = "FILE")]
+        from: Option<PathBuf>,
+        /// The --from file's impact speed (default: the file's).
+        #[arg(long, value_name = "SPEED", requires = "from")]
+        from_v0: Option<Speed>,
+        /// Sample rate.
+        #[arg(long, value_name = "FREQ", default_value = "10kHz")]
+        rate: Frequency,
+        /// Record length of each event.
+        #[arg(long, value_name = "DUR", default_value = "300ms")]
+        duration: Duration,
+    },
 }
 
 /// The matrix and the options `score` and `calibrate` share.
@@ -471,6 +513,44 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 source,
                 format: card.format,
                 plot: card.plot,
+            })
+        }
+        Command::Matrix {
+            output,
+            v0,
+            crush,
+            tm,
+            frequency,
+            damping,
+            restitution,
+            low_speed_restitution,
+            from,
+            from_v0,
+            rate,
+            duration,
+        } => {
+            use commands::matrix::VehicleSpec;
+            let vehicle = match (v0, crush, tm, frequency, damping) {
+                (Some(v), Some(c), Some(t), _, _) => VehicleSpec::Barrier {
+                    v0_mps: v.si(),
+                    crush_m: c.si(),
+                    tm_s: t.si(),
+                },
+                (_, _, _, Some(f), Some(z)) => VehicleSpec::Structure {
+                    frequency_hz: f.si(),
+                    damping: z,
+                },
+                _ => VehicleSpec::Default,
+            };
+            commands::matrix::run(&commands::matrix::MatrixArgs {
+                output,
+                vehicle,
+                from,
+                from_v0_mps: from_v0.map(Speed::si),
+                restitution,
+                low_speed_restitution,
+                rate_hz: rate.si(),
+                duration_s: duration.si(),
             })
         }
         Command::Calibrate { card, algorithm } => {

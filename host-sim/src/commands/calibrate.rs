@@ -8,6 +8,7 @@ use rttf_core::sensing::Algorithm;
 
 use crate::report::OutputFormat;
 use crate::scorecard::ScoreOptions;
+use crate::scorecard::report::Summary;
 
 /// What `calibrate` is asked.
 #[derive(Clone, Debug)]
@@ -24,8 +25,39 @@ pub struct CalibrateArgs {
     pub plot: Option<PathBuf>,
 }
 
-/// Runs `calibrate`.
+/// Runs `calibrate`: prints the parameters, then their scorecard (exit 1
+/// when even the best setting fails an event).
 pub fn run(args: &CalibrateArgs) -> anyhow::Result<ExitCode> {
-    let _ = args;
-    anyhow::bail!("calibrate: not written yet")
+    let matrix = crate::scorecard::read_matrix(&args.matrix)?;
+    let events = crate::scorecard::run::load_events(&matrix, &args.options)?;
+    let c = crate::scorecard::calibrate::calibrate(&events, &args.algorithm, &args.options);
+    let spec = crate::scorecard::spec_text(&c.algorithm);
+    let summary = Summary::of(&c.scores, &format!("{spec} (calibrated)"));
+    match args.format {
+        OutputFormat::Text => println!(
+            "calibrated: --algorithm {spec}\n({} settings searched, {} event runs{})\n",
+            c.settings,
+            c.runs,
+            if args.options.perturbations.len() > 1 {
+                format!(
+                    ", {} perturbations per event",
+                    args.options.perturbations.len()
+                )
+            } else {
+                String::new()
+            }
+        ),
+        OutputFormat::Json => println!(
+            "{}",
+            serde_json::json!({"calibration": {"algorithm": spec, "settings": c.settings, "runs": c.runs}})
+        ),
+        OutputFormat::Csv => eprintln!("rttf-sim: calibrated --algorithm {spec}"),
+    }
+    crate::commands::score::print(
+        &args.matrix,
+        &c.scores,
+        &summary,
+        args.format,
+        args.plot.as_deref(),
+    )
 }

@@ -4,6 +4,7 @@ pub mod batch;
 pub mod calibrate;
 pub mod check;
 pub mod evaluate;
+pub mod matrix;
 pub mod replay;
 pub mod ridedown;
 pub mod score;

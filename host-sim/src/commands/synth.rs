@@ -61,7 +61,7 @@ pub fn build_model(
 
 /// Formats a time on the sample grid without binary noise (`0.0001`, not
 /// `0.00010000000000000002`).
-fn time_text(i: i64, period: f64) -> String {
+pub(crate) fn time_text(i: i64, period: f64) -> String {
     let t = i as f64 * period;
     let s = format!("{t:.9}");
     let s = s.trim_end_matches('0');
@@ -154,7 +154,7 @@ fn create_parent(path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn write_csv(
+pub(crate) fn write_csv(
     path: &Path,
     params: &[(&str, String)],
     samples: &[(String, f64)],

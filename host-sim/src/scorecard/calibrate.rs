@@ -1,1 +1,192 @@
-//! Calibration (placeholder).
+//! Calibration: an algorithm's thresholds chosen over a matrix.
+//!
+//! Each built-in has one *threshold* (a parameter that, raised, can only
+//! make the algorithm fire later or not at all) and a few *shape*
+//! parameters searched on a grid:
+//!
+//! | algorithm | threshold | grid | fixed to the scorecard's |
+//! |---|---|---|---|
+//! | `dv-gate` | `gate` | — | `clearance`, `inflation` |
+//! | `window` | `threshold` | `window` 1 to 30 ms | — |
+//! | `predicted` | `severity` | `window` 2 to 20 ms x `horizon` 30 to 50 ms | `clearance` |
+//! | `immunity` | `velocity` | `travel` 3 to 60 mm | — |
+//!
+//! For every grid point the threshold is the lowest that fires no no-fire
+//! event in any perturbation (bisection over the parameter's range, to
+//! 1e-6 of it: the property is monotone in the threshold), since any
+//! higher one only makes must-fire events later. The settings are then
+//! ranked by false fires, then misses, then late must-fire events, then
+//! the worst must-fire margin (largest first): "no no-fire violation
+//! first, then the largest worst must-fire margin", with the count of
+//! events on time put before the margin so that one crash no setting can
+//! time (a soft pole) does not decide the calibration of all the others.
+
+use rayon::prelude::*;
+use rttf_core::sensing::{Algorithm, AlgorithmKind};
+
+use super::class::Class;
+use super::run::{Event, EventScore, ScoreOptions, fire_times, score_events};
+
+/// The result of a calibration.
+#[derive(Clone, Debug)]
+pub struct Calibration {
+    /// The chosen algorithm.
+    pub algorithm: Algorithm,
+    /// Its scorecard.
+    pub scores: Vec<EventScore>,
+    /// Settings searched (grid points).
+    pub settings: usize,
+    /// Event runs in all.
+    pub runs: usize,
+}
+
+/// The calibrated threshold and the grid of an algorithm.
+fn plan(kind: AlgorithmKind) -> (&'static str, Vec<(&'static str, Vec<f32>)>) {
+    let ms = |v: &[f32]| v.iter().map(|x| x * 1e-3).collect::<Vec<f32>>();
+    match kind {
+        AlgorithmKind::DvGate => ("gate", vec![]),
+        AlgorithmKind::Window => (
+            "threshold",
+            vec![(
+                "window",
+                ms(&[
+                    1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0, 20.0, 25.0, 30.0,
+                ]),
+            )],
+        ),
+        AlgorithmKind::Predicted => (
+            "severity",
+            vec![
+                (
+                    "window",
+                    ms(&[2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0]),
+                ),
+                (
+                    "horizon",
+                    ms(&[30.0, 33.0, 36.0, 39.0, 42.0, 46.0, 50.0, 55.0, 60.0]),
+                ),
+                ("clearance", ms(&[127.0, 110.0, 95.0])),
+            ],
+        ),
+        AlgorithmKind::Immunity => (
+            "velocity",
+            vec![(
+                "travel",
+                (0..39).map(|i| (3.0 + 1.5 * i as f32) * 1e-3).collect(),
+            )],
+        ),
+    }
+}
+
+/// Every grid point of `base`.
+fn grid(base: &Algorithm, axes: &[(&'static str, Vec<f32>)]) -> Vec<Algorithm> {
+    let mut out = vec![base.clone()];
+    for (name, values) in axes {
+        out = out
+            .iter()
+            .flat_map(|a| {
+                values.iter().filter_map(move |&v| {
+                    let mut b = a.clone();
+                    b.set(name, v).ok().map(|()| b)
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// Sort key: smaller is better.
+fn rank(scores: &[EventScore]) -> (usize, usize, usize, f64) {
+    let count = |v| scores.iter().filter(|e| e.verdict == v).count();
+    use super::verdict::Verdict;
+    let worst = scores
+        .iter()
+        .filter(|e| e.class == Class::Must)
+        .filter_map(|e| e.margin_s)
+        .fold(f64::INFINITY, f64::min);
+    (
+        count(Verdict::FalseFire),
+        count(Verdict::Missed),
+        count(Verdict::Late),
+        -worst,
+    )
+}
+
+/// Calibrates `base`'s kind over `events` (see the module docs).
+pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> Calibration {
+    let kind = base.kind();
+    let (threshold, axes) = plan(kind);
+    let mut base = base.clone();
+    // What the scorecard fixes.
+    match kind {
+        AlgorithmKind::DvGate => {
+            let _ = base.set("clearance", options.clearance_m as f32);
+            let _ = base.set("inflation", options.inflation_s as f32);
+        }
+        AlgorithmKind::Predicted => {
+            let _ = base.set("clearance", options.clearance_m as f32);
+        }
+        AlgorithmKind::Window | AlgorithmKind::Immunity => {}
+    }
+    let candidates = grid(&base, &axes);
+    let param = kind.param(threshold).copied();
+    let (lo0, hi0) = param.map_or((0.0, 1.0), |p| (p.min, p.max));
+    let no_fire: Vec<&Event> = events.iter().filter(|e| e.class == Class::No).collect();
+    let all: Vec<&Event> = events.iter().collect();
+    let perts = &options.perturbations;
+    let fires_any = |a: &Algorithm| {
+        fire_times(&no_fire, a, perts)
+            .iter()
+            .any(|f| f.iter().any(Option::is_some))
+    };
+    let results: Vec<(Algorithm, Vec<EventScore>, usize)> = candidates
+        .par_iter()
+        .map(|cand| {
+            let mut a = cand.clone();
+            let mut runs = 0usize;
+            let at = |x: f32, a: &mut Algorithm, runs: &mut usize| {
+                let _ = a.set(threshold, x);
+                *runs += no_fire.len() * perts.len();
+                fires_any(a)
+            };
+            let chosen = if !at(lo0, &mut a, &mut runs) {
+                lo0
+            } else if at(hi0, &mut a, &mut runs) {
+                hi0
+            } else {
+                let (mut lo, mut hi) = (lo0, hi0);
+                while hi - lo > 1e-6 * (hi0 - lo0) {
+                    let mid = 0.5 * (lo + hi);
+                    if at(mid, &mut a, &mut runs) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                hi
+            };
+            let _ = a.set(threshold, chosen);
+            let fires = fire_times(&all, &a, perts);
+            runs += all.len() * perts.len();
+            let scores = score_events(&all, &fires, perts, options.tolerance_s);
+            (a, scores, runs)
+        })
+        .collect();
+    let runs = results.iter().map(|r| r.2).sum();
+    let settings = results.len();
+    let best = results
+        .into_iter()
+        .min_by(|a, b| {
+            rank(&a.1)
+                .partial_cmp(&rank(&b.1))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .map(|(a, s, _)| (a, s));
+    let (algorithm, scores) = best.unwrap_or_else(|| (base.clone(), Vec::new()));
+    Calibration {
+        algorithm,
+        scores,
+        settings,
+        runs,
+    }
+}

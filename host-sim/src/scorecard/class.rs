@@ -78,7 +78,9 @@ impl ClassRules {
             .flatten()
         {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("a class rule's speed must be finite and >= 0, not {v} m/s"));
+                return Err(format!(
+                    "a class rule's speed must be finite and >= 0, not {v} m/s"
+                ));
             }
         }
         if let (Some(no), Some(must)) = (self.no_fire_below_mps, self.must_fire_above_mps)
@@ -123,9 +125,9 @@ impl ClassRules {
                 "only --must-fire-above {m:.3} m/s ({:.1} mph) was given",
                 mph(m)
             ),
-            (Some(n), Some(m)) => format!(
-                "--no-fire-below {n:.3} m/s, --must-fire-above {m:.3} m/s"
-            ),
+            (Some(n), Some(m)) => {
+                format!("--no-fire-below {n:.3} m/s, --must-fire-above {m:.3} m/s")
+            }
         }
     }
 }

@@ -113,7 +113,12 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
     }
     let body = &text[offset..];
     if body.trim().is_empty() {
-        return Err(error(path, 1, "file", "the matrix is empty: it needs a header row (file,mode,impact_speed_mps[,class][,fire_s])"));
+        return Err(error(
+            path,
+            1,
+            "file",
+            "the matrix is empty: it needs a header row (file,mode,impact_speed_mps[,class][,fire_s])",
+        ));
     }
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
@@ -122,7 +127,14 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
         .from_reader(body.as_bytes());
     let headers = reader
         .headers()
-        .map_err(|e| error(path, header_line, "file", format!("cannot read the header: {e}")))?
+        .map_err(|e| {
+            error(
+                path,
+                header_line,
+                "file",
+                format!("cannot read the header: {e}"),
+            )
+        })?
         .clone();
     let find = |name: &str| {
         headers
@@ -166,7 +178,12 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
         let cell = |i: usize| record.get(i).unwrap_or("").trim();
         let file = cell(c_file).to_string();
         if file.is_empty() {
-            return Err(error(path, line, "file", "empty: every event needs its pulse file"));
+            return Err(error(
+                path,
+                line,
+                "file",
+                "empty: every event needs its pulse file",
+            ));
         }
         let resolved = if Path::new(&file).is_absolute() {
             PathBuf::from(&file)
@@ -224,7 +241,12 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
         });
     }
     if rows.is_empty() {
-        return Err(error(path, header_line, "file", "the matrix lists no event"));
+        return Err(error(
+            path,
+            header_line,
+            "file",
+            "the matrix lists no event",
+        ));
     }
     Ok(Matrix {
         path: path.to_path_buf(),
@@ -266,18 +288,51 @@ mod tests {
         let m = dir.path().join("matrix.csv");
         let name = m.display().to_string();
         let cases = [
-            ("file,mode,impact_speed_mps\nmissing.csv,barrier,3\n", 2, "file", "missing.csv: no such file"),
-            ("file,mode,impact_speed_mps,class\na.csv,barrier,3,maybe\n", 2, "class", "\"maybe\" is not must, no or may"),
-            ("file,mode,impact_speed_mps,fire_s\na.csv,barrier,3,\na.csv,barrier,3,soon\n", 3, "fire_s", "\"soon\" is not a time in s"),
-            ("file,mode,impact_speed_mps\na.csv,barrier,fast\n", 2, "impact_speed_mps", "\"fast\" is not a speed"),
-            ("file,mode\na.csv,barrier\n", 1, "impact_speed_mps", "missing from the header"),
-            ("file,mode,impact_speed_mps\na.csv,barrier\n", 2, "file", "2 fields, the header has 3"),
+            (
+                "file,mode,impact_speed_mps\nmissing.csv,barrier,3\n",
+                2,
+                "file",
+                "missing.csv: no such file",
+            ),
+            (
+                "file,mode,impact_speed_mps,class\na.csv,barrier,3,maybe\n",
+                2,
+                "class",
+                "\"maybe\" is not must, no or may",
+            ),
+            (
+                "file,mode,impact_speed_mps,fire_s\na.csv,barrier,3,\na.csv,barrier,3,soon\n",
+                3,
+                "fire_s",
+                "\"soon\" is not a time in s",
+            ),
+            (
+                "file,mode,impact_speed_mps\na.csv,barrier,fast\n",
+                2,
+                "impact_speed_mps",
+                "\"fast\" is not a speed",
+            ),
+            (
+                "file,mode\na.csv,barrier\n",
+                1,
+                "impact_speed_mps",
+                "missing from the header",
+            ),
+            (
+                "file,mode,impact_speed_mps\na.csv,barrier\n",
+                2,
+                "file",
+                "2 fields, the header has 3",
+            ),
         ];
         for (text, line, column, what) in cases {
             let e = parse_matrix(&m, text).unwrap_err();
             assert_eq!((e.line, e.column.as_str()), (line, column), "{e}");
             let s = e.to_string();
-            assert!(s.starts_with(&format!("{name}:{line}: column {column}: ")), "{s}");
+            assert!(
+                s.starts_with(&format!("{name}:{line}: column {column}: ")),
+                "{s}"
+            );
             assert!(s.contains(what), "{s}");
         }
     }

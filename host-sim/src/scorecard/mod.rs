@@ -59,20 +59,21 @@ pub fn spec_text(a: &Algorithm) -> String {
         .params()
         .iter()
         .map(|p| {
-            let v = f64::from(a.get(p.name).unwrap_or(p.default));
+            let v = a.get(p.name).unwrap_or(p.default);
             match p.unit {
-                Unit::Second => format!("{}={}ms", p.name, trim(v * 1e3)),
-                Unit::Metre => format!("{}={}mm", p.name, trim(v * 1e3)),
-                Unit::MetrePerSecond => format!("{}={}m/s", p.name, trim(v)),
+                Unit::Second => format!("{}={}ms", p.name, trim(f64::from(v) * 1e3)),
+                Unit::Metre => format!("{}={}mm", p.name, trim(f64::from(v) * 1e3)),
+                // f32's shortest form reads back to the same value.
+                Unit::MetrePerSecond => format!("{}={v}m/s", p.name),
             }
         })
         .collect();
     format!("{kind}:{}", items.join(","))
 }
 
-/// A value with at most 6 significant decimals, without trailing zeros.
+/// A value with at most 4 decimals, without trailing zeros.
 fn trim(x: f64) -> String {
-    let s = format!("{x:.6}");
+    let s = format!("{x:.4}");
     let s = s.trim_end_matches('0');
     s.strip_suffix('.').unwrap_or(s).to_string()
 }

@@ -125,7 +125,12 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{title}");
     let _ = writeln!(out, "fire times: {}", summary.source);
-    let wide = scores.iter().map(|e| e.file.len()).max().unwrap_or(4).max(4);
+    let wide = scores
+        .iter()
+        .map(|e| e.file.len())
+        .max()
+        .unwrap_or(4)
+        .max(4);
     let perturbed = scores.iter().any(|e| e.runs > 1);
     let _ = write!(
         out,
@@ -179,12 +184,10 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
         "no-fire {}: {} false fires{}",
         s.no_fire,
         s.false_fire,
-        s.worst_margin_s
-            .no
-            .map_or(String::new(), |m| format!(
-                "; earliest margin {:.2} ms",
-                m * 1e3
-            ))
+        s.worst_margin_s.no.map_or(String::new(), |m| format!(
+            "; earliest margin {:.2} ms",
+            m * 1e3
+        ))
     );
     let _ = writeln!(
         out,
@@ -216,11 +219,7 @@ pub fn json(scores: &[EventScore], summary: &Summary) -> String {
             serde_json::to_string(e).unwrap_or_else(|_| "{}".into())
         );
     }
-    let _ = writeln!(
-        out,
-        "{}",
-        serde_json::json!({ "summary": summary })
-    );
+    let _ = writeln!(out, "{}", serde_json::json!({ "summary": summary }));
     out
 }
 

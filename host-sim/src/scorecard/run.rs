@@ -135,10 +135,7 @@ fn config_for(period_s: f64, options: &ScoreOptions, v0: f64, len: usize) -> Con
 /// Reads, classes and evaluates every event of `matrix` (in parallel).
 /// Errors name the matrix, the row's line and the column.
 pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Vec<Event>> {
-    options
-        .rules
-        .validate()
-        .map_err(|e| anyhow::anyhow!(e))?;
+    options.rules.validate().map_err(|e| anyhow::anyhow!(e))?;
     let mut rates: Vec<f64> = Vec::new();
     for p in &options.perturbations {
         if let Some(r) = p.rate_hz
@@ -153,18 +150,21 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
         let (class, from_rule) = match row.class {
             Some(c) => (c, false),
             None => {
-                let c = options.rules.classify(row.impact_speed_mps).ok_or_else(|| {
-                    matrix.error(
-                        row.line,
-                        "class",
-                        format!(
-                            "no class, and no rule covers {:.3} m/s ({:.1} mph): {}",
-                            row.impact_speed_mps,
-                            row.impact_speed_mps / rttf_core::units::MPH,
-                            options.rules.describe()
-                        ),
-                    )
-                })?;
+                let c = options
+                    .rules
+                    .classify(row.impact_speed_mps)
+                    .ok_or_else(|| {
+                        matrix.error(
+                            row.line,
+                            "class",
+                            format!(
+                                "no class, and no rule covers {:.3} m/s ({:.1} mph): {}",
+                                row.impact_speed_mps,
+                                row.impact_speed_mps / rttf_core::units::MPH,
+                                options.rules.describe()
+                            ),
+                        )
+                    })?;
                 (c, true)
             }
         };
@@ -200,10 +200,7 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
                 buf[..chunk.len()].copy_from_slice(chunk);
                 ev.step_block(&buf[..chunk.len()]);
             }
-            let t_clearance_s = ev
-                .clearance(0)
-                .and_then(|r| r.t_clearance_s)
-                .map(f64::from);
+            let t_clearance_s = ev.clearance(0).and_then(|r| r.t_clearance_s).map(f64::from);
             let mut bases = vec![Base {
                 rate_hz: None,
                 stream,
@@ -214,7 +211,9 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
                 let (s, p) = perturb::resample(samples, period, r);
                 let config = config_for(p, options, prepared.v0, s.len());
                 config.validate().map_err(|e| {
-                    at(format!("--perturb rate={r} Hz cannot configure the core: {e}"))
+                    at(format!(
+                        "--perturb rate={r} Hz cannot configure the core: {e}"
+                    ))
                 })?;
                 bases.push(Base {
                     rate_hz: Some(r),

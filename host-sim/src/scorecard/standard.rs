@@ -1,1 +1,569 @@
-//! The standard matrix (placeholder).
+//! The standard test matrix of one vehicle (`rttf-sim matrix`).
+//!
+//! # The vehicle
+//!
+//! A vehicle is a lumped front structure against a rigid barrier
+//! (physics.md section 6): a Kelvin element (natural frequency `wn`,
+//! damping factor `z`) while it loads, to the dynamic crush at `tm`, then
+//! a stiffer elastic unloading that returns the chosen restitution `e`:
+//!
+//! ```text
+//! loading   x(t) = (v0/wd) exp(-z wn t) sin(wd t),  d = wn^2 x + 2 z wn x',  wd tm = acos z
+//! unloading d(t) = d_m cos(wu (t - tm)),  0 <= t - tm <= pi / (2 wu),  wu = d_m / (e v0)
+//! ```
+//!
+//! with `d_m = wn^2 c` the deceleration at `tm` (continuous), so that the
+//! vehicle leaves the barrier at `-e v0` and the total velocity change is
+//! `(1 + e) v0`. The structure is **linear**: `wn` and `z` do not depend
+//! on the speed, so `tm` is the same at every speed and `c` scales with
+//! `v0`, and so does the whole pulse (`a'(t) = (v'/v) a(t)`).
+//!
+//! A barrier test (`v0`, `c`, `tm`) identifies the element by the
+//! chapter's Kelvin fit: its `tc/tm = c / (v0 tm)` gives `z` (one root),
+//! then `wn = acos(z) / (tm sqrt(1 - z^2))`. A test with `tc/tm >= 2/pi`
+//! (0.637) is a spring-mass (`z = 0`), and then, as the chapter does, `c`
+//! and `v0` give `wn = v0 / c`.
+//!
+//! **The default vehicle** is fitted so to the real NCAP test NHTSA 10146
+//! (2018 Toyota Camry, 56 km/h full frontal; the rear-seat crossmember
+//! channel, as `rttf-sim evaluate` picks and reads it): `v0 = 15.858` m/s,
+//! `c = 750.8` mm at `tm = 74.17` ms, `tc/tm = 0.638`, restitution 0.158.
+//! Its `tc/tm` is that of a spring-mass, so `z = 0` and
+//! `wn = v0 / c = 21.12` rad/s (3.36 Hz). At the test's 57.09 km/h the
+//! model reaches 127 mm at 48.41 ms, RTTF 18.41 ms, against the real
+//! pulse's 47.34 ms and 17.34 ms: **1.07 ms later** (the real pulse is
+//! front-loaded against a sine of the same `c`). `rttf-sim matrix --from
+//! FILE` scales a real recorded pulse instead, which keeps its shape.
+//!
+//! # The events
+//!
+//! | events | class | source |
+//! |---|---|---|
+//! | rigid barrier 8, 9 mph | no | the vehicle; restitution 0.30 (**assumption**: low-speed tests rebound more, the issue's 0.1 to 0.4) |
+//! | rigid barrier 10, 11, 12, 13 mph | may | the vehicle; restitution from 0.30 at 8 mph to the test's at 35 mph, linear in speed (**assumption**) |
+//! | rigid barrier 14, 16, 20, 25, 30, 35 mph | must | the vehicle, the same restitution rule |
+//! | 30° angled barrier, 25 mph | must (soft) | the vehicle at the longitudinal speed `v0 cos 30°` with `wn x 0.75` (**assumption**: one rail loaded) |
+//! | centre pole, 20 mph | must (soft) | haversine over 110 ms, total dv `1.1 v0` (**assumption**: a soft start while the bumper wraps the pole) |
+//! | offset deformable barrier, 40 mph | must (soft) | haversine over 130 ms, total dv `1.1 v0` (**assumption**: the deformable face's soft start) |
+//! | rough road | no (misuse) | 3 g at 15 Hz plus 2 g at 40 Hz for the whole record (**assumption**) |
+//! | pothole | no (misuse) | halfsine 10 g over 15 ms, then the wheel's 6 g re-acceleration over 25 ms (**assumption**) |
+//! | curb strike | no (misuse) | halfsine 12 g over 20 ms, dv 1.5 m/s (**assumption**) |
+//! | hammer blow | no (misuse) | halfsine 100 g over 1 ms at 20 ms, then a 400 Hz ring of 40 g decaying in 5 ms (**assumption**) |
+//! | door slam | no (misuse) | 40 g at 150 Hz decaying in 10 ms (**assumption**) |
+//!
+//! The misuse speeds in the matrix are 0 (they are classed by the matrix,
+//! not by speed). Every record is 300 ms at 10 kHz from time zero (3000
+//! samples), SAE J211 signs, written as canonical CSV with its parameters.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use rttf_core::models::{Model, ModelKind, PulseModel};
+use rttf_core::units::{G0, MPH};
+
+use super::class::Class;
+
+/// NHTSA 10146, read by `rttf-sim evaluate` (rear-seat crossmember):
+/// impact speed, m/s.
+pub const CAMRY_V0_MPS: f64 = 15.858;
+/// ... dynamic crush, m.
+pub const CAMRY_CRUSH_M: f64 = 0.7508;
+/// ... time of dynamic crush, s.
+pub const CAMRY_TM_S: f64 = 0.07417;
+/// ... restitution.
+pub const CAMRY_RESTITUTION: f64 = 0.158;
+/// ... the real pulse's RTTF (127 mm, 30 ms), s.
+pub const CAMRY_RTTF_S: f64 = 0.01734;
+
+/// Restitution of the 8 mph no-fire barrier (assumption, module docs).
+pub const LOW_SPEED_RESTITUTION: f64 = 0.30;
+
+/// A vehicle's front structure (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vehicle {
+    /// Natural frequency of the loading element, rad/s.
+    pub wn: f64,
+    /// Damping factor of the loading element.
+    pub z: f64,
+    /// Restitution at 35 mph.
+    pub restitution: f64,
+    /// Restitution at 8 mph.
+    pub low_speed_restitution: f64,
+}
+
+impl Vehicle {
+    /// The default: fitted to NHTSA 10146 (module docs).
+    pub fn camry_10146() -> Self {
+        Self::from_barrier(CAMRY_V0_MPS, CAMRY_CRUSH_M, CAMRY_TM_S, CAMRY_RESTITUTION).unwrap_or(
+            Self {
+                wn: CAMRY_V0_MPS / CAMRY_CRUSH_M,
+                z: 0.0,
+                restitution: CAMRY_RESTITUTION,
+                low_speed_restitution: LOW_SPEED_RESTITUTION,
+            },
+        )
+    }
+
+    /// The Kelvin fit of a barrier test: impact speed (m/s), dynamic crush
+    /// (m) and its time (s), and the test's restitution.
+    pub fn from_barrier(v0: f64, c: f64, tm: f64, restitution: f64) -> anyhow::Result<Self> {
+        if !(v0 > 0.0 && c > 0.0 && tm > 0.0 && v0.is_finite() && c.is_finite() && tm.is_finite()) {
+            anyhow::bail!("the barrier test needs positive v0, crush and tm");
+        }
+        check_restitution(restitution)?;
+        let r = c / (v0 * tm);
+        let ratio = |z: f64| {
+            let s = (1.0 - z * z).sqrt();
+            s * (-z * z.acos() / s).exp() / z.acos()
+        };
+        let (z, wn) = if r >= 2.0 / PI {
+            (0.0, v0 / c)
+        } else if r <= 1.0 / std::f64::consts::E + 1e-6 {
+            anyhow::bail!(
+                "tc/tm = {r:.3} is below 1/e = 0.368: no Kelvin element has so rear-loaded a crush"
+            );
+        } else {
+            // ratio falls monotonically from 2/pi at z = 0 towards 1/e.
+            let (mut lo, mut hi) = (0.0_f64, 1.0 - 1e-12);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if ratio(mid) > r {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let z = 0.5 * (lo + hi);
+            (z, z.acos() / (tm * (1.0 - z * z).sqrt()))
+        };
+        Ok(Self {
+            wn,
+            z,
+            restitution,
+            low_speed_restitution: LOW_SPEED_RESTITUTION,
+        })
+    }
+
+    /// From structural parameters: natural frequency (Hz), damping factor.
+    pub fn from_structure(frequency_hz: f64, z: f64, restitution: f64) -> anyhow::Result<Self> {
+        if !(frequency_hz > 0.0 && frequency_hz.is_finite() && (0.0..1.0).contains(&z)) {
+            anyhow::bail!("a structure needs a positive frequency and a damping factor in [0, 1)");
+        }
+        check_restitution(restitution)?;
+        Ok(Self {
+            wn: 2.0 * PI * frequency_hz,
+            z,
+            restitution,
+            low_speed_restitution: LOW_SPEED_RESTITUTION,
+        })
+    }
+
+    /// The restitution at impact speed `v0` (m/s): linear in speed from
+    /// the low-speed value at 8 mph to the test's at 35 mph, held beyond.
+    pub fn restitution_at(&self, v0: f64) -> f64 {
+        let f = ((v0 / MPH - 8.0) / (35.0 - 8.0)).clamp(0.0, 1.0);
+        self.low_speed_restitution + (self.restitution - self.low_speed_restitution) * f
+    }
+
+    /// The rigid-barrier pulse at impact speed `v0` (m/s).
+    pub fn barrier(&self, v0: f64) -> BarrierPulse {
+        BarrierPulse::new(v0, self.wn, self.z, self.restitution_at(v0))
+    }
+}
+
+fn check_restitution(e: f64) -> anyhow::Result<()> {
+    if !(e > 0.0 && e <= 1.0) {
+        anyhow::bail!("restitution must be in (0, 1], not {e}");
+    }
+    Ok(())
+}
+
+/// A Kelvin loading and elastic unloading pulse (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BarrierPulse {
+    /// Impact speed, m/s.
+    pub v0: f64,
+    wn: f64,
+    z: f64,
+    wd: f64,
+    /// Time of dynamic crush, s.
+    pub tm: f64,
+    /// Dynamic crush, m.
+    pub crush: f64,
+    d_m: f64,
+    wu: f64,
+    /// End of the pulse (the vehicle leaves the barrier), s.
+    pub t_end: f64,
+    /// Restitution.
+    pub restitution: f64,
+}
+
+impl BarrierPulse {
+    /// The pulse at `v0` of the element `(wn, z)` unloading to restitution `e`.
+    pub fn new(v0: f64, wn: f64, z: f64, e: f64) -> Self {
+        let wd = wn * (1.0 - z * z).sqrt();
+        let tm = z.acos() / wd;
+        let crush = v0 / wd * (-z * wn * tm).exp() * (wd * tm).sin();
+        let d_m = wn * wn * crush;
+        let wu = d_m / (e * v0);
+        Self {
+            v0,
+            wn,
+            z,
+            wd,
+            tm,
+            crush,
+            d_m,
+            wu,
+            t_end: tm + FRAC_PI_2 / wu,
+            restitution: e,
+        }
+    }
+
+    /// Deceleration at `t`, m/s^2 (positive slowing).
+    pub fn decel(&self, t: f64) -> f64 {
+        if t < 0.0 || t > self.t_end {
+            0.0
+        } else if t <= self.tm {
+            let ex = (-self.z * self.wn * t).exp();
+            let (s, c) = (self.wd * t).sin_cos();
+            let x = self.v0 / self.wd * ex * s;
+            let xd = self.v0 * ex * (c - self.z * self.wn / self.wd * s);
+            self.wn * self.wn * x + 2.0 * self.z * self.wn * xd
+        } else {
+            self.d_m * (self.wu * (t - self.tm)).cos()
+        }
+    }
+}
+
+/// One event of the standard matrix.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StandardEvent {
+    /// File name (in `events/`), without the folder.
+    pub name: String,
+    /// Mode.
+    pub mode: &'static str,
+    /// Impact speed, m/s (0 for misuse).
+    pub impact_speed_mps: f64,
+    /// Class.
+    pub class: Class,
+    /// What it is and where its parameters come from.
+    pub note: String,
+    /// Decelerations (positive slowing), m/s^2, from time zero.
+    pub decel_mps2: Vec<f64>,
+}
+
+/// Speeds (mph) and classes of the barrier events.
+pub const BARRIERS: [(f64, Class); 12] = [
+    (8.0, Class::No),
+    (9.0, Class::No),
+    (10.0, Class::May),
+    (11.0, Class::May),
+    (12.0, Class::May),
+    (13.0, Class::May),
+    (14.0, Class::Must),
+    (16.0, Class::Must),
+    (20.0, Class::Must),
+    (25.0, Class::Must),
+    (30.0, Class::Must),
+    (35.0, Class::Must),
+];
+
+/// Where the barrier pulses come from.
+#[derive(Clone, Debug)]
+pub enum BarrierSource {
+    /// The vehicle model.
+    Model,
+    /// A recorded pulse scaled by speed as a linear structure: its
+    /// decelerations from time zero (m/s^2), period (s), impact speed (m/s)
+    /// and name.
+    Recorded {
+        /// Decelerations from time zero, m/s^2.
+        decel_mps2: Vec<f64>,
+        /// Period, s.
+        period_s: f64,
+        /// Impact speed, m/s.
+        v0_mps: f64,
+        /// The file.
+        name: String,
+    },
+}
+
+fn sample(n: usize, period: f64, f: impl Fn(f64) -> f64) -> Vec<f64> {
+    (0..n).map(|i| f(i as f64 * period)).collect()
+}
+
+fn halfsine(t: f64, t0: f64, len: f64, peak: f64) -> f64 {
+    if t >= t0 && t <= t0 + len {
+        peak * (PI * (t - t0) / len).sin()
+    } else {
+        0.0
+    }
+}
+
+fn model_decel(kind: ModelKind, dv: f64, duration: f64) -> anyhow::Result<Model> {
+    Model::from_delta_v_duration(kind, dv, duration).map_err(|e| anyhow::anyhow!("{kind}: {e}"))
+}
+
+/// The standard matrix's events for `vehicle`, `samples` at `period_s`.
+pub fn events(
+    vehicle: &Vehicle,
+    barriers: &BarrierSource,
+    samples: usize,
+    period_s: f64,
+) -> anyhow::Result<Vec<StandardEvent>> {
+    let n = samples;
+    let mut out = Vec::new();
+    for (mph, class) in BARRIERS {
+        let v0 = mph * MPH;
+        let (decel, note) = match barriers {
+            BarrierSource::Model => {
+                let p = vehicle.barrier(v0);
+                (
+                    sample(n, period_s, |t| p.decel(t)),
+                    format!(
+                        "rigid barrier {mph} mph, vehicle model: c {:.1} mm at tm {:.2} ms, restitution {:.3}",
+                        p.crush * 1e3,
+                        p.tm * 1e3,
+                        p.restitution
+                    ),
+                )
+            }
+            BarrierSource::Recorded {
+                decel_mps2,
+                period_s: rec_period,
+                v0_mps,
+                name,
+            } => {
+                let k = v0 / v0_mps;
+                let decel = sample(n, period_s, |t| {
+                    let pos = t / rec_period;
+                    let i = pos.floor() as usize;
+                    let f = pos - i as f64;
+                    match (decel_mps2.get(i), decel_mps2.get(i + 1)) {
+                        (Some(&a), Some(&b)) => k * (a + (b - a) * f),
+                        (Some(&a), None) => k * a,
+                        _ => 0.0,
+                    }
+                });
+                (
+                    decel,
+                    format!(
+                        "rigid barrier {mph} mph: {name} scaled by speed as a linear structure, a' = {k:.4} a"
+                    ),
+                )
+            }
+        };
+        out.push(StandardEvent {
+            name: format!("barrier_{mph:02}mph.csv"),
+            mode: "barrier",
+            impact_speed_mps: v0,
+            class,
+            note,
+            decel_mps2: decel,
+        });
+    }
+    // Soft must-fire crashes.
+    let angle_v0 = 25.0 * MPH;
+    let vx = angle_v0 * (PI / 6.0).cos();
+    let angle = BarrierPulse::new(vx, vehicle.wn * 0.75, vehicle.z, vehicle.restitution_at(vx));
+    out.push(StandardEvent {
+        name: "angle30_25mph.csv".into(),
+        mode: "angle",
+        impact_speed_mps: vx,
+        class: Class::Must,
+        note: format!(
+            "30 deg angled barrier 25 mph: longitudinal {vx:.3} m/s, the vehicle with wn x 0.75 (assumption)"
+        ),
+        decel_mps2: sample(n, period_s, |t| angle.decel(t)),
+    });
+    for (name, mode, mph, len, what) in [
+        ("pole_20mph.csv", "pole", 20.0, 0.110, "centre pole 20 mph"),
+        (
+            "odb_40mph.csv",
+            "odb",
+            40.0,
+            0.130,
+            "offset deformable barrier 40 mph",
+        ),
+    ] {
+        let v0 = mph * MPH;
+        let m = model_decel(ModelKind::Haversine, 1.1 * v0, len)?;
+        out.push(StandardEvent {
+            name: name.into(),
+            mode,
+            impact_speed_mps: v0,
+            class: Class::Must,
+            note: format!(
+                "{what}: haversine over {:.0} ms, dv 1.1 v0 (assumption)",
+                len * 1e3
+            ),
+            decel_mps2: sample(n, period_s, |t| m.sampled_decel(t)),
+        });
+    }
+    // Misuse.
+    let g = G0;
+    let misuse: [(&str, &str, Box<dyn Fn(f64) -> f64>); 5] = [
+        (
+            "misuse_rough_road.csv",
+            "rough road: 3 g at 15 Hz + 2 g at 40 Hz (assumption)",
+            Box::new(move |t: f64| {
+                3.0 * g * (2.0 * PI * 15.0 * t).sin() + 2.0 * g * (2.0 * PI * 40.0 * t).sin()
+            }),
+        ),
+        (
+            "misuse_pothole.csv",
+            "pothole: halfsine 10 g / 15 ms, then -6 g / 25 ms (assumption)",
+            Box::new(move |t: f64| {
+                halfsine(t, 0.0, 0.015, 10.0 * g) - halfsine(t, 0.015, 0.025, 6.0 * g)
+            }),
+        ),
+        (
+            "misuse_curb_strike.csv",
+            "curb strike: halfsine 12 g / 20 ms (assumption)",
+            Box::new(move |t: f64| halfsine(t, 0.0, 0.020, 12.0 * g)),
+        ),
+        (
+            "misuse_hammer_blow.csv",
+            "hammer blow: halfsine 100 g / 1 ms at 20 ms, 40 g ring at 400 Hz, 5 ms decay (assumption)",
+            Box::new(move |t: f64| {
+                let ring = if t > 0.021 {
+                    40.0 * g * (-(t - 0.021) / 0.005).exp() * (2.0 * PI * 400.0 * (t - 0.021)).sin()
+                } else {
+                    0.0
+                };
+                halfsine(t, 0.020, 0.001, 100.0 * g) - ring
+            }),
+        ),
+        (
+            "misuse_door_slam.csv",
+            "door slam: 40 g at 150 Hz, 10 ms decay (assumption)",
+            Box::new(move |t: f64| 40.0 * g * (-t / 0.010).exp() * (2.0 * PI * 150.0 * t).sin()),
+        ),
+    ];
+    for (name, note, f) in misuse {
+        out.push(StandardEvent {
+            name: name.into(),
+            mode: "misuse",
+            impact_speed_mps: 0.0,
+            class: Class::No,
+            note: note.into(),
+            decel_mps2: sample(n, period_s, f),
+        });
+    }
+    Ok(out)
+}
+
+/// Writes `dir/matrix.csv` and `dir/events/*.csv`; returns the matrix path.
+pub fn write(
+    dir: &Path,
+    events: &[StandardEvent],
+    period_s: f64,
+    vehicle_note: &str,
+) -> anyhow::Result<PathBuf> {
+    let ev_dir = dir.join("events");
+    std::fs::create_dir_all(&ev_dir)
+        .with_context(|| format!("cannot create {}", ev_dir.display()))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["file", "mode", "impact_speed_mps", "class", "note"])?;
+    for e in events {
+        let samples: Vec<(String, f64)> = e
+            .decel_mps2
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                (
+                    crate::commands::synth::time_text(i as i64, period_s),
+                    -d / G0 + 0.0,
+                )
+            })
+            .collect();
+        let params = vec![
+            ("event", e.note.clone()),
+            ("vehicle", vehicle_note.to_string()),
+            ("v0_mps", format!("{}", e.impact_speed_mps)),
+            ("class", e.class.name().to_string()),
+            ("rate_hz", format!("{}", 1.0 / period_s)),
+        ];
+        // A misuse event has no impact speed to give the reader.
+        let params: Vec<(&str, String)> = params
+            .into_iter()
+            .filter(|(k, _)| !(*k == "v0_mps" && e.impact_speed_mps == 0.0))
+            .collect();
+        crate::commands::synth::write_csv(&ev_dir.join(&e.name), &params, &samples)?;
+        w.write_record([
+            format!("events/{}", e.name),
+            e.mode.to_string(),
+            format!("{}", e.impact_speed_mps),
+            e.class.name().to_string(),
+            e.note.clone(),
+        ])?;
+    }
+    let path = dir.join("matrix.csv");
+    let body = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut text = format!("# rttf-sim matrix: {vehicle_note}\n").into_bytes();
+    text.extend(body);
+    std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rttf_core::models::SpringMass;
+
+    #[test]
+    fn the_default_vehicle_is_the_camry_spring_mass() {
+        let v = Vehicle::camry_10146();
+        assert_eq!(v.z, 0.0);
+        assert!((v.wn - CAMRY_V0_MPS / CAMRY_CRUSH_M).abs() < 1e-12);
+        let p = v.barrier(CAMRY_V0_MPS);
+        assert!((p.crush - CAMRY_CRUSH_M).abs() < 1e-9);
+        // The loading phase is the spring-mass closed form.
+        let sm = SpringMass::new(CAMRY_V0_MPS, CAMRY_CRUSH_M).unwrap();
+        for t in [0.005, 0.02, 0.05, 0.07] {
+            assert!((p.decel(t) - sm.decel(t)).abs() < 1e-9 * sm.decel(t));
+        }
+        // RTTF at the test's speed: 18.41 ms, 1.07 ms after the real 17.34 ms.
+        let rttf = sm.required_time_to_fire(0.127, 0.030).unwrap();
+        assert!((rttf - 0.01841).abs() < 0.05e-3, "{rttf}");
+        assert!((rttf - CAMRY_RTTF_S - 1.07e-3).abs() < 0.05e-3);
+    }
+
+    #[test]
+    fn unloading_returns_the_restitution_and_is_continuous() {
+        let p = BarrierPulse::new(10.0, 20.0, 0.2, 0.25);
+        let h = 1e-6;
+        let dv: f64 = (0..=(p.t_end / h) as usize)
+            .map(|i| p.decel(i as f64 * h) * h)
+            .sum();
+        assert!((dv - 1.25 * 10.0).abs() < 1e-3, "{dv}");
+        assert!((p.decel(p.tm - 1e-9) - p.decel(p.tm + 1e-9)).abs() < 1e-3);
+        // The Kelvin fit of this pulse's own c and tm gives its z and wn back.
+        let v = Vehicle::from_barrier(10.0, p.crush, p.tm, 0.25).unwrap();
+        assert!(
+            (v.z - 0.2).abs() < 1e-6 && (v.wn - 20.0).abs() < 1e-4,
+            "{v:?}"
+        );
+    }
+
+    #[test]
+    fn the_matrix_holds_the_issue_s_events() {
+        let ev = events(&Vehicle::camry_10146(), &BarrierSource::Model, 3000, 1e-4).unwrap();
+        assert_eq!(ev.len(), 12 + 3 + 5);
+        let count = |c| ev.iter().filter(|e| e.class == c).count();
+        assert_eq!(
+            (count(Class::Must), count(Class::No), count(Class::May)),
+            (9, 7, 4)
+        );
+        // The 8 mph no-fire barrier rebounds with e = 0.3: dv up to 1.3 v0.
+        let dv: f64 = ev[0].decel_mps2.iter().sum::<f64>() * 1e-4;
+        assert!((dv / (8.0 * MPH) - 1.3).abs() < 0.01, "{dv}");
+        // Misuse pulses carry little velocity change.
+        for e in ev.iter().filter(|e| e.mode == "misuse") {
+            let dv: f64 = e.decel_mps2.iter().sum::<f64>() * 1e-4;
+            assert!(dv.abs() < 1.6, "{}: {dv}", e.name);
+        }
+    }
+}

@@ -144,13 +144,22 @@ mod tests {
         assert_eq!(judge(Class::Must, r, Some(19.0 * MS), 0.0), Verdict::OnTime);
         assert_eq!(judge(Class::Must, r, Some(20.0 * MS), 0.0), Verdict::OnTime); // exactly at the RTTF
         assert_eq!(judge(Class::Must, r, Some(20.1 * MS), 0.0), Verdict::Late);
-        assert_eq!(judge(Class::Must, r, Some(20.1 * MS), 0.2 * MS), Verdict::OnTime);
+        assert_eq!(
+            judge(Class::Must, r, Some(20.1 * MS), 0.2 * MS),
+            Verdict::OnTime
+        );
         assert_eq!(judge(Class::Must, r, None, 0.0), Verdict::Missed);
         assert_eq!(judge(Class::No, r, None, 0.0), Verdict::Ok);
-        assert_eq!(judge(Class::No, r, Some(90.0 * MS), 0.0), Verdict::FalseFire);
+        assert_eq!(
+            judge(Class::No, r, Some(90.0 * MS), 0.0),
+            Verdict::FalseFire
+        );
         assert_eq!(judge(Class::May, r, None, 0.0), Verdict::Ok);
         assert_eq!(judge(Class::May, r, Some(10.0 * MS), 0.0), Verdict::Ok);
-        assert_eq!(judge(Class::May, r, Some(25.0 * MS), 0.0), Verdict::LateFire);
+        assert_eq!(
+            judge(Class::May, r, Some(25.0 * MS), 0.0),
+            Verdict::LateFire
+        );
     }
 
     #[test]
@@ -165,7 +174,10 @@ mod tests {
     fn without_an_rttf_a_fire_is_on_time() {
         assert_eq!(judge(Class::Must, None, Some(1.0), 0.0), Verdict::OnTime);
         assert_eq!(judge(Class::May, None, Some(1.0), 0.0), Verdict::Ok);
-        assert_eq!(Outcome::new(Class::Must, None, Some(1.0), 0.0).margin_s, None);
+        assert_eq!(
+            Outcome::new(Class::Must, None, Some(1.0), 0.0).margin_s,
+            None
+        );
     }
 
     #[test]
