@@ -160,12 +160,29 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
         find("impact_speed_mps").unwrap_or(0),
     );
     let (c_class, c_fire) = (find("class"), find("fire_s"));
+    // The file line of the record at a byte offset into `body`: the csv
+    // crate's position of a record after a comment line is the comment's.
+    let line_at = |byte: u64| {
+        let mut at = usize::try_from(byte).unwrap_or(usize::MAX).min(body.len());
+        loop {
+            let rest = &body[at..];
+            let t = rest.trim_start_matches([' ', '\t']);
+            let skip = t.starts_with('#') || t.starts_with('\n') || t.starts_with("\r\n");
+            match rest.find('\n') {
+                Some(n) if skip => at += n + 1,
+                _ => break,
+            }
+        }
+        header_line
+            + body.as_bytes()[..at]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count() as u64
+    };
     let mut rows = Vec::new();
     for record in reader.records() {
         let record = record.map_err(|e| {
-            let line = e
-                .position()
-                .map_or(header_line, |p| header_line - 1 + p.line());
+            let line = e.position().map_or(header_line, |p| line_at(p.byte()));
             let what = match e.kind() {
                 csv::ErrorKind::UnequalLengths {
                     expected_len, len, ..
@@ -174,7 +191,7 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
             };
             error(path, line, "file", what)
         })?;
-        let line = header_line - 1 + record.position().map_or(1, csv::Position::line);
+        let line = record.position().map_or(header_line, |p| line_at(p.byte()));
         let cell = |i: usize| record.get(i).unwrap_or("").trim();
         let file = cell(c_file).to_string();
         if file.is_empty() {

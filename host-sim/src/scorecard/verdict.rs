@@ -193,3 +193,41 @@ mod tests {
         assert!(o(Class::May, Some(30.0)).worse_than(&o(Class::May, Some(10.0)), Class::May));
     }
 }
+
+#[cfg(test)]
+mod proptests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn class() -> impl Strategy<Value = Class> {
+        prop_oneof![Just(Class::Must), Just(Class::No), Just(Class::May)]
+    }
+
+    proptest! {
+        /// Delaying a fire (or losing it) never makes an event's verdict
+        /// better, nor its margin larger.
+        #[test]
+        fn a_later_fire_never_improves_the_verdict(
+            class in class(),
+            rttf in proptest::option::of(-0.05f64..0.1),
+            fire in proptest::option::of(0.0f64..0.2),
+            delay in 0.0f64..0.1,
+            lose in any::<bool>(),
+            tol in 0.0f64..0.002,
+        ) {
+            let a = Outcome::new(class, rttf, fire, tol);
+            let later = if lose { None } else { fire.map(|f| f + delay) };
+            let b = Outcome::new(class, rttf, later, tol);
+            if class == Class::No || (class == Class::May && lose) {
+                // Losing a fire is the one change that can help a no-fire
+                // or may-fire event; a later fire is still a false fire.
+                prop_assert!(lose || b.verdict == a.verdict);
+            } else {
+                prop_assert!(b.verdict.rank() >= a.verdict.rank(), "{a:?} -> {b:?}");
+                if let (Some(x), Some(y)) = (a.margin_s, b.margin_s) {
+                    prop_assert!(y <= x);
+                }
+            }
+        }
+    }
+}
