@@ -502,7 +502,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         } => {
             use crate::scorecard::FireSource;
             let source = match (algorithm, algorithm_lib, qemu) {
-                (Some(a), _, _) => Some(FireSource::Builtin(a)),
+                (Some(a), _, _) => Some(FireSource::Builtin(Box::new(a))),
                 (_, Some(l), _) => Some(FireSource::Plugin(l)),
                 (_, _, Some(q)) => Some(FireSource::Qemu(q)),
                 _ => None,

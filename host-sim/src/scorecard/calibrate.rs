@@ -97,8 +97,8 @@ fn grid(base: &Algorithm, axes: &[(&'static str, Vec<f32>)]) -> Vec<Algorithm> {
 
 /// Sort key: smaller is better.
 fn rank(scores: &[EventScore]) -> (usize, usize, usize, f64) {
-    let count = |v| scores.iter().filter(|e| e.verdict == v).count();
     use super::verdict::Verdict;
+    let count = |v| scores.iter().filter(|e| e.verdict == v).count();
     let worst = scores
         .iter()
         .filter(|e| e.class == Class::Must)

@@ -173,11 +173,7 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
                 _ => break,
             }
         }
-        header_line
-            + body.as_bytes()[..at]
-                .iter()
-                .filter(|&&b| b == b'\n')
-                .count() as u64
+        header_line + memchr::memchr_iter(b'\n', &body.as_bytes()[..at]).count() as u64
     };
     let mut rows = Vec::new();
     for record in reader.records() {

@@ -165,12 +165,11 @@ pub fn parse_spec(spec: &str) -> Result<Vec<Perturbation>, String> {
             .ok_or_else(|| format!("{item:?}: perturbations are written key=value (gain, offset, noise, rate, saturation, drop, wake, seeds, seed)"))?;
         let (k, v) = (k.trim(), v.trim());
         let vals = match k {
-            "gain" => values(v, number)?,
-            "offset" => values(v, quantity(Acceleration::si))?,
-            "noise" => values(v, quantity(Acceleration::si))?,
+            "gain" | "drop" => values(v, number)?,
+            "offset" | "noise" | "saturation" | "full-scale" => {
+                values(v, quantity(Acceleration::si))?
+            }
             "rate" => values(v, quantity(Frequency::si))?,
-            "saturation" | "full-scale" => values(v, quantity(Acceleration::si))?,
-            "drop" => values(v, number)?,
             "wake" => values(v, quantity(Duration::si))?,
             "seeds" => {
                 seeds = v
@@ -191,9 +190,8 @@ pub fn parse_spec(spec: &str) -> Result<Vec<Perturbation>, String> {
             }
         };
         let ok = |x: &f64| match k {
-            "gain" => *x > 0.0,
             "noise" | "wake" => *x >= 0.0,
-            "rate" | "saturation" | "full-scale" => *x > 0.0,
+            "gain" | "rate" | "saturation" | "full-scale" => *x > 0.0,
             "drop" => (0.0..1.0).contains(x),
             _ => true,
         };

@@ -27,7 +27,7 @@ pub enum FireSource {
     /// The matrix's `fire_s` column: what the device under test reported.
     Column,
     /// A built-in algorithm (`--algorithm NAME[:k=v,...]`).
-    Builtin(Algorithm),
+    Builtin(Box<Algorithm>),
     /// A C plug-in (`--algorithm-lib`): a shared library that implements
     /// the fire-algorithm ABI of `ffi/`.
     Plugin(PathBuf),
@@ -147,26 +147,25 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
     // Classes first: an unclassed row is an error before any file is read.
     let mut classes = Vec::with_capacity(matrix.rows.len());
     for row in &matrix.rows {
-        let (class, from_rule) = match row.class {
-            Some(c) => (c, false),
-            None => {
-                let c = options
-                    .rules
-                    .classify(row.impact_speed_mps)
-                    .ok_or_else(|| {
-                        matrix.error(
-                            row.line,
-                            "class",
-                            format!(
-                                "no class, and no rule covers {:.3} m/s ({:.1} mph): {}",
-                                row.impact_speed_mps,
-                                row.impact_speed_mps / rttf_core::units::MPH,
-                                options.rules.describe()
-                            ),
-                        )
-                    })?;
-                (c, true)
-            }
+        let (class, from_rule) = if let Some(c) = row.class {
+            (c, false)
+        } else {
+            let c = options
+                .rules
+                .classify(row.impact_speed_mps)
+                .ok_or_else(|| {
+                    matrix.error(
+                        row.line,
+                        "class",
+                        format!(
+                            "no class, and no rule covers {:.3} m/s ({:.1} mph): {}",
+                            row.impact_speed_mps,
+                            row.impact_speed_mps / rttf_core::units::MPH,
+                            options.rules.describe()
+                        ),
+                    )
+                })?;
+            (c, true)
         };
         classes.push((class, from_rule));
     }
@@ -368,7 +367,7 @@ pub fn score(
             }
             events.iter().map(|e| vec![e.row.fire_s]).collect()
         }
-        FireSource::Builtin(a) => fire_times(&refs, a, &options.perturbations),
+        FireSource::Builtin(a) => fire_times(&refs, a.as_ref(), &options.perturbations),
         FireSource::Plugin(p) => anyhow::bail!(
             "--algorithm-lib {}: C plug-in algorithms are not available in this build yet \
              (the loader, host-sim/src/scorecard/plugin.rs, is being written)",

@@ -306,6 +306,9 @@ fn model_decel(kind: ModelKind, dv: f64, duration: f64) -> anyhow::Result<Model>
     Model::from_delta_v_duration(kind, dv, duration).map_err(|e| anyhow::anyhow!("{kind}: {e}"))
 }
 
+/// A misuse pulse's deceleration in time.
+type Shape = Box<dyn Fn(f64) -> f64>;
+
 /// The standard matrix's events for `vehicle`, `samples` at `period_s`.
 pub fn events(
     vehicle: &Vehicle,
@@ -404,7 +407,7 @@ pub fn events(
     }
     // Misuse.
     let g = G0;
-    let misuse: [(&str, &str, Box<dyn Fn(f64) -> f64>); 5] = [
+    let misuse: [(&str, &str, Shape); 5] = [
         (
             "misuse_rough_road.csv",
             "rough road: 3 g at 15 Hz + 2 g at 40 Hz (assumption)",

@@ -80,9 +80,8 @@ pub fn judge(class: Class, rttf_s: Option<f64>, fire_s: Option<f64>, tolerance_s
         (Class::Must, None) => Verdict::Missed,
         (Class::Must, Some(f)) if on_time(f) => Verdict::OnTime,
         (Class::Must, Some(_)) => Verdict::Late,
-        (Class::No, None) => Verdict::Ok,
+        (Class::No | Class::May, None) => Verdict::Ok,
         (Class::No, Some(_)) => Verdict::FalseFire,
-        (Class::May, None) => Verdict::Ok,
         (Class::May, Some(f)) if on_time(f) => Verdict::Ok,
         (Class::May, Some(_)) => Verdict::LateFire,
     }
