@@ -145,6 +145,143 @@ pub enum Command {
     /// Two vehicles head-on, each front a Kelvin element (from its barrier
     /// test or its damping and frequency): each vehicle's pulse and RTTF.
     V2v(V2vCli),
+    /// Judge fire times over a vehicle's test matrix: each event's class,
+    /// RTTF, fire time, margin and verdict (exit 1 on a false fire, a miss
+    /// or a late must-fire).
+    Score {
+        /// The matrix and scoring options.
+        #[command(flatten)]
+        card: ScorecardArgs,
+        /// Fire times from a built-in algorithm: `NAME[:k=v,...]` (dv-gate,
+        /// window, predicted, immunity), values with units (`window=10ms`).
+        #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg,
+              conflicts_with_all = ["algorithm_lib", "qemu"])]
+        algorithm: Option<rttf_core::sensing::Algorithm>,
+        /// Fire times from a C plug-in algorithm (a shared library).
+        #[arg(long, value_name = "LIB", conflicts_with = "qemu")]
+        algorithm_lib: Option<PathBuf>,
+        /// Fire times from the firmware in QEMU, every event replayed.
+        #[arg(long, value_name = "ELF")]
+        qemu: Option<PathBuf>,
+    },
+    /// Choose a built-in algorithm's thresholds over a matrix: no no-fire
+    /// violation first, then the largest worst must-fire margin; prints the
+    /// parameters and their scorecard.
+    Calibrate {
+        /// The matrix and scoring options.
+        #[command(flatten)]
+        card: ScorecardArgs,
+        /// The algorithm: `NAME[:k=v,...]`; given parameters that are not
+        /// calibrated keep their values.
+        #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg)]
+        algorithm: rttf_core::sensing::Algorithm,
+    },
+    /// Write a synthetic test matrix of one vehicle (barriers 8 to 35 mph,
+    /// angle, pole, offset deformable barrier, misuse) with its matrix.csv.
+    Matrix {
+        /// Output folder: DIR/matrix.csv and DIR/events/*.csv.
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+        /// The vehicle's barrier test: impact speed (with --crush and --tm).
+        #[arg(long, value_name = "SPEED", requires_all = ["crush", "tm"], conflicts_with = "frequency")]
+        v0: Option<Speed>,
+        /// The barrier test's dynamic crush.
+        #[arg(long, value_name = "LEN", requires = "v0")]
+        crush: Option<Length>,
+        /// The barrier test's time of dynamic crush.
+        #[arg(long, value_name = "DUR", requires = "v0")]
+        tm: Option<Duration>,
+        /// Structure: natural frequency of the front structure (with --damping).
+        #[arg(long, value_name = "FREQ", requires = "damping")]
+        frequency: Option<Frequency>,
+        /// Structure: damping factor, 0 to 1.
+        #[arg(long, value_name = "Z", requires = "frequency")]
+        damping: Option<f64>,
+        /// Restitution at 35 mph (default: the NHTSA 10146 test's 0.158, or
+        /// the --from file's).
+        #[arg(long, value_name = "E")]
+        restitution: Option<f64>,
+        /// Restitution at 8 mph (an assumption: low-speed tests rebound more).
+        #[arg(long, value_name = "E", default_value_t = crate::scorecard::standard::LOW_SPEED_RESTITUTION)]
+        low_speed_restitution: f64,
+        /// Scale this recorded barrier pulse by speed (linear structure,
+        /// a' = (v'/v) a) for the barrier events, instead of the model.
+        #[arg(long, value_name = "FILE")]
+        from: Option<PathBuf>,
+        /// The --from file's impact speed (default: the file's).
+        #[arg(long, value_name = "SPEED", requires = "from")]
+        from_v0: Option<Speed>,
+        /// Sample rate.
+        #[arg(long, value_name = "FREQ", default_value = "10kHz")]
+        rate: Frequency,
+        /// Record length of each event.
+        #[arg(long, value_name = "DUR", default_value = "300ms")]
+        duration: Duration,
+    },
+}
+
+/// The matrix and the options `score` and `calibrate` share.
+#[derive(Debug, Clone, Args)]
+pub struct ScorecardArgs {
+    /// The matrix: a CSV with columns file, mode, impact_speed_mps and
+    /// optionally class and fire_s.
+    pub matrix: PathBuf,
+    /// Events with no class at or below this impact speed are no-fire.
+    #[arg(long, value_name = "SPEED")]
+    pub no_fire_below: Option<Speed>,
+    /// Events with no class at or above this impact speed are must-fire.
+    #[arg(long, value_name = "SPEED")]
+    pub must_fire_above: Option<Speed>,
+    /// Repeat every event under perturbations and score its worst case,
+    /// e.g. `gain=0.9..1.1,noise=0.5g,seeds=10` (keys: gain, offset, noise,
+    /// rate, saturation, drop, wake, seeds, seed); repeatable.
+    #[arg(long = "perturb", value_name = "SPEC")]
+    pub perturb: Vec<String>,
+    /// Clearance of the RTTF (the first is used).
+    #[arg(long = "clearance", value_name = "LEN", default_value = "127mm")]
+    pub clearances: Vec<Length>,
+    /// Bag inflation time.
+    #[arg(long, value_name = "DUR", default_value = "30ms")]
+    pub inflation: Duration,
+    /// CFC filter before evaluation (as for `evaluate`).
+    #[arg(long, value_name = "CLASS", default_value = "none", value_parser = parse_cfc_arg)]
+    pub cfc: CfcChoice,
+    /// A must-fire event is on time up to this long after its RTTF.
+    #[arg(long, value_name = "DUR", default_value = "0ms")]
+    pub tolerance: Duration,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    pub format: OutputFormat,
+    /// Write the scatter of fire time against RTTF as DIR/scorecard.svg.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+}
+
+impl ScorecardArgs {
+    /// The scoring options.
+    pub fn options(&self) -> anyhow::Result<crate::scorecard::ScoreOptions> {
+        let perturbations =
+            crate::scorecard::perturb::expand(&self.perturb).map_err(|e| anyhow::anyhow!(e))?;
+        let tolerance = self.tolerance.si();
+        if !(tolerance >= 0.0) {
+            anyhow::bail!("--tolerance must not be negative");
+        }
+        Ok(crate::scorecard::ScoreOptions {
+            clearance_m: self.clearances.first().map_or(0.127, |c| c.si()),
+            inflation_s: self.inflation.si(),
+            cfc: self.cfc.0,
+            tolerance_s: tolerance,
+            rules: crate::scorecard::ClassRules {
+                no_fire_below_mps: self.no_fire_below.map(Speed::si),
+                must_fire_above_mps: self.must_fire_above.map(Speed::si),
+            },
+            perturbations,
+        })
+    }
+}
+
+fn parse_algorithm_arg(s: &str) -> Result<rttf_core::sensing::Algorithm, String> {
+    crate::scorecard::parse_algorithm(s).map_err(|e| e.to_string())
 }
 
 /// The evaluation options shared by `evaluate`, `check`, `batch`, `replay`.
@@ -361,6 +498,74 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         ),
         Command::Replay(args) => commands::replay::run(&args),
         Command::V2v(args) => commands::v2v::run(&args.into_args()?),
+        Command::Score {
+            card,
+            algorithm,
+            algorithm_lib,
+            qemu,
+        } => {
+            use crate::scorecard::FireSource;
+            let source = match (algorithm, algorithm_lib, qemu) {
+                (Some(a), _, _) => Some(FireSource::Builtin(Box::new(a))),
+                (_, Some(l), _) => Some(FireSource::Plugin(l)),
+                (_, _, Some(q)) => Some(FireSource::Qemu(q)),
+                _ => None,
+            };
+            commands::score::run(&commands::score::ScoreArgs {
+                options: card.options()?,
+                matrix: card.matrix,
+                source,
+                format: card.format,
+                plot: card.plot,
+            })
+        }
+        Command::Matrix {
+            output,
+            v0,
+            crush,
+            tm,
+            frequency,
+            damping,
+            restitution,
+            low_speed_restitution,
+            from,
+            from_v0,
+            rate,
+            duration,
+        } => {
+            use commands::matrix::VehicleSpec;
+            let vehicle = match (v0, crush, tm, frequency, damping) {
+                (Some(v), Some(c), Some(t), _, _) => VehicleSpec::Barrier {
+                    v0_mps: v.si(),
+                    crush_m: c.si(),
+                    tm_s: t.si(),
+                },
+                (_, _, _, Some(f), Some(z)) => VehicleSpec::Structure {
+                    frequency_hz: f.si(),
+                    damping: z,
+                },
+                _ => VehicleSpec::Default,
+            };
+            commands::matrix::run(&commands::matrix::MatrixArgs {
+                output,
+                vehicle,
+                from,
+                from_v0_mps: from_v0.map(Speed::si),
+                restitution,
+                low_speed_restitution,
+                rate_hz: rate.si(),
+                duration_s: duration.si(),
+            })
+        }
+        Command::Calibrate { card, algorithm } => {
+            commands::calibrate::run(&commands::calibrate::CalibrateArgs {
+                options: card.options()?,
+                matrix: card.matrix,
+                algorithm,
+                format: card.format,
+                plot: card.plot,
+            })
+        }
     }
 }
 

@@ -1,9 +1,12 @@
 //! One module per subcommand of `rttf-sim`.
 
 pub mod batch;
+pub mod calibrate;
 pub mod check;
 pub mod evaluate;
+pub mod matrix;
 pub mod replay;
 pub mod ridedown;
+pub mod score;
 pub mod synth;
 pub mod v2v;
