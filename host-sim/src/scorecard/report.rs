@@ -223,7 +223,7 @@ pub fn json(scores: &[EventScore], summary: &Summary) -> String {
     out
 }
 
-/// The CSV header of [`csv`].
+/// The CSV header of [`csv()`].
 pub const CSV_HEADER: &str = "file,line,mode,impact_speed_mps,class,class_source,delta_v_mps,t_clearance_s,rttf_s,fire_s,margin_s,verdict,nominal_fire_s,worst_case,runs";
 
 /// The CSV report: a header and one row per event (SI, empty where a
