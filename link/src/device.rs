@@ -14,6 +14,7 @@
 //! ```
 
 use rttf_core::Evaluator;
+use rttf_core::sensing::{Algorithm, Sensor};
 
 use crate::frame::{FrameDecoder, MAX_WIRE_LEN};
 use crate::message::{
@@ -172,6 +173,8 @@ impl DeviceLink {
             MessageError::Version(v) => (ErrorCode::UnsupportedVersion, v),
             MessageError::UnknownKind(k) => (ErrorCode::UnsupportedKind, k),
             MessageError::Length | MessageError::InvalidField => (ErrorCode::Malformed, kind),
+            MessageError::UnknownAlgorithm(c) => (ErrorCode::UnknownAlgorithm, c),
+            MessageError::AlgorithmParamCount { .. } => (ErrorCode::AlgorithmRejected, 0xff),
         };
         self.send_error(seq, Refusal { code, detail }, reply)
     }
@@ -294,48 +297,75 @@ impl DeviceLink {
     }
 }
 
-/// The reference device application: an evaluator and nothing else (no fire
-/// line: a `Fire` command is recorded with [`Evaluator::command_fire`]). Run
-/// it behind a [`crate::Loopback`] to replay without hardware.
+/// The reference device application: an evaluator and, when the
+/// `Configure` names one, a fire algorithm (`Sensor<Algorithm>`, updated
+/// after every step and gap), and nothing else. There is no fire line: the
+/// algorithm's first fire in an event and a `Fire` command are recorded
+/// with [`Evaluator::command_fire`] (the first one counts). Run it behind a
+/// [`crate::Loopback`] to replay without hardware.
 #[derive(Clone, Debug, Default)]
 pub struct EvaluatorApp<const N: usize> {
     ev: Option<Evaluator<N>>,
+    sensor: Option<Sensor<Algorithm>>,
 }
 
 impl<const N: usize> EvaluatorApp<N> {
     /// Not configured yet.
     pub const fn new() -> Self {
-        Self { ev: None }
+        Self {
+            ev: None,
+            sensor: None,
+        }
     }
 
     /// The evaluator, once configured.
     pub fn evaluator(&self) -> Option<&Evaluator<N>> {
         self.ev.as_ref()
     }
+
+    /// The fire algorithm's sensor, when one is configured.
+    pub fn sensor(&self) -> Option<&Sensor<Algorithm>> {
+        self.sensor.as_ref()
+    }
+
+    fn sense(ev: &mut Evaluator<N>, sensor: Option<&mut Sensor<Algorithm>>) {
+        if let Some(sensor) = sensor
+            && sensor.update(ev)
+            && ev.fire_step().is_none()
+        {
+            ev.command_fire();
+        }
+    }
 }
 
 impl<const N: usize> Application for EvaluatorApp<N> {
     fn configure(&mut self, config: &LinkConfig) -> Result<(), Refusal> {
-        match Evaluator::new(&config.to_config::<N>()) {
-            Ok(ev) => {
-                self.ev = Some(ev);
-                Ok(())
-            }
-            Err(e) => {
-                self.ev = None;
-                Err(Refusal {
-                    code: ErrorCode::ConfigRejected,
-                    detail: e as u8,
-                })
-            }
+        self.ev = None;
+        self.sensor = None;
+        let ev = Evaluator::new(&config.to_config::<N>()).map_err(|e| Refusal {
+            code: ErrorCode::ConfigRejected,
+            detail: e as u8,
+        })?;
+        if let Some(a) = &config.algorithm {
+            let algorithm = a.to_algorithm().map_err(|e| Refusal {
+                code: ErrorCode::AlgorithmRejected,
+                detail: e.index,
+            })?;
+            self.sensor = Some(Sensor::new(algorithm));
         }
+        self.ev = Some(ev);
+        Ok(())
     }
 
     fn samples(&mut self, missing_before: u32, samples: &[f32]) -> Result<(), Refusal> {
         let ev = self.ev.as_mut().ok_or(Refusal::NOT_CONFIGURED)?;
-        ev.report_gap(missing_before);
+        if missing_before > 0 {
+            ev.report_gap(missing_before);
+            Self::sense(ev, self.sensor.as_mut());
+        }
         for &x in samples {
             ev.step(x);
+            Self::sense(ev, self.sensor.as_mut());
         }
         Ok(())
     }
@@ -350,6 +380,9 @@ impl<const N: usize> Application for EvaluatorApp<N> {
 
     fn reset(&mut self) -> Result<(), Refusal> {
         self.ev.as_mut().ok_or(Refusal::NOT_CONFIGURED)?.reset();
+        if let Some(s) = self.sensor.as_mut() {
+            s.reset();
+        }
         Ok(())
     }
 
@@ -358,6 +391,10 @@ impl<const N: usize> Application for EvaluatorApp<N> {
             Some(ev) => {
                 let mut s = Status::from_evaluator(ev);
                 s.fired = ev.fire_step().is_some();
+                if let Some(sensor) = &self.sensor {
+                    s.sensor_fire_step = sensor.fire_step();
+                    s.algorithm = Some(sensor.algorithm().kind());
+                }
                 s
             }
             None => Status {

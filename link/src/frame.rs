@@ -4,7 +4,7 @@
 use crate::message::MAX_PAYLOAD_LEN;
 
 /// Protocol version carried in byte 0 of every frame.
-pub const VERSION: u8 = 1;
+pub const VERSION: u8 = 2;
 /// Version, kind and sequence number.
 pub const HEADER_LEN: usize = 4;
 /// CRC-32C at the end of the frame.

@@ -18,7 +18,7 @@
 //!
 //! | offset    | bytes | field                                                        |
 //! |-----------|-------|--------------------------------------------------------------|
-//! | 0         | 1     | protocol version, [`frame::VERSION`] (= 1)                   |
+//! | 0         | 1     | protocol version, [`frame::VERSION`] (= 2)                   |
 //! | 1         | 1     | message kind ([`message::Kind`]; bit 7 set: device to host)  |
 //! | 2         | 2     | sequence number, `u16` little-endian, the sender's frame counter (wraps) |
 //! | 4         | n     | payload, kind-specific, `n` fixed or fixed by a count in it   |
@@ -37,7 +37,7 @@
 //!
 //! | kind | message     | payload                                                          |
 //! |------|-------------|------------------------------------------------------------------|
-//! | 0x01 | `Configure` | session `u32`, then [`LinkConfig`]: 9 `f32` (period, inflation, full scale, impact speed, threshold, debounce, end quiet, max event, fire gate), unit, sign, origin, flags (bit 0 impact speed given, bit 1 fire on predictor, bit 2 fire on command), clearance count `k` (1..=8), `k` `f32` clearances: `45 + 4k` bytes |
+//! | 0x01 | `Configure` | session `u32`, then [`LinkConfig`]: 9 `f32` (period, inflation, full scale, impact speed, threshold, debounce, end quiet, max event, fire gate), unit, sign, origin, flags (bit 0 impact speed given, bit 1 fire on predictor, bit 2 fire on command), clearance count `k` (1..=8), `k` `f32` clearances, then the fire algorithm ([`LinkAlgorithm`]): its code (0 none, 1 `dv-gate`, 2 `window`, 3 `predicted`, 4 `immunity`: [`rttf_core::sensing::AlgorithmKind::code`]), parameter count `p` (the length of that algorithm's table, 0 for none), `p` `f32` parameters in table order ([`rttf_core::sensing::AlgorithmKind::params`]): `47 + 4k + 4p` bytes |
 //! | 0x02 | `Samples`   | [`SampleBlock`]: first sample index `u32`, count `m` (1..=32), `m` `f32` samples: `5 + 4m` bytes |
 //! | 0x03 | `Fire`      | empty: the sensing algorithm's fire command at the current step  |
 //! | 0x04 | `Reset`     | empty: forget the event and the core's counters, sample index back to 0 |
@@ -46,8 +46,23 @@
 //!
 //! | kind | message  | payload |
 //! |------|----------|---------|
-//! | 0x81 | `Status` | [`Status`]: ack seq `u16`, session `u32`, next sample index `u32`, step `u32`, phase, flags (bit 0 degraded, bit 1 fire line driven, bit 2 fired in this event), reached mask, fire-required mask, travel `f32`, delta-v `f32`, fire step `u32`, fire pulses `u32`, events `u32`, 5 core fault counters (NaN, infinite, saturated, gaps, missing samples), fire commands ignored, 10 link counters ([`LinkStats`], `u32` each), clearance count `k`, then per clearance t_clearance `f32`, RTTF `f32`, known step `u32`, fire-required step `u32`: `104 + 16k` bytes |
+//! | 0x81 | `Status` | [`Status`]: ack seq `u16`, session `u32`, next sample index `u32`, step `u32`, phase, flags (bit 0 degraded, bit 1 fire line driven, bit 2 fired in this event), reached mask, fire-required mask, travel `f32`, delta-v `f32`, fire step `u32`, the algorithm's latched fire step `u32` (`Sensor::fire_step`), the algorithm's code `u8` (0 none), fire pulses `u32`, events `u32`, 5 core fault counters (NaN, infinite, saturated, gaps, missing samples), fire commands ignored, 10 link counters ([`LinkStats`], `u32` each), clearance count `k`, then per clearance t_clearance `f32`, RTTF `f32`, known step `u32`, fire-required step `u32`: `108 + 16k` bytes |
 //! | 0x82 | `Error`  | [`ErrorReport`]: ack seq `u16`, code, detail: 4 bytes |
+//!
+//! A fire algorithm in the `Configure` runs on the device beside the
+//! evaluator, latched per event (`rttf_core::sensing::Sensor`), and its fire
+//! decision drives the fire line (beside the predictor and the `Fire` command
+//! as [`FirePolicy`] says). An unknown algorithm code is a typed decode error
+//! ([`MessageError::UnknownAlgorithm`], answered [`ErrorCode::UnknownAlgorithm`]),
+//! a parameter count that is not the table's is
+//! [`MessageError::AlgorithmParamCount`] (answered
+//! [`ErrorCode::AlgorithmRejected`], detail `0xff`), and a value outside its
+//! table range is refused by the device ([`ErrorCode::AlgorithmRejected`],
+//! detail the parameter's index).
+//!
+//! Versions: 1, the first; 2 adds the fire algorithm to `Configure` and its
+//! fire step and code to `Status`. A frame of another version is refused
+//! ([`ErrorCode::UnsupportedVersion`]).
 //!
 //! ## Faults
 //!
@@ -110,8 +125,8 @@ pub use host::{
     HostSession, HostStats, Loopback, ReplayOptions, Reply, SessionError, SessionPolicy, Transport,
 };
 pub use message::{
-    ClearanceStatus, ErrorCode, ErrorReport, FirePolicy, Kind, LinkConfig, LinkConfigError,
-    LinkPhase, MAX_CLEARANCES, MAX_SAMPLES_PER_FRAME, Message, MessageError, SampleBlock, Status,
-    WireError, decode_wire,
+    AlgorithmRejected, ClearanceStatus, ErrorCode, ErrorReport, FirePolicy, Kind, LinkAlgorithm,
+    LinkConfig, LinkConfigError, LinkPhase, MAX_ALGORITHM_PARAMS, MAX_CLEARANCES,
+    MAX_SAMPLES_PER_FRAME, Message, MessageError, SampleBlock, Status, WireError, decode_wire,
 };
 pub use stats::{LinkStats, SeqCheck, SeqTracker};

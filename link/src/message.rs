@@ -1,5 +1,6 @@
 //! The messages of the replay protocol and their payload encoding.
 
+use rttf_core::sensing::{Algorithm, AlgorithmKind, ParamError};
 use rttf_core::{
     AccelUnit, Config, ConfigError, Evaluator, FaultCounters, Phase, SignConvention, TimeOrigin,
 };
@@ -12,18 +13,26 @@ use crate::wire::{Reader, Writer};
 pub const MAX_CLEARANCES: usize = 8;
 /// Most samples in one `Samples` frame.
 pub const MAX_SAMPLES_PER_FRAME: usize = 32;
+/// Most fire-algorithm parameters a `Configure` carries (at least the
+/// longest table of [`AlgorithmKind::params`], checked at compile time).
+pub const MAX_ALGORITHM_PARAMS: usize = 8;
+const _: () = assert!(AlgorithmKind::MAX_PARAMS <= MAX_ALGORITHM_PARAMS);
 
-const CONFIGURE_FIXED_LEN: usize = 4 + 9 * 4 + 5;
+/// The `Configure`'s fixed part: session, 9 `f32`, unit, sign, origin,
+/// flags, clearance count, algorithm code, parameter count.
+const CONFIGURE_FIXED_LEN: usize = 4 + 9 * 4 + 5 + 2;
 const SAMPLES_FIXED_LEN: usize = 4 + 1;
+/// The `Status`'s fixed part (the sensor's fire step and algorithm code
+/// included).
 const STATUS_FIXED_LEN: usize =
-    2 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 5 * 4 + 4 + LinkStats::WIRE_LEN + 1;
+    2 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 1 + 5 * 4 + 4 + LinkStats::WIRE_LEN + 1;
 const CLEARANCE_STATUS_LEN: usize = 16;
 const ERROR_LEN: usize = 4;
 
 /// Longest payload of any message.
 pub const MAX_PAYLOAD_LEN: usize = max(
     max(
-        CONFIGURE_FIXED_LEN + 4 * MAX_CLEARANCES,
+        CONFIGURE_FIXED_LEN + 4 * MAX_CLEARANCES + 4 * MAX_ALGORITHM_PARAMS,
         SAMPLES_FIXED_LEN + 4 * MAX_SAMPLES_PER_FRAME,
     ),
     max(
@@ -85,6 +94,17 @@ pub enum MessageError {
     Length,
     /// A field holds a value outside its range (an enum code, a count).
     InvalidField,
+    /// A `Configure` names a fire algorithm code that is none of
+    /// [`AlgorithmKind`]'s (0 is "no algorithm").
+    UnknownAlgorithm(u8),
+    /// A `Configure`'s parameter count is not the length of the named
+    /// algorithm's table.
+    AlgorithmParamCount {
+        /// The algorithm.
+        kind: AlgorithmKind,
+        /// The count received.
+        got: u8,
+    },
 }
 
 impl core::fmt::Display for MessageError {
@@ -94,6 +114,12 @@ impl core::fmt::Display for MessageError {
             MessageError::UnknownKind(k) => write!(f, "unknown message kind 0x{k:02x}"),
             MessageError::Length => f.write_str("payload length does not match the message"),
             MessageError::InvalidField => f.write_str("a field is out of range"),
+            MessageError::UnknownAlgorithm(c) => write!(f, "unknown fire algorithm code {c}"),
+            MessageError::AlgorithmParamCount { kind, got } => write!(
+                f,
+                "fire algorithm {kind} has {} parameters, the frame carries {got}",
+                kind.params().len()
+            ),
         }
     }
 }
@@ -133,6 +159,114 @@ impl core::fmt::Display for LinkConfigError {
 
 impl core::error::Error for LinkConfigError {}
 
+/// A fire algorithm on the wire: its kind and its parameters in table
+/// order ([`AlgorithmKind::params`]), SI units.
+///
+/// The link holds no copy of the parameter tables: the count and order are
+/// the table's, and the values are range-checked by [`Algorithm::set_index`]
+/// when the device builds the algorithm ([`LinkAlgorithm::to_algorithm`]).
+///
+/// ```
+/// use rttf_core::sensing::Algorithm;
+/// use rttf_link::LinkAlgorithm;
+/// let a: Algorithm = "window:window=0.01,threshold=1.5".parse().unwrap();
+/// let wire = LinkAlgorithm::from_algorithm(&a);
+/// assert_eq!(wire.params(), &[0.01, 1.5]);
+/// assert_eq!(wire.to_algorithm().unwrap(), a);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkAlgorithm {
+    /// Which built-in.
+    pub kind: AlgorithmKind,
+    /// The values, in table order; the first `kind.params().len()` are used.
+    pub values: [f32; MAX_ALGORITHM_PARAMS],
+}
+
+/// [`LinkAlgorithm::to_algorithm`] refused a value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AlgorithmRejected {
+    /// Index of the parameter in the table.
+    pub index: u8,
+    /// Why (its range, from the table).
+    pub error: ParamError,
+}
+
+impl LinkAlgorithm {
+    /// The kind with its default parameters.
+    pub fn defaults(kind: AlgorithmKind) -> Self {
+        Self::from_algorithm(&Algorithm::new(kind))
+    }
+
+    /// The kind and parameters of `algorithm`.
+    pub fn from_algorithm(algorithm: &Algorithm) -> Self {
+        let mut values = [0.0; MAX_ALGORITHM_PARAMS];
+        for (d, s) in values.iter_mut().zip(algorithm.param_values()) {
+            *d = *s;
+        }
+        Self {
+            kind: algorithm.kind(),
+            values,
+        }
+    }
+
+    /// The parameters in use, in table order.
+    pub fn params(&self) -> &[f32] {
+        let n = self.kind.params().len().min(MAX_ALGORITHM_PARAMS);
+        self.values.get(..n).unwrap_or(&[])
+    }
+
+    /// Builds the algorithm, checking every value against its table row.
+    pub fn to_algorithm(&self) -> Result<Algorithm, AlgorithmRejected> {
+        let mut a = Algorithm::new(self.kind);
+        for (i, &v) in self.params().iter().enumerate() {
+            a.set_index(i, v).map_err(|error| AlgorithmRejected {
+                index: i as u8,
+                error,
+            })?;
+        }
+        Ok(a)
+    }
+
+    fn write(this: Option<&Self>, w: &mut Writer<'_>) {
+        match this {
+            None => {
+                w.u8(0);
+                w.u8(0);
+            }
+            Some(a) => {
+                w.u8(a.kind.code());
+                let p = a.params();
+                w.u8(p.len() as u8);
+                for &v in p {
+                    w.f32(v);
+                }
+            }
+        }
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Option<Self>, MessageError> {
+        let code = r.u8()?;
+        let count = r.u8()?;
+        if code == 0 {
+            return if count == 0 {
+                Ok(None)
+            } else {
+                Err(MessageError::InvalidField)
+            };
+        }
+        let kind = AlgorithmKind::from_code(code).ok_or(MessageError::UnknownAlgorithm(code))?;
+        let n = kind.params().len();
+        if count as usize != n || n > MAX_ALGORITHM_PARAMS {
+            return Err(MessageError::AlgorithmParamCount { kind, got: count });
+        }
+        let mut values = [0.0; MAX_ALGORITHM_PARAMS];
+        for v in values.iter_mut().take(n) {
+            *v = r.f32()?;
+        }
+        Ok(Some(Self { kind, values }))
+    }
+}
+
 /// Everything needed to build the same [`Config`] on both ends (`Configure`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinkConfig {
@@ -166,6 +300,10 @@ pub struct LinkConfig {
     pub fire_gate_mps: f32,
     /// What drives the device's fire line.
     pub fire_policy: FirePolicy,
+    /// The fire algorithm the device runs beside the evaluator
+    /// (`Sensor<Algorithm>`, latched per event); when given, its decision
+    /// drives the fire line too, and every `Status` carries its fire step.
+    pub algorithm: Option<LinkAlgorithm>,
 }
 
 impl LinkConfig {
@@ -195,7 +333,15 @@ impl LinkConfig {
             max_event_s: config.max_event_s,
             fire_gate_mps: config.fire_gate_mps,
             fire_policy: FirePolicy::default(),
+            algorithm: None,
         })
+    }
+
+    /// Sets the fire algorithm the device runs.
+    #[must_use]
+    pub fn with_algorithm(mut self, algorithm: &Algorithm) -> Self {
+        self.algorithm = Some(LinkAlgorithm::from_algorithm(algorithm));
+        self
     }
 
     /// Sets the fire policy.
@@ -263,6 +409,7 @@ impl LinkConfig {
         for &c in used {
             w.f32(c);
         }
+        LinkAlgorithm::write(self.algorithm.as_ref(), w);
     }
 
     fn read(r: &mut Reader<'_>) -> Result<Self, MessageError> {
@@ -308,6 +455,7 @@ impl LinkConfig {
         for c in clearances_m.iter_mut().take(count as usize) {
             *c = r.f32()?;
         }
+        let algorithm = LinkAlgorithm::read(r)?;
         Ok(Self {
             sample_period_s,
             unit,
@@ -327,6 +475,7 @@ impl LinkConfig {
                 on_predictor: flags & 0b10 != 0,
                 on_command: flags & 0b100 != 0,
             },
+            algorithm,
         })
     }
 }
@@ -494,6 +643,12 @@ pub struct Status {
     pub delta_v_mps: f32,
     /// Step of the fire command recorded by the evaluator.
     pub fire_step: Option<u32>,
+    /// The configured fire algorithm's latched fire step in the current (or
+    /// last) event (`Sensor::fire_step`); `None` before it fired or without
+    /// an algorithm.
+    pub sensor_fire_step: Option<u32>,
+    /// The fire algorithm the device runs (`None`: none configured).
+    pub algorithm: Option<AlgorithmKind>,
     /// Fire-line pulses since configuration (should never exceed events).
     pub fire_pulses: u32,
     /// Events started since configuration or reset.
@@ -563,6 +718,8 @@ impl Status {
         w.f32(self.travel_m);
         w.f32(self.delta_v_mps);
         w.opt_u32(self.fire_step);
+        w.opt_u32(self.sensor_fire_step);
+        w.u8(self.algorithm.map_or(0, AlgorithmKind::code));
         w.u32(self.fire_pulses);
         w.u32(self.events);
         let f = &self.faults;
@@ -598,6 +755,11 @@ impl Status {
         let travel_m = r.f32()?;
         let delta_v_mps = r.f32()?;
         let fire_step = r.opt_u32()?;
+        let sensor_fire_step = r.opt_u32()?;
+        let algorithm = match r.u8()? {
+            0 => None,
+            c => Some(AlgorithmKind::from_code(c).ok_or(MessageError::UnknownAlgorithm(c))?),
+        };
         let fire_pulses = r.u32()?;
         let events = r.u32()?;
         let faults = FaultCounters {
@@ -637,6 +799,8 @@ impl Status {
             travel_m,
             delta_v_mps,
             fire_step,
+            sensor_fire_step,
+            algorithm,
             fire_pulses,
             events,
             faults,
@@ -666,6 +830,12 @@ pub enum ErrorCode {
     UnsupportedVersion = 5,
     /// An unknown or device-to-host kind; the detail is the kind byte.
     UnsupportedKind = 6,
+    /// A `Configure` named an unknown fire algorithm; the detail is its code.
+    UnknownAlgorithm = 7,
+    /// A `Configure`'s fire algorithm parameters were refused; the detail is
+    /// the index of the first parameter out of range in the table, or
+    /// `0xff` for a parameter count that is not the table's.
+    AlgorithmRejected = 8,
 }
 
 impl ErrorCode {
@@ -677,6 +847,8 @@ impl ErrorCode {
             4 => ErrorCode::Malformed,
             5 => ErrorCode::UnsupportedVersion,
             6 => ErrorCode::UnsupportedKind,
+            7 => ErrorCode::UnknownAlgorithm,
+            8 => ErrorCode::AlgorithmRejected,
             _ => return None,
         })
     }
@@ -691,6 +863,8 @@ impl core::fmt::Display for ErrorCode {
             ErrorCode::Malformed => "malformed message",
             ErrorCode::UnsupportedVersion => "unsupported protocol version",
             ErrorCode::UnsupportedKind => "unsupported message kind",
+            ErrorCode::UnknownAlgorithm => "unknown fire algorithm",
+            ErrorCode::AlgorithmRejected => "fire algorithm parameter rejected",
         })
     }
 }
@@ -713,6 +887,17 @@ impl ErrorReport {
             ack_seq,
             code: ErrorCode::ConfigRejected,
             detail: e as u8,
+        }
+    }
+}
+
+impl ErrorReport {
+    /// Fire algorithm parameters refused by the device.
+    pub fn algorithm_rejected(ack_seq: u16, e: AlgorithmRejected) -> Self {
+        Self {
+            ack_seq,
+            code: ErrorCode::AlgorithmRejected,
+            detail: e.index,
         }
     }
 }

@@ -56,7 +56,9 @@ impl LinkStats {
             MessageError::Length => bump(&mut self.length_errors, 1),
             MessageError::Version(_)
             | MessageError::UnknownKind(_)
-            | MessageError::InvalidField => {
+            | MessageError::InvalidField
+            | MessageError::UnknownAlgorithm(_)
+            | MessageError::AlgorithmParamCount { .. } => {
                 bump(&mut self.malformed, 1);
             }
         }

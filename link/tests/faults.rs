@@ -499,7 +499,11 @@ proptest! {
     #[test]
     fn lossy_session_recovers_exactly(seed in 1u64.., per_mille in 20u64..150) {
         let samples = pulse();
-        let config = LinkConfig::from_config(&Config::<2>::new(1.0e-4).with_clearances(&[0.127, 0.1524])).unwrap();
+        // With a fire algorithm: its latched step survives the losses too.
+        let algorithm: rttf_core::sensing::Algorithm = "window:window=0.01,threshold=1.5".parse().unwrap();
+        let config = LinkConfig::from_config(&Config::<2>::new(1.0e-4).with_clearances(&[0.127, 0.1524]))
+            .unwrap()
+            .with_algorithm(&algorithm);
         let options = ReplayOptions { block_len: 13, fire_after: Some(300) };
         let policy = SessionPolicy { idle_polls: 1, retries: 30 };
 
@@ -520,6 +524,8 @@ proptest! {
         prop_assert_eq!(got.step_index, want.step_index);
         prop_assert_eq!(got.travel_m.to_bits(), want.travel_m.to_bits());
         prop_assert_eq!(got.fire_step, want.fire_step);
+        prop_assert_eq!(got.sensor_fire_step, want.sensor_fire_step);
+        prop_assert!(want.sensor_fire_step.is_some());
         prop_assert_eq!(got.clearances(), want.clearances());
         prop_assert_eq!(got.next_sample as usize, samples.len());
         // Faults were seen.
@@ -560,4 +566,53 @@ fn loopback_replay_matches_the_evaluator_bit_for_bit() {
     let r1 = got.clearances()[1].rttf_s.unwrap();
     assert!((r0 - 0.0308).abs() < 1e-4, "{r0}");
     assert!((r1 - 0.0349).abs() < 1e-4, "{r1}");
+}
+
+#[test]
+fn loopback_runs_the_configured_algorithm_latched() {
+    use rttf_core::sensing::{Algorithm, AlgorithmKind, Sensor};
+    let samples = pulse();
+    let core = Config::<2>::new(1.0e-4).with_clearances(&[0.127, 0.1524]);
+    for kind in AlgorithmKind::ALL {
+        let algorithm = Algorithm::new(kind);
+        let mut ev = rttf_core::Evaluator::new(&core).unwrap();
+        let mut sensor = Sensor::new(algorithm.clone());
+        for &x in &samples {
+            ev.step(x);
+            if sensor.update(&ev) && ev.fire_step().is_none() {
+                ev.command_fire();
+            }
+        }
+        let config = LinkConfig::from_config(&core)
+            .unwrap()
+            .with_algorithm(&algorithm);
+        let mut session = HostSession::new(
+            Loopback::new(EvaluatorApp::<2>::new()),
+            SessionPolicy::default(),
+            4,
+        );
+        let got = session
+            .replay(&config, &samples, &ReplayOptions::default(), |_, _| {})
+            .unwrap();
+        assert_eq!(got.algorithm, Some(kind));
+        assert_eq!(got.sensor_fire_step, sensor.fire_step(), "{kind}");
+        assert_eq!(got.fire_step, ev.fire_step(), "{kind}");
+    }
+    // An out-of-range parameter is refused with its index.
+    let mut wire = rttf_link::LinkAlgorithm::defaults(AlgorithmKind::Window);
+    wire.values[0] = 10.0;
+    let mut config = LinkConfig::from_config(&core).unwrap();
+    config.algorithm = Some(wire);
+    let mut session = HostSession::new(
+        Loopback::new(EvaluatorApp::<2>::new()),
+        SessionPolicy::default(),
+        5,
+    );
+    match session.configure(&config) {
+        Err(rttf_link::SessionError::Refused(e)) => {
+            assert_eq!(e.code, ErrorCode::AlgorithmRejected);
+            assert_eq!(e.detail, 0);
+        }
+        other => panic!("{other:?}"),
+    }
 }

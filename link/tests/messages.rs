@@ -1,11 +1,12 @@
 //! Round trips of every message, and the configuration carried bit-exactly.
 
 use proptest::prelude::*;
+use rttf_core::sensing::{Algorithm, AlgorithmKind};
 use rttf_core::{AccelUnit, Config, Evaluator, FaultCounters, SignConvention, TimeOrigin};
 use rttf_link::{
-    ClearanceStatus, ErrorCode, ErrorReport, FirePolicy, LinkConfig, LinkPhase, LinkStats,
-    MAX_CLEARANCES, MAX_SAMPLES_PER_FRAME, MAX_WIRE_LEN, Message, SampleBlock, Status, WireError,
-    decode_wire, frame::MAX_FRAME_LEN,
+    ClearanceStatus, ErrorCode, ErrorReport, FirePolicy, LinkAlgorithm, LinkConfig, LinkPhase,
+    LinkStats, MAX_ALGORITHM_PARAMS, MAX_CLEARANCES, MAX_SAMPLES_PER_FRAME, MAX_WIRE_LEN, Message,
+    MessageError, SampleBlock, Status, WireError, decode_wire, frame::MAX_FRAME_LEN,
 };
 
 fn round_trip(seq: u16, msg: &Message) -> (u16, Message) {
@@ -34,6 +35,23 @@ fn finite() -> impl Strategy<Value = f32> {
     prop::num::f32::NORMAL | prop::num::f32::ZERO | prop::num::f32::SUBNORMAL
 }
 
+fn any_kind() -> impl Strategy<Value = AlgorithmKind> {
+    prop::sample::select(AlgorithmKind::ALL.to_vec())
+}
+
+prop_compose! {
+    /// Any kind with any finite values (the link carries them; the device
+    /// range-checks).
+    fn any_link_algorithm()(
+        kind in any_kind(), v in prop::array::uniform8(finite()),
+    ) -> LinkAlgorithm {
+        let mut values = [0.0; MAX_ALGORITHM_PARAMS];
+        let n = kind.params().len();
+        values[..n].copy_from_slice(&v[..n]);
+        LinkAlgorithm { kind, values }
+    }
+}
+
 prop_compose! {
     fn any_link_config()(
         f in prop::array::uniform9(finite()),
@@ -42,6 +60,7 @@ prop_compose! {
         count in 1u8..=MAX_CLEARANCES as u8,
         cl in prop::array::uniform8(finite()),
         on_predictor in any::<bool>(), on_command in any::<bool>(),
+        algorithm in prop::option::of(any_link_algorithm()),
     ) -> LinkConfig {
         let mut clearances_m = [0.0; MAX_CLEARANCES];
         clearances_m[..count as usize].copy_from_slice(&cl[..count as usize]);
@@ -51,6 +70,7 @@ prop_compose! {
             event_threshold_mps2: f[3], debounce_s: f[4], end_quiet_s: f[5], max_event_s: f[6],
             fire_gate_mps: f[7],
             fire_policy: FirePolicy { on_predictor, on_command },
+            algorithm,
         }
     }
 }
@@ -81,6 +101,8 @@ prop_compose! {
         flags in any::<(bool, bool, bool)>(), masks in any::<(u8, u8)>(),
         kin in (finite(), finite()),
         fire_step in prop::option::of(0u32..u32::MAX),
+        sensor_fire_step in prop::option::of(0u32..u32::MAX),
+        algorithm in prop::option::of(any_kind()),
         counts in prop::collection::vec(any::<u32>(), 8),
         link in prop::collection::vec(any::<u32>(), 10),
         cl in prop::collection::vec(any_clearance(), 0..=MAX_CLEARANCES),
@@ -91,7 +113,7 @@ prop_compose! {
             ack_seq: head.0, session: head.1, next_sample: head.2, step_index: head.3, phase,
             degraded: flags.0, fire_line_active: flags.1, fired: flags.2,
             reached_mask: masks.0, fire_required_mask: masks.1,
-            travel_m: kin.0, delta_v_mps: kin.1, fire_step,
+            travel_m: kin.0, delta_v_mps: kin.1, fire_step, sensor_fire_step, algorithm,
             fire_pulses: counts[0], events: counts[1],
             faults: FaultCounters {
                 nan: counts[2], infinite: counts[3], saturated: counts[4],
@@ -118,6 +140,8 @@ fn any_error_code() -> impl Strategy<Value = ErrorCode> {
         Just(ErrorCode::Malformed),
         Just(ErrorCode::UnsupportedVersion),
         Just(ErrorCode::UnsupportedKind),
+        Just(ErrorCode::UnknownAlgorithm),
+        Just(ErrorCode::AlgorithmRejected),
     ]
 }
 
@@ -258,10 +282,74 @@ fn undecodable_frames() {
             0x42
         )))
     );
+    // A version 1 frame (before the fire algorithm) is refused, typed.
     let mut bad = raw[..len].to_vec();
-    bad[0] = 2;
+    bad[0] = 1;
     assert_eq!(
         decode_wire(&reseal(&bad)),
-        Err(WireError::Message(rttf_link::MessageError::Version(2)))
+        Err(WireError::Message(rttf_link::MessageError::Version(1)))
     );
+
+    // The fire algorithm's decode errors are typed: an unknown code, and a
+    // parameter count that is not the table's.
+    let config = LinkConfig::from_config(&Config::<1>::new(1.0e-4))
+        .unwrap()
+        .with_algorithm(&Algorithm::new(AlgorithmKind::Window));
+    let n = Message::Configure { session: 5, config }
+        .encode(4, &mut out)
+        .unwrap();
+    let len = cobs::decode(&out[..n - 1], &mut raw).unwrap().frame_size();
+    // Layout: 4 header, 4 session, 36 f32, 5 bytes, 1 clearance, then code,
+    // count, 2 parameters, 4 CRC.
+    let code_at = 4 + 4 + 36 + 5 + 4;
+    assert_eq!(raw[code_at], AlgorithmKind::Window.code());
+    assert_eq!(raw[code_at + 1], 2);
+    assert_eq!(len, code_at + 2 + 8 + 4);
+    let mut bad = raw[..len].to_vec();
+    bad[code_at] = 0x33;
+    assert_eq!(
+        decode_wire(&reseal(&bad)),
+        Err(WireError::Message(MessageError::UnknownAlgorithm(0x33)))
+    );
+    let mut bad = raw[..len].to_vec();
+    bad[code_at + 1] = 3;
+    assert_eq!(
+        decode_wire(&reseal(&bad)),
+        Err(WireError::Message(MessageError::AlgorithmParamCount {
+            kind: AlgorithmKind::Window,
+            got: 3
+        }))
+    );
+    // "No algorithm" with parameters is malformed.
+    let mut bad = raw[..len].to_vec();
+    bad[code_at] = 0;
+    assert_eq!(
+        decode_wire(&reseal(&bad)),
+        Err(WireError::Message(MessageError::InvalidField))
+    );
+}
+
+#[test]
+fn every_algorithm_survives_the_link() {
+    for kind in AlgorithmKind::ALL {
+        // Non-default values, in range: the midpoint of each row.
+        let mut a = Algorithm::new(kind);
+        for (i, p) in kind.params().iter().enumerate() {
+            a.set_index(i, 0.5 * (p.min + p.max)).unwrap();
+        }
+        let config = LinkConfig::from_config(&Config::<1>::new(1.0e-4))
+            .unwrap()
+            .with_algorithm(&a);
+        let (_, back) = round_trip(1, &Message::Configure { session: 2, config });
+        let Message::Configure { config: back, .. } = back else {
+            panic!()
+        };
+        let wire = back.algorithm.unwrap();
+        assert_eq!(wire.params().len(), kind.params().len());
+        assert_eq!(wire.to_algorithm().unwrap(), a, "{kind}");
+    }
+    // Out of range: refused with the index of the parameter.
+    let mut wire = LinkAlgorithm::defaults(AlgorithmKind::Window);
+    wire.values[1] = -1.0;
+    assert_eq!(wire.to_algorithm().unwrap_err().index, 1);
 }

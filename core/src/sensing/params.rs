@@ -54,16 +54,23 @@ impl Param {
 }
 
 /// A built-in algorithm's name.
+///
+/// The discriminants are the algorithm's stable code
+/// ([`AlgorithmKind::code`]): the byte the replay link carries in its
+/// `Configure` and the `RTTF_ALGORITHM_*` value of the C interface. 0 is
+/// never a kind ("no algorithm" on the link); a new kind takes the next
+/// free code, and no code is ever reused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
 pub enum AlgorithmKind {
-    /// `dv-gate`: the evaluator's reference predictor ([`DvGate`]).
-    DvGate,
-    /// `window`: moving-window velocity change threshold ([`Window`]).
-    Window,
-    /// `predicted`: predicted displacement gated by severity ([`Predicted`]).
-    Predicted,
-    /// `immunity`: velocity–displacement immunity box ([`Immunity`]).
-    Immunity,
+    /// `dv-gate`: the evaluator's reference predictor ([`DvGate`]). Code 1.
+    DvGate = 1,
+    /// `window`: moving-window velocity change threshold ([`Window`]). Code 2.
+    Window = 2,
+    /// `predicted`: predicted displacement gated by severity ([`Predicted`]). Code 3.
+    Predicted = 3,
+    /// `immunity`: velocity–displacement immunity box ([`Immunity`]). Code 4.
+    Immunity = 4,
 }
 
 impl AlgorithmKind {
@@ -74,6 +81,34 @@ impl AlgorithmKind {
         AlgorithmKind::Predicted,
         AlgorithmKind::Immunity,
     ];
+
+    /// Most parameters any built-in has (the longest table).
+    pub const MAX_PARAMS: usize = max_params();
+
+    /// The stable code (the discriminant): 1 `dv-gate`, 2 `window`,
+    /// 3 `predicted`, 4 `immunity`.
+    ///
+    /// ```
+    /// use rttf_core::sensing::AlgorithmKind;
+    /// for k in AlgorithmKind::ALL {
+    ///     assert_eq!(AlgorithmKind::from_code(k.code()), Some(k));
+    /// }
+    /// assert_eq!(AlgorithmKind::from_code(0), None);
+    /// ```
+    pub const fn code(self) -> u8 {
+        self as u8
+    }
+
+    /// The kind of a code, `None` for 0 and unknown codes.
+    pub const fn from_code(code: u8) -> Option<Self> {
+        match code {
+            1 => Some(AlgorithmKind::DvGate),
+            2 => Some(AlgorithmKind::Window),
+            3 => Some(AlgorithmKind::Predicted),
+            4 => Some(AlgorithmKind::Immunity),
+            _ => None,
+        }
+    }
 
     /// The name: `dv-gate`, `window`, `predicted` or `immunity`.
     pub const fn name(self) -> &'static str {
@@ -141,6 +176,19 @@ impl core::fmt::Display for AlgorithmKind {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str(self.name())
     }
+}
+
+const fn max_params() -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < AlgorithmKind::ALL.len() {
+        let k = AlgorithmKind::ALL[i].params().len();
+        if k > n {
+            n = k;
+        }
+        i += 1;
+    }
+    n
 }
 
 /// A parameter or algorithm specification that cannot be used.
@@ -318,6 +366,27 @@ impl Algorithm {
         }
     }
 
+    /// The values of the parameters, in table order ([`AlgorithmKind::params`]).
+    pub fn param_values(&self) -> &[f32] {
+        self.values()
+    }
+
+    /// Sets the parameter at `index` of the table (value in its SI unit)
+    /// after checking its range; resets the algorithm. On an error nothing
+    /// changes.
+    pub fn set_index(&mut self, index: usize, value: f32) -> Result<(), ParamError> {
+        let kind = self.kind();
+        let value = check(kind, index, value)?;
+        match self {
+            Algorithm::DvGate(a) => a.set_value(index, value),
+            Algorithm::Window(a) => a.set_value(index, value),
+            Algorithm::Predicted(a) => a.set_value(index, value),
+            Algorithm::Immunity(a) => a.set_value(index, value),
+        }
+        self.reset();
+        Ok(())
+    }
+
     /// The value of parameter `name`, in its SI unit.
     pub fn get(&self, name: &str) -> Option<f32> {
         let i = self.kind().params().iter().position(|p| p.name == name)?;
@@ -333,15 +402,7 @@ impl Algorithm {
             .iter()
             .position(|p| p.name == name)
             .ok_or(ParamError::UnknownParameter { algorithm: kind })?;
-        let value = check(kind, i, value)?;
-        match self {
-            Algorithm::DvGate(a) => a.set_value(i, value),
-            Algorithm::Window(a) => a.set_value(i, value),
-            Algorithm::Predicted(a) => a.set_value(i, value),
-            Algorithm::Immunity(a) => a.set_value(i, value),
-        }
-        self.reset();
-        Ok(())
+        self.set_index(i, value)
     }
 
     /// An algorithm from a specification `NAME` or `NAME:k=v,k=v,...`
