@@ -1,5 +1,7 @@
 //! Generates the self-test pulse (compiled into flash) with its closed-form
-//! RTTF, and passes the linker script on the target.
+//! RTTF and the fire step of the self-test's fire algorithm computed here on
+//! the host (with the same `rttf-core`), and passes the linker script on the
+//! target.
 
 use std::env;
 use std::f64::consts::PI;
@@ -17,6 +19,29 @@ const PERIOD_S: f64 = 1.0e-4;
 const SAMPLES: usize = 1600;
 const INFLATION_S: f64 = 0.030;
 const CLEARANCES_M: [f64; 2] = [5.0 * 0.0254, 6.0 * 0.0254];
+/// The self-test's fire algorithm: `window` with its table defaults
+/// (10 ms, 1.0 m/s).
+const ALGORITHM_SPEC: &str = "window";
+
+/// The fire step of [`ALGORITHM_SPEC`] on `pulse_g`, computed on the host:
+/// the evaluator as the self-test configures it (its full scale, 200 g, is
+/// never reached by this 16 g pulse; a host test checks the two agree),
+/// the sensor latched, first fire of the event.
+fn host_fire_step(pulse_g: &[f32]) -> u32 {
+    use rttf_core::sensing::{Algorithm, Sensor};
+    let clearances = CLEARANCES_M.map(|c| c as f32);
+    let config = rttf_core::Config::<2>::new(PERIOD_S as f32).with_clearances(&clearances);
+    let mut ev = rttf_core::Evaluator::new(&config).expect("self-test configuration");
+    let algorithm: Algorithm = ALGORITHM_SPEC.parse().expect("self-test algorithm");
+    let mut sensor = Sensor::new(algorithm);
+    for &x in pulse_g {
+        ev.step(x);
+        sensor.update(&ev);
+    }
+    sensor
+        .fire_step()
+        .expect("the self-test algorithm fires on the pulse")
+}
 
 /// `p - sin p = target` for p in (0, 2 pi), by Newton from a bracketed start.
 fn solve_p(target: f64) -> f64 {
@@ -75,6 +100,7 @@ fn main() {
         "/// The pulse, vehicle x acceleration in g (SAE J211: negative), {SAMPLES} samples at 10 kHz.\npub static PULSE_G: [f32; {SAMPLES}] = ["
     )
     .unwrap();
+    let mut pulse = Vec::with_capacity(SAMPLES);
     for i in 0..SAMPLES {
         let t = i as f64 * PERIOD_S;
         // Halfsine deceleration v0 w sin(w t) until the vehicle leaves the
@@ -85,12 +111,42 @@ fn main() {
             0.0
         };
         let a_g = (-d / G0) as f32;
+        pulse.push(a_g);
         write!(src, "{a_g:?},").unwrap();
         if i % 8 == 7 {
             src.push('\n');
         }
     }
     src.push_str("];\n");
+    writeln!(
+        src,
+        "/// The self-test's fire algorithm (`NAME[:k=v,...]`, SI).\npub const ALGORITHM_SPEC: &str = {ALGORITHM_SPEC:?};"
+    )
+    .unwrap();
+    writeln!(
+        src,
+        "/// Its latched fire step on [`PULSE_G`], computed on the host by the build script.\npub const EXPECTED_FIRE_STEP: u32 = {};",
+        host_fire_step(&pulse)
+    )
+    .unwrap();
+    // The firmware builds the algorithm from its code and the parameter
+    // values (no text parsing on the target: the float parser alone is
+    // 20 KB of flash).
+    let algorithm: rttf_core::sensing::Algorithm =
+        ALGORITHM_SPEC.parse().expect("self-test algorithm");
+    writeln!(
+        src,
+        "/// [`ALGORITHM_SPEC`]'s kind code (`AlgorithmKind::code`).\npub const ALGORITHM_CODE: u8 = {};",
+        algorithm.kind().code()
+    )
+    .unwrap();
+    writeln!(
+        src,
+        "/// [`ALGORITHM_SPEC`]'s parameter values, in table order, SI.\npub const ALGORITHM_PARAMS: [f32; {}] = {:?};",
+        algorithm.param_values().len(),
+        algorithm.param_values()
+    )
+    .unwrap();
     fs::write(out.join("pulse.rs"), src).expect("write pulse.rs");
 
     // The linker script, on the target only.
@@ -101,4 +157,5 @@ fn main() {
     }
     println!("cargo:rerun-if-changed=memory.x");
     println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-changed=../../core/src");
 }

@@ -1,9 +1,10 @@
-//! The evaluator and the fire line together.
+//! The evaluator, the fire algorithm and the fire line together.
 
 use embedded_hal::digital::OutputPin;
 use heapless::spsc::Consumer;
+use rttf_core::sensing::{Algorithm, Sensor};
 use rttf_core::{Config, ConfigError, Evaluator, Phase, StepOutcome};
-use rttf_link::{Application, FirePolicy, LinkConfig, LinkPhase, Refusal, Status};
+use rttf_link::{Application, ErrorCode, FirePolicy, LinkConfig, LinkPhase, Refusal, Status};
 
 use crate::fire::{FireControl, FireState};
 use crate::sampler::Sample;
@@ -60,9 +61,17 @@ fn hold_samples(hold_s: f32, period_s: f32) -> u32 {
     }
 }
 
-/// The firmware: evaluator, fire line, policy, counters.
+/// The firmware: evaluator, fire algorithm, fire line, policy, counters.
+///
+/// When a fire algorithm is set ([`Firmware::set_algorithm`]), it runs as
+/// a latched [`Sensor`] beside the evaluator on every sample and gap (fed
+/// [`Evaluator::sensing_input`], so only inside an event), and its first
+/// fire decision of an event drives the fire line, beside the predictor and
+/// the link's command as the [`FirePolicy`] says; the line is driven once
+/// per event whichever comes first.
 pub struct Firmware<const N: usize, P> {
     ev: Evaluator<N>,
+    sensor: Option<Sensor<Algorithm>>,
     fire: FireControl<P>,
     settings: FireSettings,
     counters: FirmwareCounters,
@@ -75,6 +84,7 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
         let hold = hold_samples(settings.hold_s, config.sample_period_s);
         Ok(Self {
             ev,
+            sensor: None,
             fire: FireControl::new(pin, hold),
             settings,
             counters: FirmwareCounters::default(),
@@ -89,6 +99,9 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
         policy: FirePolicy,
     ) -> Result<(), ConfigError> {
         self.ev = Evaluator::new(config)?;
+        if let Some(s) = self.sensor.as_mut() {
+            s.reset();
+        }
         self.settings.policy = policy;
         self.counters = FirmwareCounters::default();
         // The hold time is kept in seconds: recount it at the new rate.
@@ -98,9 +111,24 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
         Ok(())
     }
 
-    /// Resets the evaluator (event and counters) and re-arms the fire line.
+    /// Sets (or removes) the fire algorithm; it starts with the next event
+    /// (the sensor starts unfired).
+    pub fn set_algorithm(&mut self, algorithm: Option<Algorithm>) {
+        self.sensor = algorithm.map(Sensor::new);
+    }
+
+    /// The fire algorithm's sensor, when one is set.
+    pub fn sensor(&self) -> Option<&Sensor<Algorithm>> {
+        self.sensor.as_ref()
+    }
+
+    /// Resets the evaluator (event and counters), the sensor, and re-arms
+    /// the fire line.
     pub fn reset(&mut self) {
         self.ev.reset();
+        if let Some(s) = self.sensor.as_mut() {
+            s.reset();
+        }
         self.counters = FirmwareCounters::default();
         self.fire.rearm();
     }
@@ -153,10 +181,14 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
     #[inline]
     fn after(&mut self, out: StepOutcome, elapsed: u32) {
         self.fire.tick(elapsed, out.event_ended);
-        if self.settings.policy.on_predictor
-            && self.ev.fire_required()
-            && self.fire.state() == FireState::Armed
-        {
+        // The sensor sees only in-event steps (`sensing_input`), so it is
+        // fed only then; outside an event it would only report its latch.
+        let sensed = match self.sensor.as_mut() {
+            Some(s) if self.ev.phase() == Phase::InEvent => s.update(&self.ev),
+            _ => false,
+        };
+        let predicted = self.settings.policy.on_predictor && self.ev.fire_required();
+        if (sensed || predicted) && self.fire.state() == FireState::Armed {
             self.try_fire();
         }
     }
@@ -206,6 +238,10 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
         s.fired = self.ev.fire_step().is_some();
         s.fire_pulses = self.fire.pulses();
         s.fire_ignored = self.counters.fire_ignored;
+        if let Some(sensor) = &self.sensor {
+            s.sensor_fire_step = sensor.fire_step();
+            s.algorithm = Some(sensor.algorithm().kind());
+        }
         s
     }
 }
@@ -244,22 +280,23 @@ impl<const N: usize, P: OutputPin> ReplayApp<N, P> {
 
 impl<const N: usize, P: OutputPin> Application for ReplayApp<N, P> {
     fn configure(&mut self, config: &LinkConfig) -> Result<(), Refusal> {
-        match self
-            .fw
+        self.configured = false;
+        let algorithm = match &config.algorithm {
+            None => None,
+            Some(a) => Some(a.to_algorithm().map_err(|e| Refusal {
+                code: ErrorCode::AlgorithmRejected,
+                detail: e.index,
+            })?),
+        };
+        self.fw
             .reconfigure(&config.to_config::<N>(), config.fire_policy)
-        {
-            Ok(()) => {
-                self.configured = true;
-                Ok(())
-            }
-            Err(e) => {
-                self.configured = false;
-                Err(Refusal {
-                    code: rttf_link::ErrorCode::ConfigRejected,
-                    detail: e as u8,
-                })
-            }
-        }
+            .map_err(|e| Refusal {
+                code: ErrorCode::ConfigRejected,
+                detail: e as u8,
+            })?;
+        self.fw.set_algorithm(algorithm);
+        self.configured = true;
+        Ok(())
     }
 
     fn samples(&mut self, missing_before: u32, samples: &[f32]) -> Result<(), Refusal> {

@@ -71,3 +71,54 @@ fn replay_matches_the_core_and_fires_on_command() {
         Err(SessionError::Refused(e)) if e.code == ErrorCode::ConfigRejected
     ));
 }
+
+/// The configured fire algorithm runs on the device, latched, and drives
+/// the fire line once; its fire step is the host's `Sensor` over the same
+/// evaluator, for every built-in.
+#[test]
+fn configured_algorithm_drives_the_fire_line() {
+    use rttf_core::sensing::{Algorithm, AlgorithmKind, Sensor};
+    let samples = spring_mass(14.0 * 0.447_04, 0.254, 1600);
+    let core = Config::<2>::new(1.0e-4).with_clearances(&[0.127, 0.1524]);
+    for kind in AlgorithmKind::ALL {
+        let algorithm = Algorithm::new(kind);
+        let mut ev = Evaluator::new(&core).unwrap();
+        let mut sensor = Sensor::new(algorithm.clone());
+        for &x in &samples {
+            ev.step(x);
+            if sensor.update(&ev) && ev.fire_step().is_none() {
+                ev.command_fire();
+            }
+        }
+        let log = LogPin::default();
+        let mut session = HostSession::new(device(&log), SessionPolicy::default(), 7);
+        let config = LinkConfig::from_config(&core)
+            .unwrap()
+            .with_fire_policy(FirePolicy {
+                on_predictor: false,
+                on_command: false,
+            })
+            .with_algorithm(&algorithm);
+        let got = session
+            .replay(&config, &samples, &ReplayOptions::default(), |_, _| {})
+            .unwrap();
+        assert_eq!(got.algorithm, Some(kind));
+        assert_eq!(got.sensor_fire_step, sensor.fire_step(), "{kind}");
+        assert!(got.sensor_fire_step.is_some(), "{kind} never fired");
+        assert_eq!(got.fire_step, got.sensor_fire_step, "{kind}");
+        assert_eq!(got.fire_pulses, 1, "{kind}");
+        assert_eq!(*log.0.borrow(), vec![false, true, false], "{kind}");
+        assert_eq!(got.clearances(), Status::from_evaluator(&ev).clearances());
+    }
+    // A parameter out of range is refused with its index.
+    let log = LogPin::default();
+    let mut session = HostSession::new(device(&log), SessionPolicy::default(), 8);
+    let mut wire = rttf_link::LinkAlgorithm::defaults(AlgorithmKind::Immunity);
+    wire.values[1] = f32::NAN;
+    let mut config = LinkConfig::from_config(&core).unwrap();
+    config.algorithm = Some(wire);
+    assert!(matches!(
+        session.configure(&config),
+        Err(SessionError::Refused(e)) if e.code == ErrorCode::AlgorithmRejected && e.detail == 1
+    ));
+}

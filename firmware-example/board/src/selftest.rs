@@ -1,15 +1,21 @@
 //! The built-in self-test: the pulse in flash through the whole firmware
-//! path (sensor read, queue, evaluator, fire line), checked against the
-//! closed-form RTTF.
+//! path (sensor read, queue, evaluator, fire algorithm, fire line), checked
+//! against the closed-form RTTF and against the fire algorithm's step
+//! computed on the host by the build script.
 
 use core::convert::Infallible;
 
 use embedded_hal::digital::OutputPin;
-use rttf_core::{Config, Phase};
+use rttf_core::sensing::{Algorithm, AlgorithmKind};
+use rttf_core::{Config, ConfigError, Phase};
 use rttf_firmware::adxl375::FULL_SCALE_G;
-use rttf_firmware::{Firmware, VehicleAccelerometer};
+use rttf_firmware::{FireSettings, Firmware, VehicleAccelerometer};
+use rttf_link::FirePolicy;
 
-use crate::pulse::{CLEARANCES_M, EXPECTED_RTTF_S, PERIOD_S, PULSE_G};
+use crate::pulse::{
+    ALGORITHM_CODE, ALGORITHM_PARAMS, CLEARANCES_M, EXPECTED_FIRE_STEP, EXPECTED_RTTF_S, PERIOD_S,
+    PULSE_G,
+};
 
 /// Samples streamed.
 pub const SAMPLES: u32 = PULSE_G.len() as u32;
@@ -40,6 +46,37 @@ pub fn config() -> Config<2> {
         .with_full_scale(FULL_SCALE_G)
 }
 
+/// The self-test's fire algorithm ([`crate::pulse::ALGORITHM_SPEC`], the `window`
+/// defaults), built from the code and values the build script derived from
+/// the spec; `None` only if they were out of the table's range (the build
+/// script parsed and checked them, so never in practice).
+pub fn algorithm() -> Option<Algorithm> {
+    let mut a = Algorithm::new(AlgorithmKind::from_code(ALGORITHM_CODE)?);
+    for (i, &v) in ALGORITHM_PARAMS.iter().enumerate() {
+        a.set_index(i, v).ok()?;
+    }
+    Some(a)
+}
+
+/// The self-test's fire settings: the 2 ms pulse, driven by the fire
+/// algorithm alone (not the predictor, no link commands).
+pub fn settings() -> FireSettings {
+    FireSettings {
+        policy: FirePolicy {
+            on_predictor: false,
+            on_command: false,
+        },
+        ..FireSettings::default()
+    }
+}
+
+/// The self-test firmware on `pin`: [`config`], [`settings`], [`algorithm`].
+pub fn firmware<P: OutputPin>(pin: P) -> Result<Firmware<2, P>, ConfigError> {
+    let mut fw = Firmware::new(&config(), pin, settings())?;
+    fw.set_algorithm(algorithm());
+    Ok(fw)
+}
+
 /// What the firmware ended with.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outcome {
@@ -49,6 +86,8 @@ pub struct Outcome {
     pub fire_required_step: [Option<u32>; 2],
     /// Step of the fire-line pulse.
     pub fire_step: Option<u32>,
+    /// The fire algorithm's latched fire step.
+    pub sensor_fire_step: Option<u32>,
     /// Fire-line pulses.
     pub pulses: u32,
     /// Whether a fault touched the event.
@@ -72,6 +111,7 @@ pub fn outcome<P: OutputPin>(fw: &Firmware<2, P>) -> Outcome {
             c(1).and_then(|r| r.fire_required_step),
         ],
         fire_step: ev.fire_step(),
+        sensor_fire_step: fw.sensor().and_then(rttf_core::sensing::Sensor::fire_step),
         pulses: fw.fire_line().pulses(),
         degraded: ev.degraded(),
         lost: fw.counters().lost_samples,
@@ -98,10 +138,21 @@ pub enum Failure {
     Degraded,
     /// Not exactly one fire pulse.
     Pulses(u32),
+    /// The fire algorithm's step (or the fire line's) is not the one the
+    /// build script computed on the host.
+    FireStep {
+        /// The algorithm's latched step on the device.
+        sensor: Option<u32>,
+        /// The fire line's step.
+        line: Option<u32>,
+        /// Computed on the host.
+        want: u32,
+    },
 }
 
-/// The verdict: each RTTF within 0.1 ms of the closed form, no fault, and
-/// exactly one fire pulse.
+/// The verdict: each RTTF within 0.1 ms of the closed form, no fault,
+/// exactly one fire pulse, and the fire algorithm's latched step (and the
+/// fire line's) equal to the one computed on the host.
 pub fn verdict(o: &Outcome) -> Result<(), Failure> {
     for (i, (got, want)) in o.rttf_s.iter().zip(EXPECTED_RTTF_S).enumerate() {
         let got = got.ok_or(Failure::NotReached(i))?;
@@ -120,6 +171,14 @@ pub fn verdict(o: &Outcome) -> Result<(), Failure> {
     if o.pulses != 1 {
         return Err(Failure::Pulses(o.pulses));
     }
+    let want = EXPECTED_FIRE_STEP;
+    if o.sensor_fire_step != Some(want) || o.fire_step != Some(want) {
+        return Err(Failure::FireStep {
+            sensor: o.sensor_fire_step,
+            line: o.fire_step,
+            want,
+        });
+    }
     Ok(())
 }
 
@@ -128,7 +187,7 @@ mod tests {
     use super::*;
     use core::convert::Infallible;
     use heapless::spsc::Queue;
-    use rttf_firmware::{FireSettings, Sample, SampleProducer};
+    use rttf_firmware::{Sample, SampleProducer};
 
     struct Pin;
     impl embedded_hal::digital::ErrorType for Pin {
@@ -150,7 +209,7 @@ mod tests {
         let (p, mut c) = q.split();
         let mut producer = SampleProducer::new(p);
         let mut sensor = TableSensor::default();
-        let mut fw = Firmware::new(&config(), Pin, FireSettings::default()).unwrap();
+        let mut fw = firmware(Pin).unwrap();
         let mut left = SAMPLES as usize;
         while left > 0 {
             for _ in 0..queue_burst.min(left) {
@@ -171,6 +230,45 @@ mod tests {
         // The expected values are the physics notes' worked cases.
         assert!((EXPECTED_RTTF_S[0] - 0.0308).abs() < 0.05e-3);
         assert!((EXPECTED_RTTF_S[1] - 0.0349).abs() < 0.05e-3);
+        assert_eq!(o.sensor_fire_step, Some(EXPECTED_FIRE_STEP));
+    }
+
+    #[test]
+    fn the_generated_algorithm_is_the_spec() {
+        let spec: Algorithm = crate::pulse::ALGORITHM_SPEC.parse().unwrap();
+        assert_eq!(algorithm(), Some(spec));
+    }
+
+    #[test]
+    fn expected_fire_step_is_the_window_on_the_closed_form() {
+        // dv(t) = v0 (1 - cos w t); the windowed dv over W = 10 ms is
+        // v0 (cos w(t - W) - cos w t) once t > W, increasing until the
+        // pulse's middle; it first reaches 1.0 m/s at the root, found by
+        // bisection in f64. The streamed f32 step is within a sample of it.
+        let v0 = f64::from(crate::pulse::V0_MPS);
+        let w = v0 / f64::from(crate::pulse::CRUSH_M);
+        let windowed = |t: f64| {
+            let before = if t > 0.010 {
+                1.0 - (w * (t - 0.010)).cos()
+            } else {
+                0.0
+            };
+            v0 * ((1.0 - (w * t).cos()) - before)
+        };
+        let (mut lo, mut hi) = (0.0, 0.060);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if windowed(mid) >= 1.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let step = hi / f64::from(PERIOD_S);
+        assert!(
+            (f64::from(EXPECTED_FIRE_STEP) - step).abs() <= 1.0,
+            "{EXPECTED_FIRE_STEP} vs closed form {step}"
+        );
     }
 
     #[test]

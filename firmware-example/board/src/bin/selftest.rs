@@ -1,8 +1,10 @@
 //! Built-in self-test on `mps2-an386`: the SysTick interrupt "samples" the
 //! pulse in flash at 10 kHz into the sample queue, the main loop runs the
-//! firmware (evaluator and fire line), and the result is reported over
-//! semihosting. QEMU exits with success only if both RTTFs match the closed
-//! form within 0.1 ms, no sample was lost and the fire line pulsed once.
+//! firmware (evaluator, the `window` fire algorithm latched beside it, and
+//! the fire line it drives), and the result is reported over semihosting.
+//! QEMU exits with success only if both RTTFs match the closed form within
+//! 0.1 ms, no sample was lost, the fire line pulsed once, and the
+//! algorithm's fire step is the one the build script computed on the host.
 //!
 //! On the host this file builds to an empty `main` (the logic is tested in
 //! `rttf_firmware_mps2::selftest`).
@@ -22,9 +24,9 @@ mod app {
     use critical_section::Mutex;
     use heapless::spsc::Queue;
     use rttf_core::{Evaluator, StepOutcome};
-    use rttf_firmware::{FireSettings, Firmware, Sample, SampleProducer};
+    use rttf_firmware::{Firmware, Sample, SampleProducer};
     use rttf_firmware_mps2::mps2::FireLed;
-    use rttf_firmware_mps2::pulse::{EXPECTED_RTTF_S, PULSE_G};
+    use rttf_firmware_mps2::pulse::{ALGORITHM_SPEC, EXPECTED_FIRE_STEP, EXPECTED_RTTF_S, PULSE_G};
     use rttf_firmware_mps2::selftest::{self, SAMPLES, TableSensor};
 
     /// mps2-an386 system clock, Hz.
@@ -80,7 +82,7 @@ mod app {
         let Some(led) = FireLed::take() else {
             fail("fire line")
         };
-        let Ok(mut fw) = Firmware::new(&selftest::config(), led, FireSettings::default()) else {
+        let Ok(mut fw) = selftest::firmware(led) else {
             fail("configuration")
         };
         critical_section::with(|cs| {
@@ -160,6 +162,12 @@ mod app {
             fire_seen_high,
             o.phase,
             o.degraded
+        );
+        hprintln!(
+            "selftest: fire algorithm {}: fire step {:?} (computed on the host: {})",
+            ALGORITHM_SPEC,
+            o.sensor_fire_step,
+            EXPECTED_FIRE_STEP
         );
         hprintln!("selftest: Evaluator<1> alone: RTTF {:?} s", rttf1);
         hprintln!(
