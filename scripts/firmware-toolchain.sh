@@ -141,15 +141,38 @@ host_tests() {
 }
 
 # Every shipped example pulse through QEMU with `rttf-sim replay --qemu`:
-# the device's RTTF and fire step must equal the host's, step for step.
+# the device's RTTF and fire step must equal the host's, step for step;
+# then with each built-in fire algorithm configured on the device (its
+# latched fire step compared with the host's `Sensor` after every frame),
+# and the recorded real tests of ../shared/data/recorded/ when present.
+RECORDED="${RTTF_RECORDED:-$ROOT/../shared/data/recorded}"
 replay_examples() {
     [ -x "$ELF_DIR/replay" ] || build
     (cd "$ROOT" && cargo build --release --quiet -p rttf-sim)
-    local sim="$ROOT/target/release/rttf-sim" ex="$ROOT/examples/pulses"
-    timeout 300 "$sim" replay --qemu "$ELF_DIR/replay" --clearance 5in --clearance 6in \
-        "$ex"/*.csv "$ex/isomme/BARRIER14/BARRIER14.mme" "$ex/ev5/BARRIER14/BARRIER14.EV5"
+    local sim="$ROOT/target/release/rttf-sim" ex="$ROOT/examples/pulses" alg
+    local files=("$ex"/*.csv "$ex/isomme/BARRIER14/BARRIER14.mme" "$ex/ev5/BARRIER14/BARRIER14.EV5")
+    timeout 300 "$sim" replay --qemu "$ELF_DIR/replay" --clearance 5in --clearance 6in "${files[@]}"
     # The sensing algorithm's fire command, carried over the link.
     timeout 120 "$sim" replay --qemu "$ELF_DIR/replay" --fire-at 20ms "$ex/barrier_14mph_c10in_sine.csv"
+    # Each built-in algorithm on the device, driving its fire line.
+    for alg in dv-gate window predicted immunity; do
+        timeout 300 "$sim" replay --qemu "$ELF_DIR/replay" --algorithm "$alg" "${files[@]}"
+    done
+    # Recorded real tests (CSV, NHTSA EV5 folders, NHTSA per-curve TSV).
+    if [ -d "$RECORDED" ]; then
+        local rec=()
+        shopt -s nullglob
+        rec=("$RECORDED"/*.csv "$RECORDED"/*/*.EV5 "$RECORDED"/*/*tsv.*)
+        shopt -u nullglob
+        if [ "${#rec[@]}" -eq 0 ]; then
+            echo "replay-examples: no recorded files (*.csv, */*.EV5, */*tsv.*) in $RECORDED"
+        else
+            timeout 600 "$sim" replay --qemu "$ELF_DIR/replay" "${rec[@]}"
+            timeout 600 "$sim" replay --qemu "$ELF_DIR/replay" --algorithm window "${rec[@]}"
+        fi
+    else
+        echo "replay-examples: no recorded real tests: $RECORDED is absent (set RTTF_RECORDED)"
+    fi
 }
 
 measure() {

@@ -11,6 +11,8 @@
 //! * [`evaluate`]: one pulse through `rttf-core` (the same evaluator the
 //!   firmware runs), with the pulse summary and closed-form estimates.
 //! * [`report`], [`plot`]: text, JSON and CSV reports; SVG plots.
+//! * [`hil`]: hardware-in-loop replay of a prepared file with a fire
+//!   algorithm (QEMU, serial, TCP, loopback), device against host.
 //! * [`cli`], [`commands`]: the `rttf-sim` command line, one module per
 //!   subcommand; [`quantity`]: values with units (`127mm`, `14mph`).
 
@@ -18,6 +20,7 @@ pub mod cli;
 pub mod commands;
 pub mod evaluate;
 pub mod filter;
+pub mod hil;
 pub mod input;
 pub mod plot;
 pub mod pulse;

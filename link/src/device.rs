@@ -13,7 +13,7 @@
 //! }
 //! ```
 
-use rttf_core::Evaluator;
+use rttf_core::{Evaluator, Phase};
 use rttf_core::sensing::{Algorithm, Sensor};
 
 use crate::frame::{FrameDecoder, MAX_WIRE_LEN};
@@ -329,7 +329,10 @@ impl<const N: usize> EvaluatorApp<N> {
     }
 
     fn sense(ev: &mut Evaluator<N>, sensor: Option<&mut Sensor<Algorithm>>) {
+        // As the firmware: the sensor is fed only inside an event, and its
+        // decision fires once (the evaluator keeps the first fire step).
         if let Some(sensor) = sensor
+            && ev.phase() == Phase::InEvent
             && sensor.update(ev)
             && ev.fire_step().is_none()
         {
