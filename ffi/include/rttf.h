@@ -72,6 +72,27 @@
 #define RTTF_DEFAULT_INFLATION_S 0.030
 
 /**
+ * Bytes to reserve for one fire-algorithm sensor (see
+ * `rttf_sensor_storage`); checked at compile time.
+ */
+#define RTTF_SENSOR_SIZE 2048
+
+/**
+ * Alignment, in bytes, of the storage for one sensor.
+ */
+#define RTTF_SENSOR_ALIGN 8
+
+/**
+ * `RTTF_SENSOR_SIZE` in 8-byte words.
+ */
+#define RTTF_SENSOR_WORDS (RTTF_SENSOR_SIZE / 8)
+
+/**
+ * Most parameters any built-in fire algorithm has.
+ */
+#define RTTF_ALGORITHM_MAX_PARAMS 4
+
+/**
  * Result of every fallible call. `RTTF_OK` (0) is success; negative values
  * are errors (the call did nothing, outputs untouched); positive values are
  * warnings (the call did its work, and a sample fault was counted).
@@ -198,6 +219,20 @@ enum rttf_status
    * Closed-form model: the TESW centroid ratio is outside [1/3, 2/3].
    */
   RTTF_E_MODEL_CENTROID_RATIO = -34,
+  /**
+   * Fire algorithm: `kind` is not an `RTTF_ALGORITHM_*` value.
+   */
+  RTTF_E_ALGORITHM_KIND = -40,
+  /**
+   * Fire algorithm: no parameter of that name or index, or a parameter
+   * count that is neither 0 nor the length of the algorithm's table.
+   */
+  RTTF_E_ALGORITHM_PARAM = -41,
+  /**
+   * Fire algorithm: a parameter value is not finite or outside its
+   * table range.
+   */
+  RTTF_E_ALGORITHM_RANGE = -42,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -251,6 +286,13 @@ typedef uint32_t rttf_phase;
  * handle is the address of that storage) and is opaque to C.
  */
 typedef struct rttf_evaluator rttf_evaluator;
+
+/**
+ * An initialised sensor: a built-in fire algorithm with its decision
+ * latched per event (rttf-core's `Sensor<Algorithm>`). It lives in the
+ * caller's `rttf_sensor_storage` and is opaque to C.
+ */
+typedef struct rttf_sensor rttf_sensor;
 
 /**
  * Unit of the acceleration samples: one of `RTTF_UNIT_*`.
@@ -536,6 +578,56 @@ typedef struct rttf_evaluator_status {
 typedef uint32_t rttf_model_kind;
 
 /**
+ * Built-in fire algorithm: one of `RTTF_ALGORITHM_*`, rttf-core's
+ * `AlgorithmKind` codes (the replay link carries the same byte).
+ */
+typedef uint32_t rttf_algorithm_kind;
+
+/**
+ * What a fire algorithm sees at one step of an event: rttf-core's
+ * `SensingInput`, field for field, SI units, deceleration positive when
+ * the vehicle slows. The same struct is the plug-in ABI's
+ * (`rttf_algorithm.h`).
+ */
+typedef struct rttf_sensing_input {
+  /**
+   * Sample index from time zero (0 at time zero); increases by one a
+   * sample, by more over a reported gap.
+   */
+  uint32_t step;
+  /**
+   * Time from time zero, s (`step * period_s`).
+   */
+  float t_s;
+  /**
+   * Sample period, s.
+   */
+  float period_s;
+  /**
+   * Conditioned deceleration at this step, m/s^2.
+   */
+  float decel_mps2;
+  /**
+   * Velocity change since time zero, m/s.
+   */
+  float delta_v_mps;
+  /**
+   * Unbelted occupant travel relative to the vehicle since time zero, m.
+   */
+  float travel_m;
+  /**
+   * Events started since the evaluator was built or reset: a different
+   * value from the last input means a new event.
+   */
+  uint32_t event;
+  /**
+   * 1 when a fault (non-finite or saturated sample, gap) touched this
+   * event, else 0 (read as "non-zero" from C).
+   */
+  uint8_t degraded;
+} rttf_sensing_input;
+
+/**
  * Storage for one evaluator, to be reserved by the caller (statically, on
  * the stack or in a pool) and passed to `rttf_init`. Its size is
  * `RTTF_EVALUATOR_SIZE` and its alignment `RTTF_EVALUATOR_ALIGN`; the
@@ -547,6 +639,18 @@ typedef struct rttf_evaluator_storage {
    */
   uint64_t opaque[RTTF_EVALUATOR_WORDS];
 } rttf_evaluator_storage;
+
+/**
+ * Storage for one fire-algorithm sensor, reserved by the caller and passed
+ * to `rttf_sensor_init`. Size `RTTF_SENSOR_SIZE`, alignment
+ * `RTTF_SENSOR_ALIGN`; the contents are private.
+ */
+typedef struct rttf_sensor_storage {
+  /**
+   * Opaque: written only by the library.
+   */
+  uint64_t opaque[RTTF_SENSOR_WORDS];
+} rttf_sensor_storage;
 
 /**
  * Samples in multiples of standard gravity, 1 g = 9.80665 m/s^2.
@@ -619,6 +723,32 @@ typedef struct rttf_evaluator_storage {
  * Rear-loaded triangle `d = D t / T` with `dv(T) = v0`; `T = 3 c / (2 v0)`.
  */
 #define RTTF_MODEL_REAR_TRIANGLE 6
+
+/**
+ * `dv-gate`: the evaluator's reference predictor (dv above a gate and the
+ * travel projected over the inflation time reaches the clearance).
+ * Parameters: gate [m/s], clearance [m], inflation [s].
+ */
+#define RTTF_ALGORITHM_DV_GATE 1
+
+/**
+ * `window`: the velocity change over a moving window reaches a threshold.
+ * Parameters: window [s], threshold [m/s].
+ */
+#define RTTF_ALGORITHM_WINDOW 2
+
+/**
+ * `predicted`: projected travel reaches the clearance, gated by the
+ * windowed velocity change. Parameters: clearance [m], horizon [s],
+ * window [s], severity [m/s].
+ */
+#define RTTF_ALGORITHM_PREDICTED 3
+
+/**
+ * `immunity`: dv leaves the velocity-displacement immunity box.
+ * Parameters: velocity [m/s], travel [m].
+ */
+#define RTTF_ALGORITHM_IMMUNITY 4
 
 #ifdef __cplusplus
 extern "C" {
@@ -815,6 +945,140 @@ rttf_status rttf_model_sled_displacement(rttf_model_kind kind, double v0_mps, do
  * NULL; "unknown status code" for a value that is not one).
  */
 const char *rttf_status_message(int32_t status);
+
+/**
+ * The number of parameters of algorithm `kind` (its table's length) in
+ * `*out_count`; `RTTF_E_ALGORITHM_KIND` for an unknown kind.
+ *
+ * # Safety
+ *
+ * `out_count` is NULL or points to a writable `size_t`.
+ */
+rttf_status rttf_algorithm_param_count(rttf_algorithm_kind kind_code, size_t *out_count);
+
+/**
+ * Builds a sensor (a built-in algorithm, its decision latched per event)
+ * in the caller's storage and writes the handle to `*out_sensor` when not
+ * NULL.
+ *
+ * `params` holds `n_params` values in table order and SI units (see the
+ * `RTTF_ALGORITHM_*` kinds): `n_params` 0 (and `params` may be NULL) takes
+ * the table's defaults, otherwise it must be the table's length
+ * (`rttf_algorithm_param_count`). Checks, in order: NULL `storage`
+ * (`RTTF_E_NULL`), `storage_size` (`RTTF_E_STORAGE_SIZE`), alignment
+ * (`RTTF_E_ALIGNMENT`), `kind` (`RTTF_E_ALGORITHM_KIND`), `n_params`
+ * (`RTTF_E_ALGORITHM_PARAM`), NULL `params` with `n_params` > 0
+ * (`RTTF_E_NULL`), each value (`RTTF_E_ALGORITHM_RANGE`). On an error the
+ * storage is left as it was.
+ *
+ * # Safety
+ *
+ * `storage` is NULL or points to `storage_size` writable bytes that no one
+ * else accesses while the sensor is in use; `params` is NULL or points to
+ * `n_params` readable floats; `out_sensor` is NULL or points to a writable
+ * `rttf_sensor *`.
+ */
+rttf_status rttf_sensor_init(void *storage, size_t storage_size, rttf_algorithm_kind kind_code, const float *params, size_t n_params, struct rttf_sensor **out_sensor);
+
+/**
+ * Sets the parameter named `name` (NUL-terminated ASCII, as in the
+ * table: e.g. "threshold") to `value` (SI) after checking its range, and
+ * resets the sensor: the change takes effect from the next event.
+ * `RTTF_E_ALGORITHM_PARAM` for a name the algorithm does not have,
+ * `RTTF_E_ALGORITHM_RANGE` for a value out of range (nothing changed).
+ *
+ * # Safety
+ *
+ * `sensor` as in `rttf_sensor_reset`; `name` is NULL or a NUL-terminated
+ * string.
+ */
+rttf_status rttf_sensor_set_param(struct rttf_sensor *sensor, const char *name, float value);
+
+/**
+ * Sets parameter `index` of the table (0-based) to `value` (SI), as
+ * `rttf_sensor_set_param`.
+ *
+ * # Safety
+ *
+ * As `rttf_sensor_reset`.
+ */
+rttf_status rttf_sensor_set_param_index(struct rttf_sensor *sensor, size_t index, float value);
+
+/**
+ * Writes parameter `index`'s value (SI) to `*out_value`.
+ *
+ * # Safety
+ *
+ * `sensor` is NULL or points to storage given to `rttf_sensor_init`;
+ * `out_value` is NULL or points to a writable float.
+ */
+rttf_status rttf_sensor_get_param(const struct rttf_sensor *sensor, size_t index, float *out_value);
+
+/**
+ * Forgets the event and its fire; the parameters stay.
+ *
+ * # Safety
+ *
+ * `sensor` is NULL or points to storage given to `rttf_sensor_init` (or to
+ * any `RTTF_SENSOR_SIZE` writable bytes, which give
+ * `RTTF_E_NOT_INITIALISED`), not in use by another call.
+ */
+rttf_status rttf_sensor_reset(struct rttf_sensor *sensor);
+
+/**
+ * The step contract: call after every `rttf_step` (and
+ * `rttf_report_gap`) of `ev`. Feeds the algorithm what the evaluator knows
+ * at its last step when an event is on (nothing otherwise), and writes to
+ * `*out_fired` (when not NULL) whether the sensor has fired in the current
+ * (or last) event: latched, so it stays true for the rest of the event.
+ * Calling it twice after one sample is harmless. Drive the fire line (and
+ * `rttf_command_fire`) on the first true.
+ *
+ * # Safety
+ *
+ * `sensor` as in `rttf_sensor_reset`; `ev` is NULL or points to storage
+ * given to `rttf_init`, not written during the call; `out_fired` is NULL
+ * or points to a writable `bool`.
+ */
+rttf_status rttf_sensor_update(struct rttf_sensor *sensor, const struct rttf_evaluator *ev, bool *out_fired);
+
+/**
+ * Feeds one hand-made input (a replay, a test): as `rttf_sensor_update`
+ * with `*input` for the evaluator's. A new event is recognised from
+ * `input->event` changing or `input->step` going back.
+ *
+ * # Safety
+ *
+ * `sensor` as in `rttf_sensor_reset`; `input` is NULL or points to a
+ * readable `rttf_sensing_input`; `out_fired` is NULL or points to a
+ * writable `bool`.
+ */
+rttf_status rttf_sensor_observe(struct rttf_sensor *sensor, const struct rttf_sensing_input *input, bool *out_fired);
+
+/**
+ * The step of the sensor's first fire decision in the current (or last)
+ * event to `*out_step`, `RTTF_NO_STEP` when it has not fired.
+ *
+ * # Safety
+ *
+ * `sensor` is NULL or points to storage given to `rttf_sensor_init`;
+ * `out_step` is NULL or points to a writable `uint32_t`.
+ */
+rttf_status rttf_sensor_fire_step(const struct rttf_sensor *sensor, uint32_t *out_step);
+
+/**
+ * What a fire algorithm sees at the evaluator's last step (rttf-core's
+ * `Evaluator::sensing_input`), for an algorithm written in C: written to
+ * `*out` while an event is on; `RTTF_E_NO_EVENT` otherwise (before time
+ * zero, while debouncing, on and after the step that ended the event),
+ * `*out` untouched.
+ *
+ * # Safety
+ *
+ * `ev` is NULL or points to storage given to `rttf_init`; `out` is NULL
+ * or points to a writable `rttf_sensing_input`.
+ */
+rttf_status rttf_sensing_input_get(const struct rttf_evaluator *ev, struct rttf_sensing_input *out);
 
 /**
  * Debug builds on a hosted target only: the host's precompiled `core` (built

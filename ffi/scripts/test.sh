@@ -76,6 +76,11 @@ step "host C builds" fatal eval \
      host_cc examples/host/rttf_eval.c examples/host/pulse_csv.c examples/common/report.c -o "$OUT/rttf_eval" &&
      cc "${CFLAGS[@]}" examples/host/gen_pulse_header.c examples/host/pulse_csv.c -o "$OUT/gen_pulse_header"'
 
+# The plug-in ABI: the C window algorithm as a shared library (strict
+# flags); host-sim/tests/plugin.rs loads it and checks it against the Rust
+# window step for step.
+step "C plug-in window_plugin.c builds as a shared library (rttf_algorithm.h)" keep \
+    cc "${CFLAGS[@]}" -fPIC -shared examples/plugin/window_plugin.c -o "$OUT/libwindow_plugin.so" -lm
 "$OUT/test_errors" | tee "$OUT/test_errors.host.txt"
 if [ "${PIPESTATUS[0]}" -eq 0 ] && grep -q "^[0-9]* passed, 0 failed$" "$OUT/test_errors.host.txt"; then
     pass "C error-path tests (host)"

@@ -33,7 +33,7 @@ macro_rules! tri {
 }
 
 /// Checks a required input pointer.
-fn check_in<T>(p: *const T) -> Result<*const T> {
+pub(crate) fn check_in<T>(p: *const T) -> Result<*const T> {
     if p.is_null() {
         Err(rttf_status::RTTF_E_NULL)
     } else if !p.is_aligned() {
@@ -44,7 +44,7 @@ fn check_in<T>(p: *const T) -> Result<*const T> {
 }
 
 /// Checks an optional output pointer: `None` for NULL.
-fn check_optional_out<T>(p: *mut T) -> Result<Option<*mut T>> {
+pub(crate) fn check_optional_out<T>(p: *mut T) -> Result<Option<*mut T>> {
     if p.is_null() {
         Ok(None)
     } else if !p.is_aligned() {
@@ -55,7 +55,7 @@ fn check_optional_out<T>(p: *mut T) -> Result<Option<*mut T>> {
 }
 
 /// Checks a required output pointer.
-fn check_out<T>(p: *mut T) -> Result<*mut T> {
+pub(crate) fn check_out<T>(p: *mut T) -> Result<*mut T> {
     check_optional_out(p)?.ok_or(rttf_status::RTTF_E_NULL)
 }
 
@@ -76,7 +76,7 @@ fn check_handle(ev: *const rttf_evaluator) -> Result<*const rttf_evaluator> {
 ///
 /// `ev` is NULL or points to `RTTF_EVALUATOR_SIZE` readable bytes that no
 /// one writes for `'a`.
-unsafe fn evaluator<'a>(ev: *const rttf_evaluator) -> Result<&'a Evaluator> {
+pub(crate) unsafe fn evaluator<'a>(ev: *const rttf_evaluator) -> Result<&'a Evaluator> {
     let ev = check_handle(ev)?;
     // SAFETY: non-null and aligned (checked), readable (the contract); the
     // magic word is a plain `u32`, valid for any bytes, read through a raw
@@ -109,7 +109,7 @@ unsafe fn evaluator_mut<'a>(ev: *mut rttf_evaluator) -> Result<&'a mut Evaluator
 /// # Safety
 ///
 /// `out`, when `Some`, points to writable memory for a `T`.
-unsafe fn write_optional<T>(out: Option<*mut T>, value: T) {
+pub(crate) unsafe fn write_optional<T>(out: Option<*mut T>, value: T) {
     if let Some(p) = out {
         // SAFETY: non-null and aligned (checked), writable (the contract);
         // `T` is a plain `repr(C)` value with no destructor to run on the

@@ -240,3 +240,66 @@ pub(crate) fn model(
     };
     Ok(Model::from_delta_v_crush(kind, v0_mps, crush_m)?)
 }
+
+/// rttf-core's `SensingInput` as C sees it. Destructured without `..`: a
+/// field added to `SensingInput` breaks the build here until the C struct
+/// (and so the header and the plug-in ABI) has it too.
+pub(crate) fn sensing_input(i: &rttf_core::sensing::SensingInput) -> crate::rttf_sensing_input {
+    let rttf_core::sensing::SensingInput {
+        step,
+        t_s,
+        period_s,
+        decel_mps2,
+        delta_v_mps,
+        travel_m,
+        event,
+        degraded,
+    } = *i;
+    crate::rttf_sensing_input {
+        step,
+        t_s,
+        period_s,
+        decel_mps2,
+        delta_v_mps,
+        travel_m,
+        event,
+        degraded: u8::from(degraded),
+    }
+}
+
+/// The C struct back, for `rttf_sensor_observe` (any bytes C left in it
+/// are a valid value: `degraded` is non-zero or not).
+pub(crate) fn core_sensing_input(
+    i: &crate::rttf_sensing_input,
+) -> rttf_core::sensing::SensingInput {
+    let crate::rttf_sensing_input {
+        step,
+        t_s,
+        period_s,
+        decel_mps2,
+        delta_v_mps,
+        travel_m,
+        event,
+        degraded,
+    } = *i;
+    rttf_core::sensing::SensingInput {
+        step,
+        t_s,
+        period_s,
+        decel_mps2,
+        delta_v_mps,
+        travel_m,
+        event,
+        degraded: degraded != 0,
+    }
+}
+
+/// A parameter error of rttf-core as a status code.
+pub(crate) fn param_error(e: rttf_core::sensing::ParamError) -> rttf_status {
+    use rttf_core::sensing::ParamError as E;
+    match e {
+        E::UnknownAlgorithm => rttf_status::RTTF_E_ALGORITHM_KIND,
+        E::OutOfRange { .. } | E::InvalidValue { .. } => rttf_status::RTTF_E_ALGORITHM_RANGE,
+        E::UnknownParameter { .. } | E::Syntax { .. } => rttf_status::RTTF_E_ALGORITHM_PARAM,
+    }
+}

@@ -36,6 +36,7 @@
 
 pub mod api;
 mod convert;
+pub mod sensor;
 
 #[cfg(not(test))]
 mod panic;
@@ -98,6 +99,40 @@ pub struct rttf_evaluator {
     pub(crate) inner: Evaluator,
 }
 
+/// Bytes to reserve for one fire-algorithm sensor (see
+/// `rttf_sensor_storage`); checked at compile time.
+pub const RTTF_SENSOR_SIZE: usize = 2048;
+
+/// Alignment, in bytes, of the storage for one sensor.
+pub const RTTF_SENSOR_ALIGN: usize = 8;
+
+/// `RTTF_SENSOR_SIZE` in 8-byte words.
+pub const RTTF_SENSOR_WORDS: usize = RTTF_SENSOR_SIZE / 8;
+
+/// Most parameters any built-in fire algorithm has.
+pub const RTTF_ALGORITHM_MAX_PARAMS: usize = 4;
+
+/// Storage for one fire-algorithm sensor, reserved by the caller and passed
+/// to `rttf_sensor_init`. Size `RTTF_SENSOR_SIZE`, alignment
+/// `RTTF_SENSOR_ALIGN`; the contents are private.
+#[repr(C)]
+pub struct rttf_sensor_storage {
+    /// Opaque: written only by the library.
+    pub opaque: [u64; RTTF_SENSOR_WORDS],
+}
+
+/// An initialised sensor: a built-in fire algorithm with its decision
+/// latched per event (rttf-core's `Sensor<Algorithm>`). It lives in the
+/// caller's `rttf_sensor_storage` and is opaque to C.
+pub struct rttf_sensor {
+    /// [`SENSOR_MAGIC`] once initialised.
+    pub(crate) magic: u32,
+    pub(crate) inner: rttf_core::sensing::Sensor<rttf_core::sensing::Algorithm>,
+}
+
+/// Marks storage initialised by `rttf_sensor_init`.
+pub(crate) const SENSOR_MAGIC: u32 = 0x5253_4E53 ^ ((size_of::<rttf_sensor>() as u32) << 16);
+
 /// Marks storage initialised by `rttf_init` ("RTTF" in ASCII, crossed with
 /// the layout so a library with another layout rejects it).
 pub(crate) const MAGIC: u32 = 0x5254_5446 ^ ((size_of::<rttf_evaluator>() as u32) << 16);
@@ -110,6 +145,31 @@ const _: () = assert!(align_of::<rttf_evaluator_storage>() == RTTF_EVALUATOR_ALI
 const _: () = assert!(RTTF_DEFAULT_CLEARANCE_M == rttf_core::config::DEFAULT_CLEARANCE_M);
 const _: () = assert!(RTTF_DEFAULT_INFLATION_S == rttf_core::config::DEFAULT_INFLATION_S);
 const _: () = assert!(RTTF_MAX_CLEARANCES <= 8);
+const _: () = assert!(size_of::<rttf_sensor>() <= RTTF_SENSOR_SIZE);
+const _: () = assert!(align_of::<rttf_sensor>() <= RTTF_SENSOR_ALIGN);
+const _: () = assert!(size_of::<rttf_sensor_storage>() == RTTF_SENSOR_SIZE);
+const _: () = assert!(align_of::<rttf_sensor_storage>() == RTTF_SENSOR_ALIGN);
+const _: () = assert!(RTTF_ALGORITHM_MAX_PARAMS == rttf_core::sensing::AlgorithmKind::MAX_PARAMS);
+// The C kinds are rttf-core's codes (one definition: a new or renumbered
+// kind breaks the build here).
+const _: () = {
+    use rttf_core::sensing::AlgorithmKind as K;
+    assert!(RTTF_ALGORITHM_DV_GATE == K::DvGate.code() as u32);
+    assert!(RTTF_ALGORITHM_WINDOW == K::Window.code() as u32);
+    assert!(RTTF_ALGORITHM_PREDICTED == K::Predicted.code() as u32);
+    assert!(RTTF_ALGORITHM_IMMUNITY == K::Immunity.code() as u32);
+    assert!(K::ALL.len() == 4);
+};
+// The plug-in ABI's layout (rttf_algorithm.h checks the same numbers).
+const _: () = {
+    use core::mem::offset_of;
+    type I = rttf_sensing_input;
+    assert!(size_of::<I>() == 32 && align_of::<I>() == 4);
+    assert!(offset_of!(I, step) == 0 && offset_of!(I, t_s) == 4 && offset_of!(I, period_s) == 8);
+    assert!(offset_of!(I, decel_mps2) == 12 && offset_of!(I, delta_v_mps) == 16);
+    assert!(offset_of!(I, travel_m) == 20 && offset_of!(I, event) == 24);
+    assert!(offset_of!(I, degraded) == 28);
+};
 
 #[cfg(test)]
 mod tests;

@@ -274,7 +274,7 @@ fn every_code_has_a_message() {
             known += 1;
         }
     }
-    assert_eq!(known, 26);
+    assert_eq!(known, 29);
     let p = rttf_status_message(S::RTTF_E_NULL as i32);
     let s = unsafe { core::ffi::CStr::from_ptr(p) };
     assert_eq!(s, c"a required pointer is NULL");
@@ -387,4 +387,175 @@ fn every_core_model_is_offered_and_matches_the_core() {
             .unwrap();
         assert_eq!(t, want, "{kind}");
     }
+}
+
+#[test]
+fn sensor_in_c_storage_matches_the_core_sensor() {
+    use crate::sensor::*;
+    use rttf_core::sensing::{Algorithm, AlgorithmKind, Sensor};
+    let mut evs = rttf_evaluator_storage {
+        opaque: [0; crate::RTTF_EVALUATOR_WORDS],
+    };
+    let mut ss = crate::rttf_sensor_storage {
+        opaque: [0; crate::RTTF_SENSOR_WORDS],
+    };
+    let mut n = 0usize;
+    for kind in AlgorithmKind::ALL {
+        let code = u32::from(kind.code());
+        assert_eq!(
+            unsafe { rttf_algorithm_param_count(code, &raw mut n) },
+            S::RTTF_OK
+        );
+        assert_eq!(n, kind.params().len());
+        let cfg = rttf_config_default(10_000.0);
+        let mut ev = core::ptr::null_mut();
+        assert_eq!(
+            unsafe {
+                rttf_init(
+                    (&raw mut evs).cast(),
+                    size_of_val(&evs),
+                    &raw const cfg,
+                    &raw mut ev,
+                )
+            },
+            S::RTTF_OK
+        );
+        let mut sensor = core::ptr::null_mut();
+        assert_eq!(
+            unsafe {
+                rttf_sensor_init(
+                    (&raw mut ss).cast(),
+                    size_of_val(&ss),
+                    code,
+                    core::ptr::null(),
+                    0,
+                    &raw mut sensor,
+                )
+            },
+            S::RTTF_OK
+        );
+        let mut core_ev =
+            rttf_core::Evaluator::<4>::new(&convert::core_config(&cfg).unwrap()).unwrap();
+        let mut core_sensor = Sensor::new(Algorithm::new(kind));
+        let mut fired = false;
+        for _ in 0..800 {
+            unsafe { rttf_step(ev, -20.0, core::ptr::null_mut()) };
+            assert_eq!(
+                unsafe { rttf_sensor_update(sensor, ev, &raw mut fired) },
+                S::RTTF_OK
+            );
+            core_ev.step(-20.0);
+            assert_eq!(fired, core_sensor.update(&core_ev));
+        }
+        let mut step = 0u32;
+        assert_eq!(
+            unsafe { rttf_sensor_fire_step(sensor, &raw mut step) },
+            S::RTTF_OK
+        );
+        assert_eq!(Some(step), core_sensor.fire_step(), "{kind}");
+        // The input C sees is the core's, field for field.
+        let mut input = crate::rttf_sensing_input::default();
+        let st = unsafe { rttf_sensing_input_get(ev, &raw mut input) };
+        match core_ev.sensing_input() {
+            Some(i) => {
+                assert_eq!(st, S::RTTF_OK);
+                assert_eq!(convert::core_sensing_input(&input), i);
+            }
+            None => assert_eq!(st, S::RTTF_E_NO_EVENT),
+        }
+    }
+    // Parameters by name and index, checked against the table.
+    let mut sensor = core::ptr::null_mut();
+    let params = [0.02f32, 1.5];
+    assert_eq!(
+        unsafe {
+            rttf_sensor_init(
+                (&raw mut ss).cast(),
+                size_of_val(&ss),
+                2,
+                params.as_ptr(),
+                2,
+                &raw mut sensor,
+            )
+        },
+        S::RTTF_OK
+    );
+    let mut v = 0.0f32;
+    assert_eq!(
+        unsafe { rttf_sensor_get_param(sensor, 1, &raw mut v) },
+        S::RTTF_OK
+    );
+    assert_eq!(v, 1.5);
+    assert_eq!(
+        unsafe { rttf_sensor_set_param(sensor, c"threshold".as_ptr(), 2.0) },
+        S::RTTF_OK
+    );
+    assert_eq!(
+        unsafe { rttf_sensor_get_param(sensor, 1, &raw mut v) },
+        S::RTTF_OK
+    );
+    assert_eq!(v, 2.0);
+    assert_eq!(
+        unsafe { rttf_sensor_set_param(sensor, c"speed".as_ptr(), 2.0) },
+        S::RTTF_E_ALGORITHM_PARAM
+    );
+    assert_eq!(
+        unsafe { rttf_sensor_set_param(sensor, c"threshold".as_ptr(), f32::NAN) },
+        S::RTTF_E_ALGORITHM_RANGE
+    );
+    assert_eq!(
+        unsafe { rttf_sensor_set_param_index(sensor, 2, 1.0) },
+        S::RTTF_E_ALGORITHM_PARAM
+    );
+    assert_eq!(
+        unsafe { rttf_sensor_set_param_index(sensor, 0, 0.005) },
+        S::RTTF_OK
+    );
+    // Errors.
+    assert_eq!(
+        unsafe {
+            rttf_sensor_init(
+                (&raw mut ss).cast(),
+                size_of_val(&ss),
+                9,
+                core::ptr::null(),
+                0,
+                core::ptr::null_mut(),
+            )
+        },
+        S::RTTF_E_ALGORITHM_KIND
+    );
+    assert_eq!(
+        unsafe {
+            rttf_sensor_init(
+                (&raw mut ss).cast(),
+                size_of_val(&ss),
+                2,
+                params.as_ptr(),
+                1,
+                core::ptr::null_mut(),
+            )
+        },
+        S::RTTF_E_ALGORITHM_PARAM
+    );
+    assert_eq!(
+        unsafe {
+            rttf_sensor_init(
+                (&raw mut ss).cast(),
+                16,
+                2,
+                core::ptr::null(),
+                0,
+                core::ptr::null_mut(),
+            )
+        },
+        S::RTTF_E_STORAGE_SIZE
+    );
+    let mut blank = crate::rttf_sensor_storage {
+        opaque: [0; crate::RTTF_SENSOR_WORDS],
+    };
+    assert_eq!(
+        unsafe { rttf_sensor_reset((&raw mut blank).cast()) },
+        S::RTTF_E_NOT_INITIALISED
+    );
 }

@@ -80,6 +80,14 @@ pub enum rttf_status {
     RTTF_E_MODEL_DURATION = -33,
     /// Closed-form model: the TESW centroid ratio is outside [1/3, 2/3].
     RTTF_E_MODEL_CENTROID_RATIO = -34,
+    /// Fire algorithm: `kind` is not an `RTTF_ALGORITHM_*` value.
+    RTTF_E_ALGORITHM_KIND = -40,
+    /// Fire algorithm: no parameter of that name or index, or a parameter
+    /// count that is neither 0 nor the length of the algorithm's table.
+    RTTF_E_ALGORITHM_PARAM = -41,
+    /// Fire algorithm: a parameter value is not finite or outside its
+    /// table range.
+    RTTF_E_ALGORITHM_RANGE = -42,
 }
 
 /// Unit of the acceleration samples: one of `RTTF_UNIT_*`.
@@ -288,7 +296,7 @@ pub struct rttf_evaluator_status {
 /// The description of a status code, for `rttf_status_message`.
 pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
     use rttf_status as S;
-    const CODES: [rttf_status; 26] = [
+    const CODES: [rttf_status; 29] = [
         S::RTTF_OK,
         S::RTTF_W_NON_FINITE,
         S::RTTF_W_SATURATED,
@@ -315,6 +323,9 @@ pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
         S::RTTF_E_MODEL_CRUSH,
         S::RTTF_E_MODEL_DURATION,
         S::RTTF_E_MODEL_CENTROID_RATIO,
+        S::RTTF_E_ALGORITHM_KIND,
+        S::RTTF_E_ALGORITHM_PARAM,
+        S::RTTF_E_ALGORITHM_RANGE,
     ];
     let Some(code) = CODES.into_iter().find(|c| *c as i32 == status) else {
         return c"unknown status code";
@@ -348,6 +359,13 @@ pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
         S::RTTF_E_MODEL_CRUSH => c"model crush must be finite, 1e-6 to 1e3 m",
         S::RTTF_E_MODEL_DURATION => c"model pulse duration must be 1e-6 to 1e3 s",
         S::RTTF_E_MODEL_CENTROID_RATIO => c"TESW centroid ratio tc/tm must lie in [1/3, 2/3]",
+        S::RTTF_E_ALGORITHM_KIND => c"unknown fire algorithm kind",
+        S::RTTF_E_ALGORITHM_PARAM => {
+            c"no such fire algorithm parameter, or a parameter count other than 0 or the table's"
+        }
+        S::RTTF_E_ALGORITHM_RANGE => {
+            c"fire algorithm parameter not finite or outside its range"
+        }
     }
 }
 
@@ -372,3 +390,49 @@ pub const RTTF_MODEL_HAVERSINE: rttf_model_kind = 4;
 pub const RTTF_MODEL_FRONT_TRIANGLE: rttf_model_kind = 5;
 /// Rear-loaded triangle `d = D t / T` with `dv(T) = v0`; `T = 3 c / (2 v0)`.
 pub const RTTF_MODEL_REAR_TRIANGLE: rttf_model_kind = 6;
+
+/// Built-in fire algorithm: one of `RTTF_ALGORITHM_*`, rttf-core's
+/// `AlgorithmKind` codes (the replay link carries the same byte).
+pub type rttf_algorithm_kind = u32;
+/// `dv-gate`: the evaluator's reference predictor (dv above a gate and the
+/// travel projected over the inflation time reaches the clearance).
+/// Parameters: gate [m/s], clearance [m], inflation [s].
+pub const RTTF_ALGORITHM_DV_GATE: rttf_algorithm_kind = 1;
+/// `window`: the velocity change over a moving window reaches a threshold.
+/// Parameters: window [s], threshold [m/s].
+pub const RTTF_ALGORITHM_WINDOW: rttf_algorithm_kind = 2;
+/// `predicted`: projected travel reaches the clearance, gated by the
+/// windowed velocity change. Parameters: clearance [m], horizon [s],
+/// window [s], severity [m/s].
+pub const RTTF_ALGORITHM_PREDICTED: rttf_algorithm_kind = 3;
+/// `immunity`: dv leaves the velocity-displacement immunity box.
+/// Parameters: velocity [m/s], travel [m].
+pub const RTTF_ALGORITHM_IMMUNITY: rttf_algorithm_kind = 4;
+
+/// What a fire algorithm sees at one step of an event: rttf-core's
+/// `SensingInput`, field for field, SI units, deceleration positive when
+/// the vehicle slows. The same struct is the plug-in ABI's
+/// (`rttf_algorithm.h`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rttf_sensing_input {
+    /// Sample index from time zero (0 at time zero); increases by one a
+    /// sample, by more over a reported gap.
+    pub step: u32,
+    /// Time from time zero, s (`step * period_s`).
+    pub t_s: f32,
+    /// Sample period, s.
+    pub period_s: f32,
+    /// Conditioned deceleration at this step, m/s^2.
+    pub decel_mps2: f32,
+    /// Velocity change since time zero, m/s.
+    pub delta_v_mps: f32,
+    /// Unbelted occupant travel relative to the vehicle since time zero, m.
+    pub travel_m: f32,
+    /// Events started since the evaluator was built or reset: a different
+    /// value from the last input means a new event.
+    pub event: u32,
+    /// 1 when a fault (non-finite or saturated sample, gap) touched this
+    /// event, else 0 (read as "non-zero" from C).
+    pub degraded: u8,
+}

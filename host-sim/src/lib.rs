@@ -13,6 +13,8 @@
 //! * [`report`], [`plot`]: text, JSON and CSV reports; SVG plots.
 //! * [`hil`]: hardware-in-loop replay of a prepared file with a fire
 //!   algorithm (QEMU, serial, TCP, loopback), device against host.
+//! * [`plugin`]: fire algorithms from C shared libraries
+//!   (`ffi/include/rttf_algorithm.h`), as [`rttf_core::sensing::FireAlgorithm`].
 //! * [`cli`], [`commands`]: the `rttf-sim` command line, one module per
 //!   subcommand; [`quantity`]: values with units (`127mm`, `14mph`).
 
@@ -23,6 +25,7 @@ pub mod filter;
 pub mod hil;
 pub mod input;
 pub mod plot;
+pub mod plugin;
 pub mod pulse;
 pub mod quantity;
 pub mod report;
