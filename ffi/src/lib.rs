@@ -27,7 +27,7 @@
 //! Times are measured from time zero of the event (the first sample by
 //! default).
 //!
-//! `unsafe` is denied crate-wide and allowed only in [`api`] (the exported
+//! `unsafe` is denied crate-wide and allowed only in [`api`] and [`sensor`] (the exported
 //! functions, which check and dereference the C pointers) and in the panic
 //! handler; each `unsafe` block carries a `// SAFETY:` line.
 #![cfg_attr(not(test), no_std)]

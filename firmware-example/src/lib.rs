@@ -28,9 +28,12 @@
 //!                                  a gap follows)    FireControl -> fire line
 //! ```
 //!
-//! The fire decision is the reference predictor's
+//! The fire decision is the configured fire algorithm's (a latched
+//! `rttf_core::sensing::Sensor<Algorithm>` beside the evaluator,
+//! [`Firmware::set_algorithm`], or the one the replay link's `Configure`
+//! carries), the reference predictor's
 //! [`rttf_core::Evaluator::fire_required`] and/or a fire command from the
-//! replay link (the host's sensing algorithm), per [`rttf_link::FirePolicy`].
+//! replay link, per [`rttf_link::FirePolicy`]; the first drives the line.
 //!
 //! `no_std`, no allocation, no panicking path outside tests. The optional
 //! `defmt` feature logs through `defmt` on the target; it is refused on a
