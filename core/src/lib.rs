@@ -46,6 +46,7 @@
 //! // s = A t^2 / 2 = 0.127 m at t = sqrt(2 * 0.127 / (20 g)) = 36.0 ms
 //! assert!((r.t_clearance_s.unwrap() - 0.035_986_7).abs() < 1e-6);
 //! ```
+#![forbid(unsafe_code)]
 #![cfg_attr(not(test), no_std)]
 
 pub mod cfc;

@@ -11,6 +11,10 @@
 //! * [`evaluate`]: one pulse through `rttf-core` (the same evaluator the
 //!   firmware runs), with the pulse summary and closed-form estimates.
 //! * [`report`], [`plot`]: text, JSON and CSV reports; SVG plots.
+//! * [`hil`]: hardware-in-loop replay of a prepared file with a fire
+//!   algorithm (QEMU, serial, TCP, loopback), device against host.
+//! * [`plugin`]: fire algorithms from C shared libraries
+//!   (`ffi/include/rttf_algorithm.h`), as [`rttf_core::sensing::FireAlgorithm`].
 //! * [`cli`], [`commands`]: the `rttf-sim` command line, one module per
 //!   subcommand; [`quantity`]: values with units (`127mm`, `14mph`).
 
@@ -18,8 +22,10 @@ pub mod cli;
 pub mod commands;
 pub mod evaluate;
 pub mod filter;
+pub mod hil;
 pub mod input;
 pub mod plot;
+pub mod plugin;
 pub mod pulse;
 pub mod quantity;
 pub mod report;

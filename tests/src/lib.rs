@@ -2,6 +2,7 @@
 //! closed-form model into the stream the core consumes, and the grid over
 //! which the reference predictor's timing is measured.
 
+#![forbid(unsafe_code)]
 use rttf_core::models::{Model, ModelKind, PulseModel};
 use rttf_core::units::G0;
 use rttf_core::{Config, Evaluator};

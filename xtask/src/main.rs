@@ -11,6 +11,7 @@
 //!   proof only (no cross toolchain needed).
 //! * `cargo xtask bench`: the benchmarks whose figures the README quotes.
 
+#![forbid(unsafe_code)]
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
