@@ -17,8 +17,10 @@
 #   scripts/firmware-toolchain.sh host-tests       the firmware crates' host tests
 #   scripts/firmware-toolchain.sh replay-examples  every example pulse through QEMU
 #                                           with `rttf-sim replay --qemu`
+#   scripts/firmware-toolchain.sh score-qemu  a matrix scored by the firmware in
+#                                           QEMU equals the host's scorecard
 #   scripts/firmware-toolchain.sh test      check, host tests, build, self-test,
-#                                           replays and measurements
+#                                           replays, score --qemu and measurements
 #
 # The firmware builds with Debian's Rust (rustc-web/cargo-web, 1.96, with the
 # standard library's source for -Zbuild-std), not the rustup toolchain: it is
@@ -170,9 +172,50 @@ replay_examples() {
             timeout 600 "$sim" replay --qemu "$ELF_DIR/replay" "${rec[@]}"
             timeout 600 "$sim" replay --qemu "$ELF_DIR/replay" --algorithm window "${rec[@]}"
         fi
+    elif [ -n "${RTTF_REQUIRE_SHARED_DATA:-}" ]; then
+        echo "replay-examples: FAILED: $RECORDED is absent, and RTTF_REQUIRE_SHARED_DATA is set" >&2
+        return 1
     else
-        echo "replay-examples: no recorded real tests: $RECORDED is absent (set RTTF_RECORDED)"
+        echo "replay-examples: SKIPPED the recorded real tests: $RECORDED is absent (set RTTF_RECORDED)"
     fi
+}
+
+# `rttf-sim score --qemu`: a matrix of the shipped examples (and the recorded
+# Camry test when present) scored by the firmware in QEMU running `window`,
+# against the same matrix scored by the host's built-in `window`: every
+# event's fire time and verdict must be the same.
+score_qemu() {
+    [ -x "$ELF_DIR/replay" ] || build
+    (cd "$ROOT" && cargo build --release --quiet -p rttf-sim)
+    local sim="$ROOT/target/release/rttf-sim" ex="$ROOT/examples/pulses"
+    local dir
+    dir="$(mktemp -d)"
+    {
+        echo "file,mode,impact_speed_mps,class"
+        echo "$ex/barrier_14mph_c10in_sine.csv,barrier,6.25856,must"
+        echo "$ex/halfsine_48kmh_90ms_noise.csv,barrier,13.3333,must"
+        echo "$ex/truck_35mph_c23in_tm75ms_tesw.csv,barrier,15.6464,must"
+        echo "$ex/ev5/BARRIER14/BARRIER14.EV5,barrier,6.25856,must"
+        if [ -d "$RECORDED" ]; then
+            echo "$RECORDED/nhtsa-10146-camry-2018-ncap/v10146.EV5,barrier,15.8583,must"
+        fi
+    } > "$dir/matrix.csv"
+    local alg="window:window=10ms,threshold=1m/s" status=0
+    "$sim" score "$dir/matrix.csv" --algorithm "$alg" --format json > "$dir/host.json" || [ $? -eq 1 ]
+    timeout 600 "$sim" score "$dir/matrix.csv" --qemu "$ELF_DIR/replay" --algorithm "$alg" \
+        --format json > "$dir/device.json" || [ $? -eq 1 ]
+    python3 - "$dir/host.json" "$dir/device.json" <<'PY' || status=1
+import json, sys
+host, device = ([json.loads(l) for l in open(p)] for p in sys.argv[1:3])
+events = [(h, d) for h, d in zip(host, device) if "summary" not in h]
+assert len(host) == len(device) and events, "different event counts"
+for h, d in events:
+    assert (h["file"], h["fire_s"], h["verdict"]) == (d["file"], d["fire_s"], d["verdict"]), (h, d)
+    print(f"score --qemu: {h['file']}: fire {d['fire_s']} s, RTTF {d['rttf_s']} s, {d['verdict']} (host and device agree)")
+print(f"score --qemu: {len(events)} events, device fire times equal the host's")
+PY
+    rm -rf "$dir"
+    return $status
 }
 
 measure() {
@@ -194,7 +237,8 @@ case "${1:-check}" in
     host-tests) host_tests ;;
     replay-examples) replay_examples ;;
     all) check && build && selftest && replay && measure ;;
-    test) check && host_tests && build && selftest && replay && replay_examples && measure ;;
+    score-qemu) score_qemu ;;
+    test) check && host_tests && build && selftest && replay && replay_examples && score_qemu && measure ;;
     *)
         sed -n '2,20p' "$0"
         exit 2

@@ -63,9 +63,10 @@ def main():
         if t_c is None or t_s is None:
             check("rttf_s", r_c is None and r_s is None, r_c, r_s)
         else:
-            check("rttf_s (rttf-sim = t - inflation in double)", r_s == t_s - inflation, r_c, r_s)
+            # Both report the core's own RTTF, t - inflation in float.
             check("rttf_s (C = t - inflation in float)",
                   f32(r_c) == f32(f32(t_c) - f32(inflation)), r_c, r_s)
+            check("rttf_s (rttf-sim = the core's, as C)", f32(r_c) == r_s, r_c, r_s)
     for p in problems:
         print(f"{c_path}: {p}")
     sys.exit(1 if problems else 0)

@@ -153,15 +153,19 @@ pub enum Command {
         #[command(flatten)]
         card: ScorecardArgs,
         /// Fire times from a built-in algorithm: `NAME[:k=v,...]` (dv-gate,
-        /// window, predicted, immunity), values with units (`window=10ms`).
+        /// window, predicted, immunity), values with units (`window=10ms`);
+        /// with `--qemu`, the algorithm the device runs.
         #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg,
-              conflicts_with_all = ["algorithm_lib", "qemu"])]
+              conflicts_with = "algorithm_lib")]
         algorithm: Option<rttf_core::sensing::Algorithm>,
-        /// Fire times from a C plug-in algorithm (a shared library).
-        #[arg(long, value_name = "LIB", conflicts_with = "qemu")]
-        algorithm_lib: Option<PathBuf>,
-        /// Fire times from the firmware in QEMU, every event replayed.
-        #[arg(long, value_name = "ELF")]
+        /// Fire times from a C plug-in algorithm: a shared library of the
+        /// ABI in `ffi/include/rttf_algorithm.h`, `PATH.so[:v1,v2,...]`
+        /// with its parameters (SI, the plug-in's order).
+        #[arg(long, value_name = "LIB[:v,...]", conflicts_with = "qemu")]
+        algorithm_lib: Option<String>,
+        /// Fire times from the firmware in QEMU (the `replay` binary),
+        /// every event replayed; the device runs `--algorithm`.
+        #[arg(long, value_name = "ELF", requires = "algorithm")]
         qemu: Option<PathBuf>,
     },
     /// Choose a built-in algorithm's thresholds over a matrix: no no-fire
@@ -506,9 +510,16 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         } => {
             use crate::scorecard::FireSource;
             let source = match (algorithm, algorithm_lib, qemu) {
-                (Some(a), _, _) => Some(FireSource::Builtin(Box::new(a))),
-                (_, Some(l), _) => Some(FireSource::Plugin(l)),
-                (_, _, Some(q)) => Some(FireSource::Qemu(q)),
+                (Some(a), _, Some(elf)) => Some(FireSource::Qemu {
+                    elf,
+                    algorithm: Box::new(a),
+                }),
+                (Some(a), _, None) => Some(FireSource::Builtin(Box::new(a))),
+                (None, Some(spec), _) => {
+                    let (path, params) =
+                        crate::plugin::parse_lib_spec(&spec).map_err(|e| anyhow::anyhow!(e))?;
+                    Some(FireSource::Plugin { path, params })
+                }
                 _ => None,
             };
             commands::score::run(&commands::score::ScoreArgs {

@@ -10,46 +10,8 @@ use rttf_core::sensing::{Algorithm, Sensor};
 use rttf_core::{Config, Evaluator};
 use rttf_sim::plugin::{ABI_VERSION, Plugin, PluginError, parse_lib_spec};
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-/// Builds `source` (C) as a shared library in `dir`.
-fn build_so(dir: &Path, name: &str, source: &Path) -> PathBuf {
-    let out = dir.join(format!("lib{name}.so"));
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    let status = Command::new(&cc)
-        .args([
-            "-std=c11",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-pedantic",
-            "-O2",
-            "-fPIC",
-            "-shared",
-        ])
-        .arg("-I")
-        .arg(repo().join("ffi/include"))
-        .arg(source)
-        .arg("-o")
-        .arg(&out)
-        .arg("-lm")
-        .status()
-        .unwrap_or_else(|e| {
-            panic!("cannot run the C compiler {cc:?} (install gcc or set CC): {e}")
-        });
-    assert!(status.success(), "{cc} failed on {}", source.display());
-    out
-}
-
-fn window_plugin(dir: &Path) -> PathBuf {
-    build_so(
-        dir,
-        "window_plugin",
-        &repo().join("ffi/examples/plugin/window_plugin.c"),
-    )
-}
+mod common;
+use common::{build_so, repo, window_plugin};
 
 /// Closed-form pulses, in g (SAE J211, deceleration negative), 10 kHz.
 fn pulses() -> Vec<(&'static str, Vec<f32>)> {

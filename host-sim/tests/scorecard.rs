@@ -445,3 +445,50 @@ fn the_default_vehicle_against_the_real_camry_test() {
         "{b8}"
     );
 }
+
+mod common;
+
+#[test]
+fn a_c_plug_in_scores_the_matrix_as_the_same_built_in_algorithm_does() {
+    // The C window plug-in (ffi/examples/plugin/window_plugin.c), loaded
+    // with its parameters, against rttf-core's `window` with the same ones:
+    // every event's fire time is the same, nominal and under perturbation.
+    let dir = tempfile::tempdir().unwrap();
+    let so = common::window_plugin(dir.path());
+    sim()
+        .args(["matrix", "-o"])
+        .arg(dir.path().join("std"))
+        .assert()
+        .success();
+    let m = dir.path().join("std/matrix.csv");
+    let lib = format!("{}:0.008,2.0", so.display());
+    for perturb in [None, Some("gain=0.9..1.1/3,noise=0.5g,seeds=2")] {
+        let mut c = vec!["--algorithm-lib", lib.as_str()];
+        let mut r = vec!["--algorithm", "window:window=8ms,threshold=2m/s"];
+        if let Some(p) = perturb {
+            c.extend(["--perturb", p]);
+            r.extend(["--perturb", p]);
+        }
+        let (from_c, code_c) = score_json(&m, &c);
+        let (from_rust, code_rust) = score_json(&m, &r);
+        assert_eq!(code_c, code_rust);
+        assert_eq!(from_c.len(), from_rust.len());
+        for (a, b) in from_c.iter().zip(&from_rust) {
+            if a.get("summary").is_some() {
+                assert_eq!(a["summary"]["on_time"], b["summary"]["on_time"]);
+                continue;
+            }
+            assert_eq!(a["file"], b["file"]);
+            assert_eq!(a["fire_s"], b["fire_s"], "{}", a["file"]);
+            assert_eq!(a["verdict"], b["verdict"], "{}", a["file"]);
+        }
+    }
+    // A plug-in that is not there is a clear error.
+    sim()
+        .arg("score")
+        .arg(&m)
+        .args(["--algorithm-lib", "/nonexistent/libnothing.so"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("/nonexistent/libnothing.so"));
+}

@@ -28,11 +28,26 @@ pub enum FireSource {
     Column,
     /// A built-in algorithm (`--algorithm NAME[:k=v,...]`).
     Builtin(Box<Algorithm>),
-    /// A C plug-in (`--algorithm-lib`): a shared library that implements
-    /// the fire-algorithm ABI of `ffi/`.
-    Plugin(PathBuf),
-    /// The firmware in QEMU (`--qemu ELF`), every event replayed.
-    Qemu(PathBuf),
+    /// A C plug-in (`--algorithm-lib PATH.so[:v1,...]`): a shared library
+    /// that implements the fire-algorithm ABI of `ffi/include/
+    /// rttf_algorithm.h`, and its parameters (SI, the plug-in's order;
+    /// empty for its defaults).
+    Plugin {
+        /// The library.
+        path: PathBuf,
+        /// Its parameters.
+        params: Vec<f32>,
+    },
+    /// The firmware in QEMU (`--qemu ELF --algorithm ...`): every event
+    /// replayed to the device, which runs the algorithm and drives its fire
+    /// line; the fire time is the device's, and the device must agree with
+    /// the host step for step.
+    Qemu {
+        /// The replay firmware.
+        elf: PathBuf,
+        /// The algorithm the device runs.
+        algorithm: Box<Algorithm>,
+    },
 }
 
 impl FireSource {
@@ -41,8 +56,12 @@ impl FireSource {
         match self {
             FireSource::Column => "the matrix's fire_s column".into(),
             FireSource::Builtin(a) => super::spec_text(a),
-            FireSource::Plugin(p) => format!("plug-in {}", p.display()),
-            FireSource::Qemu(p) => format!("firmware {} in QEMU", p.display()),
+            FireSource::Plugin { path, .. } => format!("plug-in {}", path.display()),
+            FireSource::Qemu { elf, algorithm } => format!(
+                "firmware {} in QEMU running {}",
+                elf.display(),
+                super::spec_text(algorithm)
+            ),
         }
     }
 }
@@ -177,14 +196,8 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
             let at = |what: String| matrix.error(row.line, "file", what);
             let pulse = crate::evaluate::load(&row.path, &crate::input::ReadOptions::default())
                 .map_err(|e| at(e.to_string()))?;
-            let eval = EvalOptions {
-                clearances_m: vec![options.clearance_m],
-                inflation_s: options.inflation_s,
-                cfc: options.cfc,
-                v0_mps: (row.impact_speed_mps > 0.0).then_some(row.impact_speed_mps),
-                ..EvalOptions::default()
-            };
-            let prepared = prepare(pulse, &eval).map_err(|e| at(e.to_string()))?;
+            let prepared =
+                prepare(pulse, &eval_options(row, options)).map_err(|e| at(e.to_string()))?;
             let period = prepared.pulse.sample_period_s;
             let samples = &prepared.pulse.samples_mps2[prepared.zero..];
             let stream = prepared.stream();
@@ -199,7 +212,10 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
                 buf[..chunk.len()].copy_from_slice(chunk);
                 ev.step_block(&buf[..chunk.len()]);
             }
-            let t_clearance_s = ev.clearance(0).and_then(|r| r.t_clearance_s).map(f64::from);
+            let judged = ev.clearance(0);
+            let t_clearance_s = judged.and_then(|r| r.t_clearance_s).map(f64::from);
+            // The core's own RTTF, as `evaluate` reports it.
+            let rttf_s = judged.and_then(|r| r.rttf_s).map(f64::from);
             let mut bases = vec![Base {
                 rate_hz: None,
                 stream,
@@ -226,7 +242,7 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
                 class,
                 class_from_rule,
                 t_clearance_s,
-                rttf_s: t_clearance_s.map(|t| t - options.inflation_s),
+                rttf_s,
                 delta_v_mps: prepared.summary.max_delta_v_mps,
                 bases,
             })
@@ -266,6 +282,80 @@ where
         )
         .collect();
     flat.chunks(np).map(<[_]>::to_vec).collect()
+}
+
+/// The fire times of every (event, perturbation) pair under a C plug-in:
+/// one instance of the library's algorithm, reset for each run (a plug-in
+/// is not known to be thread-safe, so the runs are sequential).
+fn plugin_fire_times(
+    events: &[&Event],
+    path: &std::path::Path,
+    params: &[f32],
+    perturbations: &[Perturbation],
+) -> anyhow::Result<Vec<Vec<Option<f64>>>> {
+    let lib = crate::plugin::Plugin::load(path)?;
+    let mut sensor = Sensor::new(lib.instance(params)?);
+    Ok(events
+        .iter()
+        .map(|e| {
+            perturbations
+                .iter()
+                .map(|p| {
+                    let base = e.base(p.rate_hz);
+                    perturb::run(
+                        &mut sensor,
+                        &base.config,
+                        &base.stream,
+                        base.period_s,
+                        p,
+                        e.row.line,
+                    )
+                })
+                .collect()
+        })
+        .collect())
+}
+
+/// The device's fire time for each event: the file prepared as `evaluate`
+/// prepares it and replayed to the firmware in QEMU, which runs
+/// `algorithm`. A device that disagrees with the host at any frame is an
+/// error naming the event.
+fn qemu_fire_times(
+    events: &[Event],
+    elf: &std::path::Path,
+    algorithm: &Algorithm,
+    options: &ScoreOptions,
+) -> anyhow::Result<Vec<Vec<Option<f64>>>> {
+    events
+        .iter()
+        .map(|e| {
+            let pulse = crate::evaluate::load(&e.row.path, &crate::input::ReadOptions::default())?;
+            let prepared = prepare(pulse, &eval_options(&e.row, options))?;
+            let period = prepared.pulse.sample_period_s;
+            let out = crate::hil::replay_qemu(elf, &prepared, algorithm)?;
+            if !out.agree {
+                anyhow::bail!(
+                    "{}: the device and the host disagree (device fire step {:?}, host {:?})",
+                    e.row.path.display(),
+                    out.device_fire_step,
+                    out.host_fire_step
+                );
+            }
+            Ok(vec![out.device_fire_step.map(|n| f64::from(n) * period)])
+        })
+        .collect()
+}
+
+/// How an event is evaluated: `evaluate`'s options for the scorecard's
+/// clearance, inflation, filter and the row's impact speed.
+fn eval_options(row: &MatrixRow, options: &ScoreOptions) -> EvalOptions {
+    EvalOptions {
+        clearances_m: vec![options.clearance_m],
+        inflation_s: options.inflation_s,
+        cfc: options.cfc,
+        v0_mps: (row.impact_speed_mps > 0.0).then_some(row.impact_speed_mps),
+        ..EvalOptions::default()
+    }
 }
 
 /// One event's score: its worst case over the perturbations.
@@ -368,16 +458,18 @@ pub fn score(
             events.iter().map(|e| vec![e.row.fire_s]).collect()
         }
         FireSource::Builtin(a) => fire_times(&refs, a.as_ref(), &options.perturbations),
-        FireSource::Plugin(p) => anyhow::bail!(
-            "--algorithm-lib {}: C plug-in algorithms are not available in this build yet \
-             (the loader, host-sim/src/scorecard/plugin.rs, is being written)",
-            p.display()
-        ),
-        FireSource::Qemu(p) => anyhow::bail!(
-            "--qemu {}: replaying a matrix through the firmware is not available in this build \
-             yet (it needs the firmware to run a fire algorithm)",
-            p.display()
-        ),
+        FireSource::Plugin { path, params } => {
+            plugin_fire_times(&refs, path, params, &options.perturbations)?
+        }
+        FireSource::Qemu { elf, algorithm } => {
+            if options.perturbations.len() > 1 {
+                anyhow::bail!(
+                    "--perturb with --qemu: the firmware replays each event as recorded; \
+                     perturb a built-in (--algorithm) or a plug-in (--algorithm-lib) instead"
+                );
+            }
+            qemu_fire_times(events, elf, algorithm, options)?
+        }
     };
     Ok(score_events(
         &refs,
