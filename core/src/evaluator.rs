@@ -474,10 +474,9 @@ impl<const N: usize> Evaluator<N> {
         if self.reached != 0 {
             self.phase = Phase::Latched;
         } else {
+            // The fault counters run across events (clear_event keeps them).
             let d = self.kin.decel;
-            let faults = self.faults;
             self.clear_event();
-            self.faults = faults;
             self.kin.decel = d;
         }
     }

@@ -12,7 +12,9 @@
 //! so `dv_b = dv_a + h (d_a + d_b) / 2` (the trapezoid rule) and
 //! `s_b = s_a + h dv_a + h^2 (2 d_a + d_b) / 6`. The rule is exact for any
 //! piecewise-linear pulse sampled at its corners; for a smooth pulse its error
-//! in `s` is `O(h^2)` over a fixed duration, bounded by `t h^2 max|d''| / 12`.
+//! is `O(h^2)` over a fixed duration: at most `t h^2 max|d''| / 12` in `dv`
+//! (m/s) and, integrating that, `t^2 h^2 max|d''| / 24` in `s` (m), at time
+//! `t` from the start (s), for a sample period `h` (s) and `d''` in m/s^4.
 //! The vehicle displacement is not integrated: it follows from the travel as
 //! `x = v0 t - s` (physics.md section 1), computed when it is asked for
 //! ([`crate::Evaluator::vehicle_displacement`]); an ECU, which does not know

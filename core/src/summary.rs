@@ -502,7 +502,7 @@ struct Scan {
     d_a: f64,
     peak: Extremum,
     max_dv: Extremum,
-    /// s where dv is largest (for `V0FromMaxDeltaV`).
+    /// s where dv is largest (for `ImpactSpeed::LargestDeltaV`).
     s_at_max_dv: f64,
     /// x at time zero, then at each maximum (where dv reaches v0).
     max_x: Extremum,

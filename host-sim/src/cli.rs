@@ -45,8 +45,8 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         plot: Option<PathBuf>,
     },
-    /// Write a closed-form pulse (any model of the core) as canonical CSV or
-    /// ISO-MME, with its parameters recorded in the file.
+    /// Write a closed-form pulse (any model of the core) as canonical CSV,
+    /// ISO-MME or NHTSA EV5, with its parameters recorded in the file.
     Synth {
         /// Model: sine, esw, tesw, halfsine, haversine, front-triangle,
         /// rear-triangle.
@@ -77,7 +77,8 @@ pub enum Command {
         /// Noise seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Output file: `.csv`, or `.mme` for an ISO-MME test folder around it.
+        /// Output file: `.csv`, `.mme` for an ISO-MME test folder around it,
+        /// or `.ev5` for an NHTSA EV5 header with its curve file beside it.
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },

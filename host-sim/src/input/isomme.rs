@@ -1,7 +1,7 @@
 //! ISO/TS 13499 multimedia exchange (ISO-MME) test folders.
 //!
-//! What is read, and how (from the ISO-MME 1.6 layout; check against a real
-//! data set when one is at hand):
+//! What is read, and how (the ISO-MME 1.6 layout, checked against verbatim
+//! headers of a real BASt barrier test; no whole real test was at hand):
 //!
 //! ```text
 //! T01/                      the test folder (or T01.zip holding it, at
@@ -40,9 +40,11 @@
 //!   Signs are taken as SAE J211 (ISO 6487), as the standard prescribes.
 //! * Channel choice ([`ReadOptions::channel`]): a code pattern with `?` and
 //!   `*` wildcards (case-insensitive), or a channel number (`3`, `003`); by
-//!   default `10VEHCCG0000ACX?` (test object 1, vehicle CG, x
-//!   acceleration), else the first `??VEHC*ACX?` (any vehicle structure x
-//!   acceleration), else an error listing the channels.
+//!   default the vehicle pulse of [`super::channel_rule`] among the channels
+//!   of test object [`ReadOptions::vehicle`] (default 1): a vehicle CG x
+//!   acceleration (`?0VEHCCG...ACX?`), else occupant-compartment structure
+//!   (`SILL`, `BPIL`, `FLOR`, `SEAT`, `SEBE`, ...), never a dummy's; else an
+//!   error listing the structure's acceleration channels.
 //!
 //! A channel file can also be read alone (its path given directly, named
 //! by its number extension); it then has no impact speed.
@@ -58,9 +60,6 @@ use super::{
     number_and_unit, speed_unit, with_file_bytes,
 };
 use crate::pulse::RecordedPulse;
-
-/// Default channel patterns, tried in order.
-pub const DEFAULT_CHANNELS: [&str; 2] = ["10VEHCCG0000ACX?", "??VEHC*ACX?"];
 
 /// One `Key :value` line.
 #[derive(Clone, Debug, PartialEq, Eq)]
