@@ -1,8 +1,6 @@
 //! Framing: CRC-32C, COBS encoding with a `0x00` delimiter, and a streaming
 //! decoder fed one byte at a time (see the crate docs for the layout).
 
-use crate::message::MAX_PAYLOAD_LEN;
-
 /// Protocol version carried in byte 0 of every frame.
 pub const VERSION: u8 = 2;
 /// Version, kind and sequence number.
@@ -13,6 +11,10 @@ pub const CRC_LEN: usize = 4;
 pub const MIN_FRAME_LEN: usize = HEADER_LEN + CRC_LEN;
 /// Longest frame before COBS encoding (a `Status` with 8 clearances).
 pub const MAX_FRAME_LEN: usize = HEADER_LEN + MAX_PAYLOAD_LEN + CRC_LEN;
+/// Longest payload a frame carries, bytes: the longest message, a `Status`
+/// with 8 clearances (the message layer asserts at compile time that its
+/// longest message is exactly this).
+pub const MAX_PAYLOAD_LEN: usize = 236;
 /// Longest frame on the wire: COBS overhead (one byte below 254 bytes) and
 /// the `0x00` delimiter.
 pub const MAX_WIRE_LEN: usize = cobs::max_encoding_length(MAX_FRAME_LEN) + 1;

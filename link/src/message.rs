@@ -6,8 +6,8 @@ use rttf_core::{
 };
 
 use crate::frame::{self, FrameError, MAX_FRAME_LEN, RawFrame, VERSION};
-use crate::stats::LinkStats;
-use crate::wire::{Reader, Writer};
+use crate::stats::{LinkStats, bump};
+use crate::wire::{LengthError, Reader, Writer};
 
 /// Most clearances a `Configure` or `Status` carries (the evaluator's limit).
 pub const MAX_CLEARANCES: usize = 8;
@@ -29,8 +29,8 @@ const STATUS_FIXED_LEN: usize =
 const CLEARANCE_STATUS_LEN: usize = 16;
 const ERROR_LEN: usize = 4;
 
-/// Longest payload of any message.
-pub const MAX_PAYLOAD_LEN: usize = max(
+/// Longest payload of any message: exactly the frame's limit.
+const LONGEST_PAYLOAD: usize = max(
     max(
         CONFIGURE_FIXED_LEN + 4 * MAX_CLEARANCES + 4 * MAX_ALGORITHM_PARAMS,
         SAMPLES_FIXED_LEN + 4 * MAX_SAMPLES_PER_FRAME,
@@ -40,6 +40,9 @@ pub const MAX_PAYLOAD_LEN: usize = max(
         ERROR_LEN,
     ),
 );
+
+const _: () = assert!(LONGEST_PAYLOAD == frame::MAX_PAYLOAD_LEN);
+pub use frame::MAX_PAYLOAD_LEN;
 
 const fn max(a: usize, b: usize) -> usize {
     if a > b { a } else { b }
@@ -105,6 +108,65 @@ pub enum MessageError {
         /// The count received.
         got: u8,
     },
+}
+
+/// The counters' place in a `Status`, and the count of a message that did
+/// not decode: the link statistics as the messages carry them.
+impl LinkStats {
+    /// Bytes on the wire: ten `u32`.
+    pub const WIRE_LEN: usize = 40;
+
+    /// Counts a frame whose message did not decode.
+    pub fn record_message_error(&mut self, e: MessageError) {
+        match e {
+            MessageError::Length => bump(&mut self.length_errors, 1),
+            MessageError::Version(_)
+            | MessageError::UnknownKind(_)
+            | MessageError::InvalidField
+            | MessageError::UnknownAlgorithm(_)
+            | MessageError::AlgorithmParamCount { .. } => {
+                bump(&mut self.malformed, 1);
+            }
+        }
+    }
+
+    pub(crate) fn write(&self, w: &mut Writer<'_>) {
+        for v in [
+            self.frames,
+            self.cobs_errors,
+            self.crc_errors,
+            self.length_errors,
+            self.malformed,
+            self.lost_frames,
+            self.out_of_order,
+            self.duplicates,
+            self.sample_gaps,
+            self.overruns,
+        ] {
+            w.u32(v);
+        }
+    }
+
+    pub(crate) fn read(r: &mut Reader<'_>) -> Result<Self, MessageError> {
+        Ok(Self {
+            frames: r.u32()?,
+            cobs_errors: r.u32()?,
+            crc_errors: r.u32()?,
+            length_errors: r.u32()?,
+            malformed: r.u32()?,
+            lost_frames: r.u32()?,
+            out_of_order: r.u32()?,
+            duplicates: r.u32()?,
+            sample_gaps: r.u32()?,
+            overruns: r.u32()?,
+        })
+    }
+}
+
+impl From<LengthError> for MessageError {
+    fn from(_: LengthError) -> Self {
+        MessageError::Length
+    }
 }
 
 impl core::fmt::Display for MessageError {

@@ -1,8 +1,6 @@
 //! Link fault counters and sequence-number tracking, the same at both ends.
 
 use crate::frame::FrameError;
-use crate::message::MessageError;
-use crate::wire::{Reader, Writer};
 
 /// Link counters; each saturates at `u32::MAX`, never wraps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -33,34 +31,17 @@ pub struct LinkStats {
     pub overruns: u32,
 }
 
-fn bump(c: &mut u32, n: u32) {
+pub(crate) fn bump(c: &mut u32, n: u32) {
     *c = c.saturating_add(n);
 }
 
 impl LinkStats {
-    /// Bytes on the wire: ten `u32`.
-    pub const WIRE_LEN: usize = 40;
-
     /// Counts a dropped frame.
     pub fn record_frame_error(&mut self, e: FrameError) {
         match e {
             FrameError::Cobs => bump(&mut self.cobs_errors, 1),
             FrameError::Crc => bump(&mut self.crc_errors, 1),
             FrameError::TooLong | FrameError::TooShort => bump(&mut self.length_errors, 1),
-        }
-    }
-
-    /// Counts a frame whose message did not decode.
-    pub fn record_message_error(&mut self, e: MessageError) {
-        match e {
-            MessageError::Length => bump(&mut self.length_errors, 1),
-            MessageError::Version(_)
-            | MessageError::UnknownKind(_)
-            | MessageError::InvalidField
-            | MessageError::UnknownAlgorithm(_)
-            | MessageError::AlgorithmParamCount { .. } => {
-                bump(&mut self.malformed, 1);
-            }
         }
     }
 
@@ -108,38 +89,6 @@ impl LinkStats {
             .saturating_add(self.duplicates)
             .saturating_add(self.sample_gaps)
             .saturating_add(self.overruns)
-    }
-
-    pub(crate) fn write(&self, w: &mut Writer<'_>) {
-        for v in [
-            self.frames,
-            self.cobs_errors,
-            self.crc_errors,
-            self.length_errors,
-            self.malformed,
-            self.lost_frames,
-            self.out_of_order,
-            self.duplicates,
-            self.sample_gaps,
-            self.overruns,
-        ] {
-            w.u32(v);
-        }
-    }
-
-    pub(crate) fn read(r: &mut Reader<'_>) -> Result<Self, MessageError> {
-        Ok(Self {
-            frames: r.u32()?,
-            cobs_errors: r.u32()?,
-            crc_errors: r.u32()?,
-            length_errors: r.u32()?,
-            malformed: r.u32()?,
-            lost_frames: r.u32()?,
-            out_of_order: r.u32()?,
-            duplicates: r.u32()?,
-            sample_gaps: r.u32()?,
-            overruns: r.u32()?,
-        })
     }
 }
 

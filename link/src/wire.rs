@@ -1,6 +1,9 @@
 //! Little-endian cursor helpers that never index out of bounds.
 
-use crate::message::MessageError;
+/// A read past the end of the buffer, or bytes left after the last field:
+/// the payload's length does not fit the message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct LengthError;
 
 /// Writes fields into a buffer; an overflow is latched and reported once.
 pub(crate) struct Writer<'a> {
@@ -77,47 +80,44 @@ impl<'a> Reader<'a> {
         Self { rest: buf }
     }
 
-    fn take<const K: usize>(&mut self) -> Result<[u8; K], MessageError> {
-        let (head, tail) = self
-            .rest
-            .split_first_chunk::<K>()
-            .ok_or(MessageError::Length)?;
+    fn take<const K: usize>(&mut self) -> Result<[u8; K], LengthError> {
+        let (head, tail) = self.rest.split_first_chunk::<K>().ok_or(LengthError)?;
         self.rest = tail;
         Ok(*head)
     }
 
-    pub(crate) fn u8(&mut self) -> Result<u8, MessageError> {
+    pub(crate) fn u8(&mut self) -> Result<u8, LengthError> {
         Ok(u8::from_le_bytes(self.take::<1>()?))
     }
 
-    pub(crate) fn u16(&mut self) -> Result<u16, MessageError> {
+    pub(crate) fn u16(&mut self) -> Result<u16, LengthError> {
         Ok(u16::from_le_bytes(self.take::<2>()?))
     }
 
-    pub(crate) fn u32(&mut self) -> Result<u32, MessageError> {
+    pub(crate) fn u32(&mut self) -> Result<u32, LengthError> {
         Ok(u32::from_le_bytes(self.take::<4>()?))
     }
 
-    pub(crate) fn f32(&mut self) -> Result<f32, MessageError> {
+    pub(crate) fn f32(&mut self) -> Result<f32, LengthError> {
         Ok(f32::from_bits(self.u32()?))
     }
 
-    pub(crate) fn opt_f32(&mut self) -> Result<Option<f32>, MessageError> {
+    pub(crate) fn opt_f32(&mut self) -> Result<Option<f32>, LengthError> {
         let v = self.f32()?;
         Ok((!v.is_nan()).then_some(v))
     }
 
-    pub(crate) fn opt_u32(&mut self) -> Result<Option<u32>, MessageError> {
+    pub(crate) fn opt_u32(&mut self) -> Result<Option<u32>, LengthError> {
         let v = self.u32()?;
         Ok((v != u32::MAX).then_some(v))
     }
 
     /// Succeeds only when every byte was read.
-    pub(crate) fn finish(self) -> Result<(), MessageError> {
+    pub(crate) fn finish(self) -> Result<(), LengthError> {
         if self.rest.is_empty() {
             Ok(())
         } else {
-            Err(MessageError::Length)
+            Err(LengthError)
         }
     }
 }
