@@ -32,32 +32,49 @@ impl From<ConfigError> for rttf_status {
 
 /// The C default configuration: `rttf-core`'s defaults for `rate_hz`.
 pub(crate) fn default_config(rate_hz: f32) -> rttf_config {
-    let c = CoreConfig::from_rate_hz(rate_hz);
+    // Every core field by name, no `..`: a new one does not compile here
+    // until the C struct carries it.
+    let CoreConfig {
+        sample_period_s,
+        unit,
+        sign,
+        clearances_m,
+        clearance_count,
+        inflation_s,
+        full_scale,
+        impact_speed_mps,
+        origin,
+        event_threshold_mps2,
+        debounce_s,
+        end_quiet_s,
+        max_event_s,
+        fire_gate_mps,
+    } = CoreConfig::from_rate_hz(rate_hz);
     rttf_config {
-        sample_period_s: c.sample_period_s,
-        unit: match c.unit {
+        sample_period_s,
+        unit: match unit {
             AccelUnit::G => RTTF_UNIT_G,
             AccelUnit::MetrePerSecondSquared => RTTF_UNIT_MPS2,
         },
-        sign: match c.sign {
+        sign: match sign {
             SignConvention::SaeJ211 => RTTF_SIGN_SAE_J211,
             SignConvention::DecelerationPositive => RTTF_SIGN_DECELERATION_POSITIVE,
         },
-        origin: match c.origin {
+        origin: match origin {
             TimeOrigin::FirstSample => RTTF_ORIGIN_FIRST_SAMPLE,
             TimeOrigin::Threshold => RTTF_ORIGIN_THRESHOLD,
         },
-        clearance_count: c.clearance_count as u32,
-        clearances_m: c.clearances_m,
-        inflation_s: c.inflation_s,
-        full_scale: c.full_scale,
-        has_impact_speed: u32::from(c.impact_speed_mps.is_some()),
-        impact_speed_mps: c.impact_speed_mps.unwrap_or(0.0),
-        event_threshold_mps2: c.event_threshold_mps2,
-        debounce_s: c.debounce_s,
-        end_quiet_s: c.end_quiet_s,
-        max_event_s: c.max_event_s,
-        fire_gate_mps: c.fire_gate_mps,
+        clearance_count: clearance_count as u32,
+        clearances_m,
+        inflation_s,
+        full_scale,
+        has_impact_speed: u32::from(impact_speed_mps.is_some()),
+        impact_speed_mps: impact_speed_mps.unwrap_or(0.0),
+        event_threshold_mps2,
+        debounce_s,
+        end_quiet_s,
+        max_event_s,
+        fire_gate_mps,
     }
 }
 
@@ -84,21 +101,27 @@ pub(crate) fn core_config(c: &rttf_config) -> Result<CoreConfig, rttf_status> {
         1 => Some(c.impact_speed_mps),
         _ => return Err(rttf_status::RTTF_E_IMPACT_SPEED),
     };
-    // Built with the builder, the stable part of the core's interface.
+    // The clearances as the builder records them; every other field by
+    // name, with no `..`: a new core field does not compile here.
     let count = c.clearance_count as usize;
-    let mut config = CoreConfig::new(c.sample_period_s)
-        .with_unit(unit)
-        .with_sign(sign)
-        .with_origin(origin)
-        .with_clearances(&c.clearances_m[..count.min(RTTF_MAX_CLEARANCES)])
-        .with_inflation(c.inflation_s)
-        .with_full_scale(c.full_scale)
-        .with_event_threshold(c.event_threshold_mps2, c.debounce_s)
-        .with_event_end(c.end_quiet_s, c.max_event_s)
-        .with_fire_gate(c.fire_gate_mps);
-    if let Some(v0) = impact_speed_mps {
-        config = config.with_impact_speed(v0);
-    }
+    let with = CoreConfig::new(c.sample_period_s)
+        .with_clearances(&c.clearances_m[..count.min(RTTF_MAX_CLEARANCES)]);
+    let mut config = CoreConfig {
+        sample_period_s: c.sample_period_s,
+        unit,
+        sign,
+        clearances_m: with.clearances_m,
+        clearance_count: with.clearance_count,
+        inflation_s: c.inflation_s,
+        full_scale: c.full_scale,
+        impact_speed_mps,
+        origin,
+        event_threshold_mps2: c.event_threshold_mps2,
+        debounce_s: c.debounce_s,
+        end_quiet_s: c.end_quiet_s,
+        max_event_s: c.max_event_s,
+        fire_gate_mps: c.fire_gate_mps,
+    };
     if count > RTTF_MAX_CLEARANCES {
         // What `with_clearances` records for a longer list: validation then
         // reports too many clearances, after the sample period.

@@ -4,7 +4,7 @@ use embedded_hal::digital::OutputPin;
 use heapless::spsc::Consumer;
 use rttf_core::sensing::{Algorithm, Sensor};
 use rttf_core::{Config, ConfigError, Evaluator, Phase, StepOutcome};
-use rttf_link::{Application, ErrorCode, FirePolicy, LinkConfig, LinkPhase, Refusal, Status};
+use rttf_link::{Application, FirePolicy, LinkConfig, LinkPhase, Refusal, Status};
 
 use crate::fire::{FireControl, FireState};
 use crate::sampler::Sample;
@@ -144,7 +144,7 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
             out = self.gap(sample.lost_before);
         }
         let o = self.step(sample.value);
-        merge(out, o)
+        out | o
     }
 
     /// Runs every sample waiting in the queue; returns how many.
@@ -238,20 +238,8 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
         s.fired = self.ev.fire_step().is_some();
         s.fire_pulses = self.fire.pulses();
         s.fire_ignored = self.counters.fire_ignored;
-        if let Some(sensor) = &self.sensor {
-            s.sensor_fire_step = sensor.fire_step();
-            s.algorithm = Some(sensor.algorithm().kind());
-        }
+        s.set_sensor(self.sensor.as_ref());
         s
-    }
-}
-
-fn merge(a: StepOutcome, b: StepOutcome) -> StepOutcome {
-    StepOutcome {
-        reached: a.reached | b.reached,
-        fire_required: a.fire_required | b.fire_required,
-        event_started: a.event_started | b.event_started,
-        event_ended: a.event_ended | b.event_ended,
     }
 }
 
@@ -281,19 +269,10 @@ impl<const N: usize, P: OutputPin> ReplayApp<N, P> {
 impl<const N: usize, P: OutputPin> Application for ReplayApp<N, P> {
     fn configure(&mut self, config: &LinkConfig) -> Result<(), Refusal> {
         self.configured = false;
-        let algorithm = match &config.algorithm {
-            None => None,
-            Some(a) => Some(a.to_algorithm().map_err(|e| Refusal {
-                code: ErrorCode::AlgorithmRejected,
-                detail: e.index,
-            })?),
-        };
+        let algorithm = Refusal::algorithm_of(config)?;
         self.fw
             .reconfigure(&config.to_config::<N>(), config.fire_policy)
-            .map_err(|e| Refusal {
-                code: ErrorCode::ConfigRejected,
-                detail: e as u8,
-            })?;
+            .map_err(Refusal::config_rejected)?;
         self.fw.set_algorithm(algorithm);
         self.configured = true;
         Ok(())

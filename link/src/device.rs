@@ -14,7 +14,7 @@
 //! ```
 
 use rttf_core::sensing::{Algorithm, Sensor};
-use rttf_core::{Evaluator, Phase};
+use rttf_core::{ConfigError, Evaluator, Phase};
 
 use crate::frame::{FrameDecoder, MAX_WIRE_LEN};
 use crate::message::{
@@ -37,6 +37,31 @@ impl Refusal {
         code: ErrorCode::NotConfigured,
         detail: 0,
     };
+
+    /// Refusal of a configuration the evaluator rejects (the detail is the
+    /// error's stable code, [`ConfigError::code`]).
+    pub fn config_rejected(e: ConfigError) -> Self {
+        Refusal {
+            code: ErrorCode::ConfigRejected,
+            detail: e.code(),
+        }
+    }
+
+    /// The fire algorithm a `Configure` names, or its refusal (the detail
+    /// is the index of the parameter out of range): what every device
+    /// application does with [`LinkConfig::algorithm`].
+    pub fn algorithm_of(config: &LinkConfig) -> Result<Option<Algorithm>, Refusal> {
+        config
+            .algorithm
+            .as_ref()
+            .map(|a| {
+                a.to_algorithm().map_err(|e| Refusal {
+                    code: ErrorCode::AlgorithmRejected,
+                    detail: e.index,
+                })
+            })
+            .transpose()
+    }
 }
 
 /// What runs on the device behind the link: the evaluator and whatever the
@@ -345,17 +370,8 @@ impl<const N: usize> Application for EvaluatorApp<N> {
     fn configure(&mut self, config: &LinkConfig) -> Result<(), Refusal> {
         self.ev = None;
         self.sensor = None;
-        let ev = Evaluator::new(&config.to_config::<N>()).map_err(|e| Refusal {
-            code: ErrorCode::ConfigRejected,
-            detail: e as u8,
-        })?;
-        if let Some(a) = &config.algorithm {
-            let algorithm = a.to_algorithm().map_err(|e| Refusal {
-                code: ErrorCode::AlgorithmRejected,
-                detail: e.index,
-            })?;
-            self.sensor = Some(Sensor::new(algorithm));
-        }
+        let ev = Evaluator::new(&config.to_config::<N>()).map_err(Refusal::config_rejected)?;
+        self.sensor = Refusal::algorithm_of(config)?.map(Sensor::new);
         self.ev = Some(ev);
         Ok(())
     }
@@ -394,10 +410,7 @@ impl<const N: usize> Application for EvaluatorApp<N> {
             Some(ev) => {
                 let mut s = Status::from_evaluator(ev);
                 s.fired = ev.fire_step().is_some();
-                if let Some(sensor) = &self.sensor {
-                    s.sensor_fire_step = sensor.fire_step();
-                    s.algorithm = Some(sensor.algorithm().kind());
-                }
+                s.set_sensor(self.sensor.as_ref());
                 s
             }
             None => Status {

@@ -379,21 +379,39 @@ impl LinkConfig {
         for (dst, src) in clearances_m.iter_mut().zip(used) {
             *dst = *src;
         }
+        // Every field by name, no `..`: a new core field does not compile
+        // here until the link carries it.
+        let Config {
+            sample_period_s,
+            unit,
+            sign,
+            clearances_m: _,
+            clearance_count: _,
+            inflation_s,
+            full_scale,
+            impact_speed_mps,
+            origin,
+            event_threshold_mps2,
+            debounce_s,
+            end_quiet_s,
+            max_event_s,
+            fire_gate_mps,
+        } = *config;
         Ok(Self {
-            sample_period_s: config.sample_period_s,
-            unit: config.unit,
-            sign: config.sign,
-            origin: config.origin,
+            sample_period_s,
+            unit,
+            sign,
+            origin,
             clearance_count: used.len() as u8,
             clearances_m,
-            inflation_s: config.inflation_s,
-            full_scale: config.full_scale,
-            impact_speed_mps: config.impact_speed_mps,
-            event_threshold_mps2: config.event_threshold_mps2,
-            debounce_s: config.debounce_s,
-            end_quiet_s: config.end_quiet_s,
-            max_event_s: config.max_event_s,
-            fire_gate_mps: config.fire_gate_mps,
+            inflation_s,
+            full_scale,
+            impact_speed_mps,
+            event_threshold_mps2,
+            debounce_s,
+            end_quiet_s,
+            max_event_s,
+            fire_gate_mps,
             fire_policy: FirePolicy::default(),
             algorithm: None,
         })
@@ -423,18 +441,26 @@ impl LinkConfig {
     /// here: [`Evaluator::new`] does (more clearances than `N` is its
     /// `TooManyClearances`).
     pub fn to_config<const N: usize>(&self) -> Config<N> {
-        let mut c = Config::<N>::new(self.sample_period_s)
-            .with_unit(self.unit)
-            .with_sign(self.sign)
-            .with_origin(self.origin)
-            .with_clearances(self.clearances())
-            .with_inflation(self.inflation_s)
-            .with_full_scale(self.full_scale)
-            .with_event_threshold(self.event_threshold_mps2, self.debounce_s)
-            .with_event_end(self.end_quiet_s, self.max_event_s)
-            .with_fire_gate(self.fire_gate_mps);
-        c.impact_speed_mps = self.impact_speed_mps;
-        c
+        // The clearances as the builder records them (a count over `N` is
+        // kept for validation to report); every other field by name, with
+        // no `..`: a new core field does not compile here.
+        let with = Config::<N>::new(self.sample_period_s).with_clearances(self.clearances());
+        Config {
+            sample_period_s: self.sample_period_s,
+            unit: self.unit,
+            sign: self.sign,
+            clearances_m: with.clearances_m,
+            clearance_count: with.clearance_count,
+            inflation_s: self.inflation_s,
+            full_scale: self.full_scale,
+            impact_speed_mps: self.impact_speed_mps,
+            origin: self.origin,
+            event_threshold_mps2: self.event_threshold_mps2,
+            debounce_s: self.debounce_s,
+            end_quiet_s: self.end_quiet_s,
+            max_event_s: self.max_event_s,
+            fire_gate_mps: self.fire_gate_mps,
+        }
     }
 
     fn write(&self, w: &mut Writer<'_>) {
@@ -729,6 +755,17 @@ pub struct Status {
 }
 
 impl Status {
+    /// Fills in the fire algorithm's part (its latched fire step and code),
+    /// or leaves it empty without one.
+    pub fn set_sensor(&mut self, sensor: Option<&rttf_core::sensing::Sensor<Algorithm>>) {
+        if let Some(sensor) = sensor {
+            self.sensor_fire_step = sensor.fire_step();
+            self.algorithm = Some(sensor.algorithm().kind());
+        }
+    }
+}
+
+impl Status {
     /// The evaluator's part of a status (link fields zero, fire line idle).
     pub fn from_evaluator<const N: usize>(ev: &Evaluator<N>) -> Self {
         let mut clearances = [ClearanceStatus::default(); MAX_CLEARANCES];
@@ -948,7 +985,7 @@ impl ErrorReport {
         Self {
             ack_seq,
             code: ErrorCode::ConfigRejected,
-            detail: e as u8,
+            detail: e.code(),
         }
     }
 }
