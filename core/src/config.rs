@@ -143,6 +143,21 @@ impl core::error::Error for ConfigError {}
 /// inflation, no full scale, no impact speed, time zero at the first sample,
 /// event threshold 3 g for 1 ms, event end after 20 ms below it or 300 ms in
 /// all, fire gate [`DEFAULT_FIRE_GATE_MPS`].
+///
+/// ```
+/// use rttf_core::{AccelUnit, Config, ConfigError, TimeOrigin};
+/// // 20 kHz, samples in m/s^2, a full-size bag and a face bag, an ECU's
+/// // threshold origin, a +/-200 g sensor.
+/// let config = Config::<2>::from_rate_hz(20_000.0)
+///     .with_unit(AccelUnit::MetrePerSecondSquared)
+///     .with_clearances(&[0.127, 0.1524])
+///     .with_origin(TimeOrigin::Threshold)
+///     .with_full_scale(200.0 * 9.806_65);
+/// assert_eq!(config.validate(), Ok(()));
+/// // Each field out of range is its own error.
+/// assert_eq!(config.with_clearances(&[-0.1]).validate(), Err(ConfigError::Clearance));
+/// assert_eq!(config.with_inflation(2.0).validate(), Err(ConfigError::InflationTime));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config<const N: usize> {
     /// Sample period, s (10 us to 1 ms).

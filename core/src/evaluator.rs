@@ -186,6 +186,14 @@ impl<const N: usize> Evaluator<N> {
     const CAPACITY_OK: () = assert!(N >= 1 && N <= 8, "an evaluator holds 1 to 8 clearances");
 
     /// Validates `config` and builds an evaluator waiting for its first sample.
+    ///
+    /// ```
+    /// use rttf_core::{Config, ConfigError, Evaluator};
+    /// assert!(Evaluator::new(&Config::<1>::new(1.0e-4)).is_ok());
+    /// // 10 Hz is below the 1 kHz the evaluator accepts: a typed error.
+    /// let e = Evaluator::new(&Config::<1>::new(0.1)).unwrap_err();
+    /// assert_eq!(e, ConfigError::SamplePeriod);
+    /// ```
     pub fn new(config: &Config<N>) -> Result<Self, ConfigError> {
         let () = Self::CAPACITY_OK;
         config.validate()?;
@@ -276,6 +284,24 @@ impl<const N: usize> Evaluator<N> {
     }
 
     /// Feeds one acceleration sample (input unit and sign as configured).
+    ///
+    /// ```
+    /// use rttf_core::{Config, Evaluator};
+    /// // A 20 g square wave at 10 kHz (SAE J211: deceleration negative):
+    /// // s = A t^2 / 2 reaches 127 mm at t = 35.99 ms, between steps 359
+    /// // and 360, so the RTTF (t - 30 ms) is known at step 360.
+    /// let mut ev = Evaluator::new(&Config::<1>::new(1.0e-4)).unwrap();
+    /// let mut known = None;
+    /// for k in 0..600 {
+    ///     if ev.step(-20.0).reached & 1 != 0 {
+    ///         known = Some(k);
+    ///     }
+    /// }
+    /// assert_eq!(known, Some(360));
+    /// let r = ev.clearance(0).unwrap();
+    /// assert_eq!(r.known_step, Some(360));
+    /// assert!((r.rttf_s.unwrap() - 0.005_987).abs() < 1e-5);
+    /// ```
     #[inline]
     pub fn step(&mut self, sample: f32) -> StepOutcome {
         let d = self.condition(sample);
@@ -287,6 +313,22 @@ impl<const N: usize> Evaluator<N> {
     /// Bit-identical to calling [`Evaluator::step`] on each sample (the
     /// property tests hold it to that), but faster: inside an event, clean
     /// samples run through a loop that keeps the kinematics in registers.
+    ///
+    /// ```
+    /// use rttf_core::{Config, Evaluator};
+    /// let config = Config::<1>::new(1.0e-4);
+    /// let samples = [-20.0_f32; 600];
+    /// let (mut one, mut block) = (Evaluator::new(&config).unwrap(), Evaluator::new(&config).unwrap());
+    /// for &x in &samples {
+    ///     one.step(x);
+    /// }
+    /// // However the stream is cut, e.g. as a firmware drains its queue.
+    /// for chunk in samples.chunks(64) {
+    ///     block.step_block(chunk);
+    /// }
+    /// assert_eq!(one.clearance(0), block.clearance(0));
+    /// assert_eq!(one.kinematics(), block.kinematics());
+    /// ```
     pub fn step_block(&mut self, samples: &[f32]) -> StepOutcome {
         let mut out = StepOutcome::default();
         let mut rest = samples;
@@ -375,6 +417,18 @@ impl<const N: usize> Evaluator<N> {
     /// Reports `missing` samples lost before the next one (an overrun or a
     /// dropped frame). Time advances over the gap with the last deceleration
     /// held, the gap is counted, and the event is marked degraded.
+    ///
+    /// ```
+    /// use rttf_core::{Config, Evaluator};
+    /// let mut ev = Evaluator::new(&Config::<1>::new(1.0e-4)).unwrap();
+    /// for _ in 0..100 {
+    ///     ev.step(-20.0);
+    /// }
+    /// ev.report_gap(10); // 10 samples lost: held at the last 20 g
+    /// assert_eq!(ev.step_index(), 109);
+    /// assert_eq!((ev.faults().gaps, ev.faults().missing_samples), (1, 10));
+    /// assert!(ev.degraded());
+    /// ```
     pub fn report_gap(&mut self, missing: u32) -> StepOutcome {
         if missing == 0 {
             return StepOutcome::default();
@@ -583,6 +637,21 @@ impl<const N: usize> Evaluator<N> {
     /// Only the first command of an event counts. Returns `false` (and
     /// records nothing) outside an event: before time zero there is no time
     /// to measure the fire against.
+    ///
+    /// ```
+    /// use rttf_core::{Config, Evaluator};
+    /// let mut ev = Evaluator::new(&Config::<1>::new(1.0e-4)).unwrap();
+    /// for k in 0..600 {
+    ///     ev.step(-20.0);
+    ///     if k == 100 {
+    ///         assert!(ev.command_fire()); // at step 100: 10 ms
+    ///     }
+    /// }
+    /// assert_eq!(ev.fire_step(), Some(100));
+    /// // The margin is RTTF - fire time: 5.99 ms - 10 ms, late.
+    /// let margin = ev.clearance(0).unwrap().margin_s.unwrap();
+    /// assert!((margin + 0.004_013).abs() < 1e-5);
+    /// ```
     pub fn command_fire(&mut self) -> bool {
         match self.phase {
             Phase::InEvent | Phase::Latched => {
