@@ -1,7 +1,12 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # Writes docs/scorecard.txt: the standard matrix of the default vehicle,
 # each built-in algorithm calibrated on it, nominal and under perturbation.
+#   scripts/scorecard.sh           rewrite docs/scorecard.txt
+#   scripts/scorecard.sh --check   regenerate it and fail if it differs
+#                                  (the test command runs this)
 set -eu
+check=0
+[ "${1:-}" = "--check" ] && check=1
 cd "$(dirname "$0")/.."
 cargo build --release -q -p rttf-sim
 sim=target/release/rttf-sim
@@ -10,6 +15,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 $sim matrix -o "$dir/standard" 2>/dev/null
 mkdir -p docs
+out="$dir/scorecard.txt"
 pert='gain=0.9..1.1,noise=0.5g,seeds=3'
 {
   echo "Scorecard of the standard matrix (rttf-sim matrix: default vehicle fitted to NHTSA 10146),"
@@ -24,4 +30,15 @@ pert='gain=0.9..1.1,noise=0.5g,seeds=3'
     echo "=== calibrate --algorithm $a --perturb $pert (worst case per event)"
     (cd "$dir" && "$root/$sim" calibrate standard/matrix.csv --algorithm $a --perturb "$pert" || true)
   done
-} > docs/scorecard.txt
+} > "$out"
+if [ "$check" = 1 ]; then
+  if diff -u docs/scorecard.txt "$out"; then
+    echo "docs/scorecard.txt is current"
+  else
+    echo "docs/scorecard.txt is stale: run scripts/scorecard.sh" >&2
+    exit 1
+  fi
+else
+  cp "$out" docs/scorecard.txt
+  echo "wrote docs/scorecard.txt"
+fi

@@ -67,6 +67,10 @@ fn host_steps(root: &Path) -> Vec<Step> {
             command: cargo(root, &["test", "--workspace", "--no-fail-fast"]),
         },
         Step {
+            name: "generated docs are current (docs/scorecard.txt)",
+            command: script(root, "scripts/scorecard.sh", &["--check"]),
+        },
+        Step {
             name: "freestanding no_std + panic-freedom link proof",
             command: script(root, "scripts/freestanding.sh", &[]),
         },
