@@ -267,23 +267,6 @@ fn invalid_inputs() {
 }
 
 #[test]
-fn max_delta_v_alone_equals_the_summary_s() {
-    // A pulse that rebounds: d crosses from + to - inside segments.
-    let h = 1.0e-4;
-    let samples: Vec<f64> = (0..3000)
-        .map(|i| {
-            let t = f64::from(i) * h;
-            200.0 * (t * 60.0).sin() + 30.0 * (t * 900.0).cos()
-        })
-        .collect();
-    let full = rttf_core::summary::summarize(&samples, h, None).unwrap();
-    let (dv, t) = rttf_core::summary::max_delta_v(&samples, h).unwrap();
-    assert_eq!(dv, full.max_delta_v_mps);
-    assert_eq!(t, full.t_max_delta_v_s);
-    assert!(dv > 0.0 && t > 0.0 && t < 0.3);
-}
-
-#[test]
 fn sae_j211_samples_are_read_as_their_negation() {
     use rttf_core::summary::{ImpactSpeed, summarize_signed};
     // A halfsine with noise and a rebound, as recorded (J211: negative) and

@@ -1,5 +1,5 @@
 //! An independent check of [`rttf_core::summary::summarize`] and
-//! [`rttf_core::summary::summarize_v0_from_max_delta_v`]: every field of the
+//! [`rttf_core::summary::summarize_signed`] with `ImpactSpeed::LargestDeltaV`: every field of the
 //! summary is compared with a deliberately naive reference written here
 //! (plain `f64`, one loop over the samples, the direct recurrence for the
 //! sled displacement `s`, plain bisection for times inside a segment).
@@ -16,10 +16,7 @@ use std::f64::consts::PI;
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
-use rttf_core::summary::{
-    OLC_FREE_TRAVEL_M, OLC_RESTRAINED_TRAVEL_M, PulseSummary, max_delta_v, summarize,
-    summarize_v0_from_max_delta_v,
-};
+use rttf_core::summary::{OLC_FREE_TRAVEL_M, OLC_RESTRAINED_TRAVEL_M, PulseSummary, summarize};
 use rttf_core::units::G0;
 
 // ---------------------------------------------------------------------------
@@ -669,19 +666,10 @@ fn check_record<S: Copy + Into<f64>>(
     let got = summarize(samples, h, v0).map_err(|e| format!("summarize: {e}"))?;
     check(&r, &want, &got).map_err(|e| context(format!("summarize: {e}")))?;
 
-    // max_delta_v is documented to find the summary's maximum exactly.
-    let alone = max_delta_v(samples, h).ok_or("max_delta_v: none")?;
-    if alone != (got.max_delta_v_mps, got.t_max_delta_v_s) {
-        return Err(context(format!(
-            "max_delta_v {alone:?} differs from the summary's ({:e}, {:e})",
-            got.max_delta_v_mps, got.t_max_delta_v_s
-        )));
-    }
-
     let want_max = r.summary(V0Rule::FromMax);
-    let got_max = summarize_v0_from_max_delta_v(samples, h).map_err(|e| e.to_string())?;
+    let got_max = from_max(samples, h).map_err(|e| e.to_string())?;
     check(&r, &want_max, &got_max)
-        .map_err(|e| context(format!("summarize_v0_from_max_delta_v: {e}")))?;
+        .map_err(|e| context(format!("summarize_signed, LargestDeltaV: {e}")))?;
 
     Ok([
         want.rest.is_some(),
@@ -690,6 +678,19 @@ fn check_record<S: Copy + Into<f64>>(
         want.max_dv_interior,
         want_max.v0.is_some(),
     ])
+}
+
+/// The summary with `v0` taken as the largest velocity change, in its pass.
+fn from_max<S: Copy + Into<f64>>(
+    samples: &[S],
+    h: f64,
+) -> Result<PulseSummary, rttf_core::summary::SummaryError> {
+    rttf_core::summary::summarize_signed(
+        samples,
+        rttf_core::SignConvention::DecelerationPositive,
+        h,
+        rttf_core::summary::ImpactSpeed::LargestDeltaV,
+    )
 }
 
 /// Disagreements on fixed records, all reported at the end of a test.
@@ -1150,7 +1151,7 @@ fn degenerate_records() {
             failures.check(name, d, h, v0);
         }
         // No positive dv: no v0 from it, and no rest.
-        let s = summarize_v0_from_max_delta_v(d, h).unwrap();
+        let s = from_max(d, h).unwrap();
         assert_eq!(s.max_delta_v_mps, 0.0, "{name}");
         assert_eq!(s.t_max_delta_v_s, 0.0, "{name}");
         assert_eq!(s.impact_speed_mps, None, "{name}");

@@ -12,7 +12,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rttf_core::cfc::CfcClass;
-use rttf_core::summary::{max_delta_v, summarize, summarize_v0_from_max_delta_v};
+use rttf_core::summary::{ImpactSpeed, summarize, summarize_signed};
 use rttf_core::{AccelUnit, Config, Evaluator};
 use rttf_sim::evaluate::{EvalOptions, evaluate};
 use rttf_sim::filter::{CfcFilter, filter_phaseless};
@@ -82,10 +82,15 @@ fn bench(c: &mut Criterion) {
         b.iter(|| summarize(black_box(&decel[..]), T, Some(15.6)).unwrap());
     });
     g.bench_function("summary_v0_from_max_delta_v", |b| {
-        b.iter(|| summarize_v0_from_max_delta_v(black_box(&decel[..]), T).unwrap());
-    });
-    g.bench_function("max_delta_v", |b| {
-        b.iter(|| max_delta_v(black_box(&decel[..]), T).unwrap());
+        b.iter(|| {
+            summarize_signed(
+                black_box(&decel[..]),
+                rttf_core::SignConvention::DecelerationPositive,
+                T,
+                ImpactSpeed::LargestDeltaV,
+            )
+            .unwrap()
+        });
     });
     g.bench_function("core_step_block", |b| {
         b.iter(|| {

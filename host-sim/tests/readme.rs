@@ -64,7 +64,7 @@ fn the_v2v_worked_case_prints_what_the_readme_shows() {
             break;
         }
     }
-    let shown: String = lines.map(|l| format!("{l}\n")).collect();
+    let shown: String = lines.flat_map(|l| [l, "\n"]).collect();
     let args: Vec<&str> = command.split_whitespace().collect();
     assert_eq!(args[0], "rttf-sim");
     let tmp = tempfile::tempdir().unwrap();
