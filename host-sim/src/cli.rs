@@ -8,7 +8,9 @@ use rttf_core::models::ModelKind;
 
 use crate::evaluate::{EvalOptions, MAX_CLEARANCES};
 use crate::filter::{CfcFilter, parse_cfc};
-use crate::quantity::{Acceleration, Duration, Frequency, Length, Mass, Speed};
+use crate::quantity::{
+    Acceleration, DampingCoefficient, Duration, Frequency, Length, Mass, Speed, Stiffness,
+};
 use crate::report::OutputFormat;
 
 /// The rttf host simulator: crash pulses in, checked required time to fire
@@ -49,17 +51,24 @@ pub enum Command {
     /// ISO-MME, with its parameters recorded in the file.
     Synth {
         /// Model: sine, esw, tesw, halfsine, haversine, front-triangle,
-        /// rear-triangle.
+        /// rear-triangle, kelvin, maxwell, standard-solid.
         #[arg(value_parser = parse_model)]
         model: ModelKind,
-        /// Velocity change (for `sine`, the impact speed v0).
-        #[arg(long, value_name = "SPEED")]
-        delta_v: Speed,
+        /// Velocity change (for `sine`, `esw`, `tesw` and the impact models,
+        /// the impact speed v0).
+        #[arg(
+            long,
+            value_name = "SPEED",
+            required_unless_present = "v0",
+            conflicts_with = "v0"
+        )]
+        delta_v: Option<Speed>,
         /// Pulse duration (for `sine`, to leaving the barrier; for `esw` and
         /// `tesw`, tm).
-        #[arg(long, value_name = "DUR", required_unless_present = "crush")]
+        #[arg(long, value_name = "DUR")]
         duration: Option<Duration>,
-        /// Dynamic crush c (instead of, or for `tesw` with, the duration).
+        /// Dynamic crush c (instead of, or for `tesw` and `kelvin` with, the
+        /// duration or tm).
         #[arg(long, value_name = "LEN")]
         crush: Option<Length>,
         /// Sample rate.
@@ -80,6 +89,9 @@ pub enum Command {
         /// Output file: `.csv`, or `.mme` for an ISO-MME test folder around it.
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
+        /// The impact models' parameters (and `--v0`, `--tm`).
+        #[command(flatten)]
+        impact: SynthImpactArgs,
     },
     /// Compare the streamed result with the closed form; for a file written
     /// by `synth` it knows the model and fails (exit 1) beyond tolerance.
@@ -214,7 +226,11 @@ fn parse_cfc_arg(s: &str) -> Result<CfcChoice, String> {
 
 fn parse_model(s: &str) -> Result<ModelKind, String> {
     ModelKind::from_name(s).ok_or_else(|| {
-        let names: Vec<&str> = ModelKind::ALL.iter().map(|k| k.name()).collect();
+        let names: Vec<&str> = ModelKind::ALL
+            .iter()
+            .chain(&ModelKind::IMPACT)
+            .map(|k| k.name())
+            .collect();
         format!("unknown model {s:?}: one of {}", names.join(", "))
     })
 }
@@ -311,11 +327,9 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             noise,
             seed,
             output,
+            impact,
         } => commands::synth::run(&commands::synth::SynthArgs {
-            model,
-            delta_v_mps: delta_v.si(),
-            duration_s: duration.map(Duration::si),
-            crush_m: crush.map(Length::si),
+            spec: impact.spec(model, delta_v, duration, crush),
             rate_hz: rate.si(),
             pre_s: pre.si(),
             post_s: post.si(),
@@ -466,5 +480,67 @@ impl V2vCli {
             output: self.output,
             format: self.format,
         })
+    }
+}
+
+/// `rttf-sim synth`'s impact-model options (kelvin, maxwell,
+/// standard-solid), and `--v0` and `--tm` for every model.
+#[derive(Debug, Clone, Args)]
+pub struct SynthImpactArgs {
+    /// Impact speed v0 (instead of --delta-v; for the shapes, their
+    /// velocity change).
+    #[arg(long, value_name = "SPEED")]
+    v0: Option<Speed>,
+    /// Time of dynamic crush tm (kelvin with --crush; for esw and tesw the
+    /// same as --duration).
+    #[arg(long, value_name = "DUR", conflicts_with = "duration")]
+    tm: Option<Duration>,
+    /// Damping ratio z (kelvin: c/(2 sqrt(k m)); maxwell: sqrt(k m)/(2 c)),
+    /// 0 <= z < 1.
+    #[arg(long, value_name = "Z", requires = "frequency")]
+    damping: Option<f64>,
+    /// Natural frequency sqrt(k/m)/(2 pi) (kelvin, maxwell).
+    #[arg(long, value_name = "FREQ", requires = "damping")]
+    frequency: Option<Frequency>,
+    /// Vehicle mass (with the elements).
+    #[arg(long, value_name = "M")]
+    mass: Option<Mass>,
+    /// Spring of a kelvin or maxwell element (e.g. 800kN/m).
+    #[arg(long, value_name = "K", requires_all = ["mass", "damper"])]
+    stiffness: Option<Stiffness>,
+    /// Standard solid: the spring parallel to the Maxwell element.
+    #[arg(long, value_name = "K", requires_all = ["mass", "k2", "damper"])]
+    k1: Option<Stiffness>,
+    /// Standard solid: the Maxwell element's spring.
+    #[arg(long, value_name = "K", requires_all = ["mass", "k1", "damper"])]
+    k2: Option<Stiffness>,
+    /// Damper coefficient (e.g. 20kNs/m).
+    #[arg(long, value_name = "C", requires = "mass")]
+    damper: Option<DampingCoefficient>,
+}
+
+impl SynthImpactArgs {
+    fn spec(
+        &self,
+        kind: ModelKind,
+        delta_v: Option<Speed>,
+        duration: Option<Duration>,
+        crush: Option<Length>,
+    ) -> crate::commands::synth::ModelSpec {
+        crate::commands::synth::ModelSpec {
+            delta_v_mps: delta_v.map(Speed::si),
+            v0_mps: self.v0.map(Speed::si),
+            duration_s: duration.map(Duration::si),
+            crush_m: crush.map(Length::si),
+            tm_s: self.tm.map(Duration::si),
+            damping: self.damping,
+            frequency_hz: self.frequency.map(Frequency::si),
+            mass_kg: self.mass.map(Mass::si),
+            stiffness_n_per_m: self.stiffness.map(Stiffness::si),
+            k1_n_per_m: self.k1.map(Stiffness::si),
+            k2_n_per_m: self.k2.map(Stiffness::si),
+            damper_n_s_per_m: self.damper.map(DampingCoefficient::si),
+            ..crate::commands::synth::ModelSpec::new(kind)
+        }
     }
 }

@@ -81,6 +81,23 @@ pub const MASS: UnitTable = UnitTable(&[
     ("lb", 0.453_592_37),
     ("lbs", 0.453_592_37),
 ]);
+/// Stiffnesses, N/m (1 lbf/in = 4.4482216152605 N / 0.0254 m).
+pub const STIFFNESS: UnitTable = UnitTable(&[
+    ("n/m", 1.0),
+    ("kn/m", 1e3),
+    ("n/mm", 1e3),
+    ("kn/mm", 1e6),
+    ("lbf/in", 4.448_221_615_260_5 / INCH),
+]);
+/// Damping coefficients, N s/m.
+pub const DAMPING: UnitTable = UnitTable(&[
+    ("ns/m", 1.0),
+    ("n*s/m", 1.0),
+    ("n.s/m", 1.0),
+    ("kns/m", 1e3),
+    ("kn*s/m", 1e3),
+    ("kn.s/m", 1e3),
+]);
 /// Frequencies, Hz.
 pub const FREQUENCY: UnitTable = UnitTable(&[("hz", 1.0), ("khz", 1e3)]);
 /// Accelerations, m/s^2: `g` and its spellings (`g's` as NHTSA writes it),
@@ -192,6 +209,15 @@ quantity!(
     Mass, "mass", "kg, t, lb", "1500kg or 3300lb", MASS
 );
 
+quantity!(
+    /// A stiffness, N/m.
+    Stiffness, "stiffness", "N/m, kN/m, N/mm, kN/mm, lbf/in", "800kN/m", STIFFNESS
+);
+quantity!(
+    /// A damping coefficient, N s/m.
+    DampingCoefficient, "damping coefficient", "Ns/m, N*s/m, kNs/m, kN*s/m", "20kNs/m", DAMPING
+);
+
 impl fmt::Display for Length {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{:.1} mm", self.0 * 1e3)
@@ -216,6 +242,15 @@ mod tests {
         assert_eq!("-2.5e-1m".parse::<Length>().unwrap().si(), -0.25);
         assert_eq!("1500kg".parse::<Mass>().unwrap().si(), 1500.0);
         assert!(("3300lb".parse::<Mass>().unwrap().si() - 1_496.854_821).abs() < 1e-6);
+        assert_eq!("800kN/m".parse::<Stiffness>().unwrap().si(), 800e3);
+        assert_eq!("1.5 N/mm".parse::<Stiffness>().unwrap().si(), 1500.0);
+        // 1 lbf/in = 175.126835... N/m (4.4482216152605 N over 0.0254 m).
+        assert!(("1lbf/in".parse::<Stiffness>().unwrap().si() - 175.126_835_246_476).abs() < 1e-9);
+        assert_eq!("20kNs/m".parse::<DampingCoefficient>().unwrap().si(), 20e3);
+        assert_eq!(
+            "300 N*s/m".parse::<DampingCoefficient>().unwrap().si(),
+            300.0
+        );
     }
 
     #[test]

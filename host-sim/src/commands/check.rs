@@ -22,11 +22,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use rttf_core::models::{Model, ModelKind, PulseModel, streaming_tolerance_s};
+use rttf_core::models::{Model, PulseModel, streaming_tolerance_s};
 use serde::Serialize;
 
 use crate::cli::EvalArgs;
-use crate::commands::synth::build_model;
+use crate::commands::synth::ModelSpec;
 use crate::evaluate::evaluate;
 use crate::pulse::RecordedPulse;
 use crate::report::{self, OutputFormat};
@@ -65,30 +65,16 @@ pub struct FileCheck {
     pub pass: bool,
 }
 
-/// The model a `synth` file records, if any.
+/// The model a `synth` file records, if any, rebuilt from the parameters
+/// recorded in it ([`ModelSpec::from_meta`], [`ModelSpec::build`]).
 pub fn recorded_model(pulse: &RecordedPulse) -> anyhow::Result<Option<Model>> {
-    let Some(name) = pulse.meta("model") else {
-        return Ok(None);
-    };
-    let kind = ModelKind::from_name(name)
-        .ok_or_else(|| anyhow::anyhow!("{}: unknown model {name:?}", pulse.source.display()))?;
-    let num = |key: &str| -> anyhow::Result<Option<f64>> {
-        pulse
-            .meta(key)
-            .map(|v| {
-                v.trim().parse::<f64>().map_err(|_| {
-                    anyhow::anyhow!("{}: {key}: {v:?} is not a number", pulse.source.display())
-                })
-            })
-            .transpose()
-    };
-    let dv = num("delta_v_mps")?.ok_or_else(|| {
-        anyhow::anyhow!(
-            "{}: model {name} without delta_v_mps",
-            pulse.source.display()
-        )
-    })?;
-    build_model(kind, dv, num("duration_s")?, num("crush_m")?).map(Some)
+    let spec = ModelSpec::from_meta(|k| pulse.meta(k))
+        .map_err(|e| anyhow::anyhow!("{}: {e}", pulse.source.display()))?;
+    spec.map(|s| {
+        s.build()
+            .map_err(|e| anyhow::anyhow!("{}: {e}", pulse.source.display()))
+    })
+    .transpose()
 }
 
 /// Tolerance of the `f32` stream against the `f64` closed form of a
