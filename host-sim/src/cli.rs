@@ -157,6 +157,9 @@ pub enum Command {
     /// Two vehicles head-on, each front a Kelvin element (from its barrier
     /// test or its damping and frequency): each vehicle's pulse and RTTF.
     V2v(V2vCli),
+    /// Fit the models to recorded pulses: each fit's parameters, RMS errors
+    /// on dv and s up to tm, and RTTF beside the record's.
+    Fit(FitCli),
 }
 
 /// The evaluation options shared by `evaluate`, `check`, `batch`, `replay`.
@@ -375,6 +378,16 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         ),
         Command::Replay(args) => commands::replay::run(&args),
         Command::V2v(args) => commands::v2v::run(&args.into_args()?),
+        Command::Fit(args) => commands::fit::run(
+            &commands::fit::FitArgs {
+                files: args.files,
+                models: args.model,
+                normalized: args.normalized,
+                plot: args.plot,
+                format: args.format,
+            },
+            &args.eval,
+        ),
     }
 }
 
@@ -543,4 +556,30 @@ impl SynthImpactArgs {
             ..crate::commands::synth::ModelSpec::new(kind)
         }
     }
+}
+
+/// `rttf-sim fit` options.
+#[derive(Debug, Args)]
+pub struct FitCli {
+    /// Recorded pulse files (several tests of one vehicle for
+    /// `--normalized`).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Model to fit; repeat for several (default: sine, esw, tesw, kelvin,
+    /// maxwell, halfsine, haversine, front-triangle, rear-triangle).
+    #[arg(long, value_name = "MODEL", value_parser = parse_model)]
+    model: Vec<ModelKind>,
+    /// The chapter's normalized view: x/c against p = t/tc per file, and
+    /// the largest spread between the files' curves.
+    #[arg(long)]
+    normalized: bool,
+    /// Write `<stem>_fit.svg` per file (and `normalized.svg`) here.
+    #[arg(long, value_name = "DIR")]
+    plot: Option<PathBuf>,
+    /// Evaluation options (v0, channel, filter, clearances, inflation).
+    #[command(flatten)]
+    eval: EvalArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
 }

@@ -10,6 +10,8 @@
 //! * [`pulse`]: the recorded pulse type.
 //! * [`evaluate`]: one pulse through `rttf-core` (the same evaluator the
 //!   firmware runs), with the pulse summary and closed-form estimates.
+//! * [`fit`]: the models fitted to a recorded pulse (`rttf-sim fit`,
+//!   `v2v --vehicle1-from`).
 //! * [`report`], [`plot`]: text, JSON and CSV reports; SVG plots.
 //! * [`cli`], [`commands`]: the `rttf-sim` command line, one module per
 //!   subcommand; [`quantity`]: values with units (`127mm`, `14mph`).
@@ -18,6 +20,7 @@ pub mod cli;
 pub mod commands;
 pub mod evaluate;
 pub mod filter;
+pub mod fit;
 pub mod input;
 pub mod plot;
 pub mod pulse;

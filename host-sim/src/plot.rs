@@ -299,3 +299,202 @@ pub fn write_svg(dir: &Path, e: &Evaluation, tr: &Traces) -> anyhow::Result<Path
         .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path.clone())
 }
+
+/// Colours of the fitted models' curves, in turn.
+const PALETTE: [RGBColor; 9] = [
+    RGBColor(200, 80, 0),
+    RGBColor(0, 140, 70),
+    RGBColor(20, 60, 200),
+    RGBColor(170, 0, 170),
+    RGBColor(0, 150, 170),
+    RGBColor(150, 120, 0),
+    RGBColor(220, 0, 60),
+    RGBColor(90, 90, 200),
+    RGBColor(100, 160, 0),
+];
+
+/// One panel of the fit plot: caption, y label, the record's values, their
+/// scale to the y unit, and a model's value at `t` in the y unit.
+type Series<'r> = (
+    &'static str,
+    &'static str,
+    &'r [f64],
+    f64,
+    fn(&dyn PulseModel, f64) -> f64,
+);
+
+/// A panel over `x0..x1` with `x_desc` on x.
+fn panel_xy<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: &str,
+    (x_desc, y_desc): (&str, &str),
+    (x0, x1): (f64, f64),
+    (lo, hi): (f64, f64),
+) -> anyhow::Result<Chart<'a, 'b>> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(60)
+        .caption(caption, ("sans-serif", 16))
+        .build_cartesian_2d(x0..x1, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .draw()?;
+    Ok(chart)
+}
+
+/// `rttf-sim fit --plot`: `DIR/<stem>_fit.svg`, the record's `dv` and `s`
+/// up to `1.3 tm` with each fit overlaid, and the chapter's normalized view
+/// (Figs. 4.9-4.10): `x/c` and `s/c` against `p = t/tc` with `sin p` and
+/// `p - sin p`.
+pub fn write_fit_svg(
+    dir: &Path,
+    file: &str,
+    r: &crate::fit::Record,
+    fits: &[crate::fit::Fit],
+) -> anyhow::Result<PathBuf> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let path = dir.join(svg_name(file, None).replace(".svg", "_fit.svg"));
+    let h = r.period_s;
+    let n = ((1.3 * r.tm / h) as usize + 1).min(r.delta_v.len());
+    let t_max = (n.max(2) - 1) as f64 * h * 1e3;
+    let root = SVGBackend::new(&path, (W, H)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (title, body) = root.split_vertically(50);
+    title.titled(
+        &format!(
+            "{file} - v0 {:.2} m/s, C {:.1} mm, tm {:.1} ms, tc/tm {:.3}",
+            r.v0,
+            r.crush * 1e3,
+            r.tm * 1e3,
+            r.centroid_ratio()
+        ),
+        ("sans-serif", 20),
+    )?;
+    let panels = body.split_evenly((3, 1));
+    let t_of = |k: usize| k as f64 * h;
+    let series: [Series<'_>; 2] = [
+        (
+            "Velocity change: record and fits",
+            "dv, m/s",
+            &r.delta_v,
+            1.0,
+            |m, t| m.delta_v(t),
+        ),
+        (
+            "Unbelted occupant travel (sled displacement): record and fits",
+            "s, mm",
+            &r.sled,
+            1e3,
+            |m, t| m.sled_displacement(t) * 1e3,
+        ),
+    ];
+    for (i, (caption, y_desc, rec, scale, f)) in series.into_iter().enumerate() {
+        let model_values = fits
+            .iter()
+            .flat_map(|fit| (0..n).step_by(10).map(move |k| f(&fit.model, t_of(k))));
+        let (lo, hi) = range(rec[..n].iter().map(|v| v * scale).chain(model_values), 0.05);
+        let mut chart = panel_xy(
+            &panels[i],
+            caption,
+            ("time, ms", y_desc),
+            (0.0, t_max),
+            (lo, hi),
+        )?;
+        let points = (0..n).map(|k| (t_of(k) * 1e3, rec[k] * scale));
+        line(&mut chart, points, BLACK, 2, Some("record"))?;
+        for (j, fit) in fits.iter().enumerate() {
+            let points = (0..n)
+                .step_by(5)
+                .map(|k| (t_of(k) * 1e3, f(&fit.model, t_of(k))));
+            line(
+                &mut chart,
+                points,
+                PALETTE[j % PALETTE.len()],
+                1,
+                Some(fit.model.kind().name()),
+            )?;
+        }
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    }
+    let curve = crate::fit::normalized(r);
+    draw_normalized(&panels[2], &[(file.to_string(), curve)])?;
+    root.present()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path.clone())
+}
+
+/// The normalized view of one or more records, with `sin p`, `p - sin p`.
+fn draw_normalized(
+    area: &Area<'_>,
+    curves: &[(String, Vec<crate::fit::NormalizedPoint>)],
+) -> anyhow::Result<()> {
+    let p_max = curves
+        .iter()
+        .filter_map(|(_, c)| c.last().map(|q| q.p))
+        .fold(std::f64::consts::FRAC_PI_2, f64::max);
+    let mut chart = panel_xy(
+        area,
+        "Normalized: x/c (upper) and s/c (lower) against p = t/tc; spring-mass sin p, p - sin p (dashed)",
+        ("p = t / tc", "x/c, s/c"),
+        (0.0, p_max),
+        (0.0, 1.1),
+    )?;
+    let ps: Vec<f64> = (0..=200).map(|i| p_max * f64::from(i) / 200.0).collect();
+    chart
+        .draw_series(DashedLineSeries::new(
+            ps.iter().map(|&p| (p, p.sin())),
+            6,
+            4,
+            BLACK.stroke_width(1),
+        ))?
+        .label("sin p, p - sin p")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK));
+    chart.draw_series(DashedLineSeries::new(
+        ps.iter().map(|&p| (p, p - p.sin())),
+        6,
+        4,
+        BLACK.stroke_width(1),
+    ))?;
+    for (j, (name, c)) in curves.iter().enumerate() {
+        let colour = PALETTE[j % PALETTE.len()];
+        let label = Path::new(name)
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or(name);
+        line(
+            &mut chart,
+            c.iter().map(|q| (q.p, q.x_over_c)),
+            colour,
+            2,
+            Some(label),
+        )?;
+        line(
+            &mut chart,
+            c.iter().map(|q| (q.p, q.s_over_c)),
+            colour,
+            2,
+            None,
+        )?;
+    }
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    Ok(())
+}
+
+/// `rttf-sim fit --normalized --plot`: `DIR/normalized.svg`, every file's
+/// normalized curves on one chart.
+pub fn write_normalized_svg(
+    dir: &Path,
+    curves: &[(String, Vec<crate::fit::NormalizedPoint>)],
+) -> anyhow::Result<PathBuf> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let path = dir.join("normalized.svg");
+    let root = SVGBackend::new(&path, (W, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    draw_normalized(&root, curves)?;
+    root.present()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path.clone())
+}

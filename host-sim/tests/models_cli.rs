@@ -339,3 +339,258 @@ fn synth_impact_models_name_the_bad_parameter_and_its_range() {
             .stderr(predicate::str::contains(want));
     }
 }
+
+const CAMRY: &str = "nhtsa-10146-camry-2018-ncap/v10146.EV5";
+const NEON: &str = "nhtsa-2320-neon-1996-ncap/v02320tsv.078";
+
+/// The shared recorded-data folder, or `None` (after saying why) when it is
+/// absent; panics then if `RTTF_REQUIRE_SHARED_DATA` is set.
+fn recorded(test: &str) -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/recorded");
+    if dir.join(CAMRY).exists() {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var_os("RTTF_REQUIRE_SHARED_DATA").is_none(),
+        "{test}: {} is absent, and RTTF_REQUIRE_SHARED_DATA is set",
+        dir.display()
+    );
+    eprintln!(
+        "SKIPPED {test}: {} is absent (the shared data folder is not beside the repository)",
+        dir.display()
+    );
+    None
+}
+
+/// The fit of `model` in a `fit --format json` report.
+fn fit_of<'a>(report: &'a Value, model: &str) -> &'a Value {
+    report["fits"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["model"] == model)
+        .unwrap_or_else(|| panic!("no {model} fit in {report}"))
+}
+
+/// `p` with `p - sin p = q` (Newton), for the spring-mass model's time to
+/// a clearance: `t = tc p`.
+fn p_of(q: f64) -> f64 {
+    let mut p = (6.0 * q).cbrt().min(3.0);
+    for _ in 0..60 {
+        p -= (p - p.sin() - q) / (1.0 - p.cos()).max(1e-12);
+    }
+    p
+}
+
+#[test]
+fn fit_recovers_the_parameters_of_synthetic_pulses() {
+    let dir = tempfile::tempdir().unwrap();
+    let kelvin = synth(
+        dir.path(),
+        "kelvin.csv",
+        &[
+            "kelvin",
+            "--v0",
+            "35mph",
+            "--damping",
+            "0.2835",
+            "--frequency",
+            "2.84Hz",
+        ],
+    );
+    let maxwell = synth(
+        dir.path(),
+        "maxwell.csv",
+        &[
+            "maxwell",
+            "--v0",
+            "30mph",
+            "--damping",
+            "0.35",
+            "--frequency",
+            "3.2Hz",
+        ],
+    );
+    let hs = synth(
+        dir.path(),
+        "halfsine.csv",
+        &["halfsine", "--delta-v", "48km/h", "--duration", "90ms"],
+    );
+    let r = &json(&["fit", s(&kelvin), "--model", "kelvin", "--model", "sine"])[0];
+    let k = fit_of(r, "kelvin");
+    assert_eq!(k["method"], "v0, C, tm");
+    assert!(
+        (f(&k["parameters"]["damping_ratio"]) - 0.2835).abs() < 1e-3,
+        "{k}"
+    );
+    assert!(
+        (f(&k["parameters"]["frequency_hz"]) - 2.84).abs() < 2e-3,
+        "{k}"
+    );
+    assert!(
+        f(&k["rms_delta_v_mps"]) < 1e-3 && f(&k["rms_sled_m"]) < 1e-4,
+        "{k}"
+    );
+    // Its RTTF is the model's: physics.md's 36.56 ms - 30 ms.
+    assert!(
+        (f(&k["clearances"][0]["rttf_s"]) - 6.56e-3).abs() < 0.01e-3,
+        "{k}"
+    );
+    assert!(f(&k["clearances"][0]["error_s"]).abs() < 0.01e-3, "{k}");
+    // The sine fit from the record's v0, C: w = v0 / C.
+    let sine = fit_of(r, "sine");
+    let w = f(&r["v0_mps"]) / f(&r["dynamic_crush_m"]);
+    assert!(
+        (f(&sine["parameters"]["omega_rad_s"]) - w).abs() < 1e-9 * w,
+        "{sine}"
+    );
+    let r = &json(&["fit", s(&maxwell), "--model", "maxwell"])[0];
+    let m = fit_of(r, "maxwell");
+    assert!(
+        (f(&m["parameters"]["damping_ratio"]) - 0.35).abs() < 1e-3,
+        "{m}"
+    );
+    assert!(
+        (f(&m["parameters"]["frequency_hz"]) - 3.2).abs() < 1e-3,
+        "{m}"
+    );
+    let r = &json(&["fit", s(&hs), "--model", "halfsine"])[0];
+    let h = fit_of(r, "halfsine");
+    assert!(
+        (f(&h["parameters"]["duration_s"]) - 0.090).abs() < 1e-6,
+        "{h}"
+    );
+    assert!(
+        (f(&h["parameters"]["delta_v_mps"]) - 48.0 / 3.6).abs() < 1e-9,
+        "{h}"
+    );
+}
+
+#[test]
+fn fit_normalized_curves_of_one_linear_structure_lie_on_one_another() {
+    let dir = tempfile::tempdir().unwrap();
+    let files: Vec<PathBuf> = ["20mph", "30mph", "40mph"]
+        .iter()
+        .map(|v| {
+            synth(
+                dir.path(),
+                &format!("k{v}.csv"),
+                &[
+                    "kelvin",
+                    "--v0",
+                    v,
+                    "--damping",
+                    "0.25",
+                    "--frequency",
+                    "3Hz",
+                ],
+            )
+        })
+        .collect();
+    let plots = dir.path().join("plots");
+    let mut args = vec![
+        "fit",
+        "--normalized",
+        "--model",
+        "sine",
+        "--plot",
+        s(&plots),
+    ];
+    args.extend(files.iter().map(|p| s(p)));
+    let out = json(&args);
+    assert_eq!(out.len(), 4, "three reports and the normalized view");
+    let n = &out[3]["normalized"];
+    assert!(f(&n["x_over_c_spread"]) < 2e-3, "{n}");
+    // x/c at p = 1 from the Kelvin closed form written out here:
+    // x = (v0/wd) exp(-z wn t) sin(wd t), C = x(tm), wd tm = acos z,
+    // tc = C/v0; the ratio x(tc)/C does not depend on v0.
+    let (z, wn) = (0.25_f64, 2.0 * std::f64::consts::PI * 3.0);
+    let wd = wn * (1.0 - z * z).sqrt();
+    let x = |t: f64| (-z * wn * t).exp() * (wd * t).sin() / wd;
+    let crush = x(z.acos() / wd);
+    let want = x(crush) / crush;
+    for got in n["x_over_c_at_p1"].as_array().unwrap() {
+        assert!((f(got) - want).abs() < 1e-3, "{got} {want}");
+    }
+    for name in [
+        "k20mph_fit.svg",
+        "k30mph_fit.svg",
+        "k40mph_fit.svg",
+        "normalized.svg",
+    ] {
+        let svg = std::fs::read_to_string(plots.join(name)).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.contains("p = t / tc"),
+            "{name}"
+        );
+    }
+    // The spring-mass model's own normalized curve is sin p exactly.
+    let sine = synth(
+        dir.path(),
+        "sine.csv",
+        &["sine", "--v0", "14mph", "--crush", "10in"],
+    );
+    let n = &json(&["fit", "--normalized", s(&sine)])[1]["normalized"];
+    assert!(
+        (f(&n["x_over_c_at_p1"][0]) - 1.0_f64.sin()).abs() < 1e-4,
+        "{n}"
+    );
+    assert!(n["x_over_c_spread"].is_null());
+}
+
+#[test]
+fn fit_on_the_real_camry_and_neon() {
+    let Some(dir) = recorded("fit_on_the_real_camry_and_neon") else {
+        return;
+    };
+    let camry = dir.join(CAMRY);
+    let neon = dir.join(NEON);
+    for (file, extra, rttf_ms) in [(&camry, None, 17.34), (&neon, Some("56.5km/h"), 17.41)] {
+        let mut args = vec!["fit", s(file)];
+        if let Some(v) = extra {
+            args.extend(["--v0", v]);
+        }
+        let r = &json(&args)[0];
+        let (v0, c, tm) = (
+            f(&r["v0_mps"]),
+            f(&r["dynamic_crush_m"]),
+            f(&r["t_dynamic_crush_s"]),
+        );
+        // The record's own RTTF: README's "Validated on real tests" table.
+        let rec = f(&r["recorded"][0][1]) * 1e3;
+        assert!((rec - rttf_ms).abs() <= 0.005, "{rec}");
+        // Sine: w = v0/C; its RTTF tc p(delta/c) - 30 ms by hand.
+        let sine = fit_of(r, "sine");
+        assert!((f(&sine["parameters"]["omega_rad_s"]) - v0 / c).abs() < 1e-9);
+        let t = c / v0 * p_of(0.127 / c) - 0.030;
+        assert!(
+            (f(&sine["clearances"][0]["rttf_s"]) - t).abs() < 1e-7,
+            "{sine}"
+        );
+        // ESW: A = v0^2/(2C), t = tm' sqrt(delta/c) with tm' = 2c/v0.
+        let esw = fit_of(r, "esw");
+        assert!((f(&esw["parameters"]["level_mps2"]) - v0 * v0 / (2.0 * c)).abs() < 1e-9);
+        let t = 2.0 * c / v0 * (0.127 / c).sqrt() - 0.030;
+        assert!(
+            (f(&esw["clearances"][0]["rttf_s"]) - t).abs() < 1e-7,
+            "{esw}"
+        );
+        // TESW: d0 = (v0/tm)(4 - 6r), d1 = (v0/tm)(6r - 2), r = C/(v0 tm).
+        let tesw = fit_of(r, "tesw");
+        let ratio = c / (v0 * tm);
+        assert!((f(&tesw["parameters"]["d0_mps2"]) - v0 / tm * (4.0 - 6.0 * ratio)).abs() < 1e-6);
+        assert!((f(&tesw["parameters"]["d1_mps2"]) - v0 / tm * (6.0 * ratio - 2.0)).abs() < 1e-6);
+        // Every fit is a fit: its dv error is a fraction of v0, its RTTF
+        // error reported against the record's.
+        for fit in r["fits"].as_array().unwrap() {
+            assert!(f(&fit["rms_delta_v_mps"]) < 0.15 * v0, "{fit}");
+            let e = f(&fit["clearances"][0]["error_s"]);
+            let want = f(&fit["clearances"][0]["rttf_s"]) - rttf_ms / 1e3;
+            assert!((e - want).abs() < 0.01e-3, "{fit}");
+        }
+        // The damped fits are the closest in dv of the two-parameter ones:
+        // better than the sine (z = 0) they contain.
+        let kelvin = fit_of(r, "kelvin");
+        assert!(f(&kelvin["rms_delta_v_mps"]) <= f(&sine["rms_delta_v_mps"]) + 1e-9);
+    }
+}

@@ -3,6 +3,7 @@
 pub mod batch;
 pub mod check;
 pub mod evaluate;
+pub mod fit;
 pub mod replay;
 pub mod ridedown;
 pub mod synth;

@@ -1,0 +1,349 @@
+//! `rttf-sim fit`: the models fitted to recorded pulses ([`crate::fit`]),
+//! each fit's parameters, RMS errors on `dv` and `s` up to `tm` and RTTF
+//! beside the record's; `--normalized` the chapter's normalized view
+//! (`x/c`, `s/c` against `p = t/tc`) of several tests and how far their
+//! curves lie apart; `--plot` the overlays.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use rttf_core::models::{ModelKind, PulseModel};
+use serde::Serialize;
+
+use crate::cli::EvalArgs;
+use crate::evaluate::{EvalOptions, evaluate, prepare};
+use crate::fit::{FIT_KINDS, Fit, NormalizedPoint, Record, fit, normalized, normalized_spread};
+use crate::report::OutputFormat;
+
+/// The `fit` inputs.
+#[derive(Clone, Debug)]
+pub struct FitArgs {
+    /// Recorded pulse files.
+    pub files: Vec<PathBuf>,
+    /// Models to fit (empty: all of [`FIT_KINDS`]).
+    pub models: Vec<ModelKind>,
+    /// Print the normalized view's spread across the files.
+    pub normalized: bool,
+    /// Folder for the SVG plots.
+    pub plot: Option<PathBuf>,
+    /// Output format.
+    pub format: OutputFormat,
+}
+
+/// One clearance: the record's RTTF and a fit's.
+#[derive(Clone, Debug, Serialize)]
+pub struct FitClearance {
+    /// Clearance, m.
+    pub clearance_m: f64,
+    /// The fitted model's RTTF, s.
+    pub rttf_s: Option<f64>,
+    /// Minus the record's, s.
+    pub error_s: Option<f64>,
+}
+
+/// One model's fit (JSON keys are a contract).
+#[derive(Clone, Debug, Serialize)]
+pub struct FitReport {
+    /// The model's name.
+    pub model: &'static str,
+    /// How its parameters were found.
+    pub method: &'static str,
+    /// Its parameters, SI (`v0_mps`, `damping_ratio`, `frequency_hz`, ...).
+    pub parameters: serde_json::Map<String, serde_json::Value>,
+    /// RMS error on dv over `[0, tm]`, m/s.
+    pub rms_delta_v_mps: f64,
+    /// RMS error on s over `[0, tm]`, m.
+    pub rms_sled_m: f64,
+    /// The model's own `tc/tm`, where it has one.
+    pub centroid_ratio: Option<f64>,
+    /// Its coefficient of restitution.
+    pub restitution: Option<f64>,
+    /// Per clearance.
+    pub clearances: Vec<FitClearance>,
+}
+
+/// One file's report.
+#[derive(Clone, Debug, Serialize)]
+pub struct FileFit {
+    /// The file.
+    pub file: String,
+    /// Impact speed, m/s.
+    pub v0_mps: f64,
+    /// Dynamic crush, m.
+    pub dynamic_crush_m: f64,
+    /// Its time, s.
+    pub t_dynamic_crush_s: f64,
+    /// `tc/tm`.
+    pub centroid_ratio: f64,
+    /// The record's RTTF per clearance (the core's, as `evaluate`).
+    pub recorded: RecordedRttf,
+    /// The fits.
+    pub fits: Vec<FitReport>,
+    /// Models that could not be fitted, with why.
+    pub not_fitted: Vec<String>,
+}
+
+/// A file read and fitted.
+pub struct Fitted {
+    /// The report.
+    pub report: FileFit,
+    /// The record.
+    pub record: Record,
+    /// The fits.
+    pub fits: Vec<Fit>,
+}
+
+/// Each clearance (m) with the record's RTTF (s).
+pub type RecordedRttf = Vec<(f64, Option<f64>)>;
+
+/// Reads `file` and reduces it to a [`Record`], with the record's RTTF per
+/// clearance.
+pub fn read_record(
+    file: &Path,
+    read: &crate::input::ReadOptions,
+    options: &EvalOptions,
+) -> anyhow::Result<(Record, RecordedRttf)> {
+    let pulse = crate::evaluate::load(file, read)?;
+    let prepared = prepare(pulse.clone(), options)?;
+    let e = evaluate(pulse, options)?;
+    let accel = &prepared.pulse.samples_mps2[prepared.zero..];
+    let summary = &prepared.summary;
+    let h = prepared.pulse.sample_period_s;
+    // A pulse whose dv reaches v0 only to within the sampling error (a
+    // sampled shape with dv = v0 exactly loses ~1e-6 of it on the hold) has
+    // no tm in the summary: within 1e-4 of v0, take its largest dv's.
+    let (crush, tm) = match (summary.dynamic_crush_m, summary.t_dynamic_crush_s) {
+        (Some(c), Some(tm)) => (Some(c), Some(tm)),
+        _ if summary.max_delta_v_mps >= prepared.v0 * (1.0 - 1e-4) => {
+            let tm = summary.t_max_delta_v_s;
+            let (_, sled) = crate::fit::integrate(accel, h);
+            let k = ((tm / h).round() as usize).min(sled.len().saturating_sub(1));
+            (Some(prepared.v0 * tm - sled[k]), Some(tm))
+        }
+        _ => (None, None),
+    };
+    let record = Record::new(accel, h, prepared.v0, crush, tm)
+        .map_err(|err| anyhow::anyhow!("{}: {err}", file.display()))?;
+    let recorded = e
+        .clearances
+        .iter()
+        .map(|c| (c.clearance_m, c.rttf_s))
+        .collect();
+    Ok((record, recorded))
+}
+
+/// Fits the models to one file.
+pub fn fit_file(
+    file: &Path,
+    read: &crate::input::ReadOptions,
+    options: &EvalOptions,
+    kinds: &[ModelKind],
+) -> anyhow::Result<Fitted> {
+    let (record, recorded) = read_record(file, read, options)?;
+    let mut fits = Vec::new();
+    let mut reports = Vec::new();
+    let mut not_fitted = Vec::new();
+    for &kind in kinds {
+        match fit(&record, kind) {
+            Ok(f) => {
+                reports.push(FitReport {
+                    model: kind.name(),
+                    method: f.method,
+                    parameters: crate::fit::parameters(&f.model)
+                        .into_iter()
+                        .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
+                        .collect(),
+                    rms_delta_v_mps: f.rms_delta_v_mps,
+                    rms_sled_m: f.rms_sled_m,
+                    centroid_ratio: f.model.centroid_ratio(),
+                    restitution: f.model.restitution(),
+                    clearances: recorded
+                        .iter()
+                        .map(|&(c, rec)| {
+                            let r = f.model.required_time_to_fire(c, options.inflation_s);
+                            FitClearance {
+                                clearance_m: c,
+                                rttf_s: r,
+                                error_s: r.zip(rec).map(|(a, b)| a - b),
+                            }
+                        })
+                        .collect(),
+                });
+                fits.push(f);
+            }
+            Err(e) => not_fitted.push(e.to_string()),
+        }
+    }
+    Ok(Fitted {
+        report: FileFit {
+            file: file.display().to_string(),
+            v0_mps: record.v0,
+            dynamic_crush_m: record.crush,
+            t_dynamic_crush_s: record.tm,
+            centroid_ratio: record.centroid_ratio(),
+            recorded,
+            fits: reports,
+            not_fitted,
+        },
+        record,
+        fits,
+    })
+}
+
+/// Runs `fit`; exit 2 when a file cannot be read or fitted.
+pub fn run(args: &FitArgs, eval: &EvalArgs) -> anyhow::Result<ExitCode> {
+    let options = eval.options()?;
+    let kinds: &[ModelKind] = if args.models.is_empty() {
+        &FIT_KINDS
+    } else {
+        &args.models
+    };
+    let mut failed = 0usize;
+    let mut curves: Vec<(String, Vec<NormalizedPoint>)> = Vec::new();
+    for (n, (file, read)) in eval.jobs(&args.files).into_iter().enumerate() {
+        let result = read
+            .map_err(anyhow::Error::from)
+            .and_then(|read| fit_file(file, &read, &options, kinds));
+        match result {
+            Ok(f) => {
+                match args.format {
+                    OutputFormat::Json => println!("{}", serde_json::to_string(&f.report)?),
+                    OutputFormat::Text | OutputFormat::Csv => {
+                        if n > 0 {
+                            println!();
+                        }
+                        print_text(&f.report);
+                    }
+                }
+                if let Some(dir) = &args.plot {
+                    let path = crate::plot::write_fit_svg(dir, &f.report.file, &f.record, &f.fits)?;
+                    eprintln!("rttf-sim: wrote {}", path.display());
+                }
+                curves.push((f.report.file.clone(), normalized(&f.record)));
+            }
+            Err(e) => {
+                eprintln!("rttf-sim: {e}");
+                failed += 1;
+            }
+        }
+    }
+    if args.normalized {
+        let only: Vec<Vec<NormalizedPoint>> = curves.iter().map(|(_, c)| c.clone()).collect();
+        let spread = normalized_spread(&only);
+        match args.format {
+            OutputFormat::Json => println!(
+                "{}",
+                serde_json::json!({
+                    "normalized": {
+                        "files": curves.iter().map(|(f, _)| f).collect::<Vec<_>>(),
+                        "x_over_c_spread": spread,
+                        "x_over_c_at_p1": curves.iter()
+                            .map(|(_, c)| crate::fit::x_over_c_at(c, 1.0))
+                            .collect::<Vec<_>>(),
+                    }
+                })
+            ),
+            OutputFormat::Text | OutputFormat::Csv => {
+                println!();
+                println!(
+                    "normalized view (x/c and s/c against p = t/tc; spring-mass: sin p, p - sin p):"
+                );
+                for (file, c) in &curves {
+                    let at = |p: f64| {
+                        crate::fit::x_over_c_at(c, p).map_or("-".into(), |x| format!("{x:.3}"))
+                    };
+                    println!(
+                        "  {file}: x/c at p = 0.5, 1.0, 1.5: {}, {}, {} (sin p: 0.479, 0.841, 0.997)",
+                        at(0.5),
+                        at(1.0),
+                        at(1.5)
+                    );
+                }
+                match spread {
+                    Some(s) => println!(
+                        "  largest spread of x/c between the curves: {s:.4} (0 when the structure is speed invariant)"
+                    ),
+                    None => {
+                        println!("  (give several tests of one vehicle to compare their curves)");
+                    }
+                }
+            }
+        }
+        if let Some(dir) = &args.plot {
+            let path = crate::plot::write_normalized_svg(dir, &curves)?;
+            eprintln!("rttf-sim: wrote {}", path.display());
+        }
+    }
+    if failed > 0 {
+        Ok(ExitCode::from(2))
+    } else {
+        Ok(ExitCode::SUCCESS)
+    }
+}
+
+fn print_text(r: &FileFit) {
+    println!(
+        "{}: v0 {:.2} m/s, C {:.1} mm, tm {:.2} ms, tc/tm {:.3}",
+        r.file,
+        r.v0_mps,
+        r.dynamic_crush_m * 1e3,
+        r.t_dynamic_crush_s * 1e3,
+        r.centroid_ratio
+    );
+    for (c, rttf) in &r.recorded {
+        println!(
+            "  recorded RTTF at {:.1} mm: {}",
+            c * 1e3,
+            rttf.map_or("-".into(), |t| format!("{:.2} ms", t * 1e3))
+        );
+    }
+    println!(
+        "  {:<15} {:<44} {:>9} {:>8}  RTTF per clearance (fit - record)",
+        "model", "parameters", "RMS dv", "RMS s"
+    );
+    for f in &r.fits {
+        let params: Vec<String> = f
+            .parameters
+            .iter()
+            .filter(|(k, _)| k.as_str() != "v0_mps")
+            .map(|(k, v)| {
+                let v = v.as_f64().unwrap_or(f64::NAN);
+                match k.as_str() {
+                    "damping_ratio" => format!("z {v:.4}"),
+                    "frequency_hz" => format!("f {v:.3} Hz"),
+                    "omega_rad_s" => format!("w {v:.2} rad/s"),
+                    "level_mps2" => format!("A {:.1} g", v / rttf_core::units::G0),
+                    "d0_mps2" => format!("d0 {:.1} g", v / rttf_core::units::G0),
+                    "d1_mps2" => format!("d1 {:.1} g", v / rttf_core::units::G0),
+                    "ratio" => format!("r {v:.3}"),
+                    "delta_v_mps" => format!("dv {v:.2} m/s"),
+                    "duration_s" => format!("T {:.2} ms", v * 1e3),
+                    _ => format!("{k} {v}"),
+                }
+            })
+            .collect();
+        let rttf: Vec<String> = f
+            .clearances
+            .iter()
+            .map(|c| match (c.rttf_s, c.error_s) {
+                (Some(t), Some(e)) => format!("{:.2} ms ({:+.2})", t * 1e3, e * 1e3),
+                (Some(t), None) => format!("{:.2} ms", t * 1e3),
+                _ => "-".into(),
+            })
+            .collect();
+        println!(
+            "  {:<15} {:<44} {:>5.3} m/s {:>5.1} mm  {}",
+            f.model,
+            params.join(", "),
+            f.rms_delta_v_mps,
+            f.rms_sled_m * 1e3,
+            rttf.join(", ")
+        );
+        if f.method.starts_with("least squares (") || f.method.contains("outside") {
+            println!("  {:<15} ({})", "", f.method);
+        }
+    }
+    for why in &r.not_fitted {
+        println!("  not fitted: {why}");
+    }
+}
