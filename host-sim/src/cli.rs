@@ -160,6 +160,9 @@ pub enum Command {
     /// Fit the models to recorded pulses: each fit's parameters, RMS errors
     /// on dv and s up to tm, and RTTF beside the record's.
     Fit(FitCli),
+    /// The partial derivatives of the RTTF with respect to a model's
+    /// parameters, the clearance and the inflation time (chapter 4.3.4).
+    Sensitivity(SensitivityCli),
 }
 
 /// The evaluation options shared by `evaluate`, `check`, `batch`, `replay`.
@@ -378,6 +381,10 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         ),
         Command::Replay(args) => commands::replay::run(&args),
         Command::V2v(args) => commands::v2v::run(&args.into_args()?),
+        Command::Sensitivity(args) => {
+            let a = args.into_args()?;
+            commands::sensitivity::run(&a.0, &a.1)
+        }
         Command::Fit(args) => commands::fit::run(
             &commands::fit::FitArgs {
                 files: args.files,
@@ -582,4 +589,72 @@ pub struct FitCli {
     /// Output format (text or json).
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
+}
+
+/// `rttf-sim sensitivity` options.
+#[derive(Debug, Args)]
+pub struct SensitivityCli {
+    /// A recorded pulse: the model fitted to its v0, C, tm.
+    file: Option<PathBuf>,
+    /// Model (default: sine for --v0 --crush, kelvin for the others; for a
+    /// file, kelvin where it identifies, else tesw).
+    #[arg(long, value_name = "MODEL", value_parser = parse_model)]
+    model: Option<ModelKind>,
+    /// Dynamic crush C (with --v0).
+    #[arg(long, value_name = "LEN", conflicts_with_all = ["file", "damping"])]
+    crush: Option<Length>,
+    /// Time of dynamic crush tm (with --v0 --crush: tesw, kelvin).
+    #[arg(long, value_name = "DUR", requires = "crush")]
+    tm: Option<Duration>,
+    /// Damping ratio z (kelvin, maxwell; with --v0 --frequency).
+    #[arg(
+        long,
+        value_name = "Z",
+        requires = "frequency",
+        conflicts_with = "file"
+    )]
+    damping: Option<f64>,
+    /// Natural frequency (with --damping).
+    #[arg(long, value_name = "FREQ", requires = "damping")]
+    frequency: Option<Frequency>,
+    /// Clearances, inflation time, and for a file how to read it.
+    #[command(flatten)]
+    eval: EvalArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+}
+
+impl SensitivityCli {
+    fn into_args(
+        self,
+    ) -> anyhow::Result<(crate::commands::sensitivity::SensitivityArgs, EvalArgs)> {
+        use crate::commands::sensitivity::{Params, SensitivityArgs};
+        let v0 = self.eval.v0.map(Speed::si);
+        let params = match (self.crush, self.tm, self.damping, self.frequency) {
+            (None, None, None, None) => None,
+            (c, tm, z, f) => {
+                let v0 = v0.ok_or_else(|| {
+                    anyhow::anyhow!("sensitivity: give --v0 with the model's parameters")
+                })?;
+                Some(match (c, tm, z, f) {
+                    (Some(c), None, _, _) => Params::SpeedCrush(v0, c.si()),
+                    (Some(c), Some(tm), _, _) => Params::SpeedCrushTm(v0, c.si(), tm.si()),
+                    (None, _, Some(z), Some(f)) => Params::SpeedDampingFrequency(v0, z, f.si()),
+                    _ => {
+                        anyhow::bail!("sensitivity: give --crush [--tm], or --damping --frequency")
+                    }
+                })
+            }
+        };
+        Ok((
+            SensitivityArgs {
+                file: self.file,
+                model: self.model,
+                params,
+                format: self.format,
+            },
+            self.eval,
+        ))
+    }
 }

@@ -594,3 +594,147 @@ fn fit_on_the_real_camry_and_neon() {
         assert!(f(&kelvin["rms_delta_v_mps"]) <= f(&sine["rms_delta_v_mps"]) + 1e-9);
     }
 }
+
+/// The `sensitivity --format json` table's derivative of `parameter`, s per
+/// SI unit.
+fn d_of(table: &Value, parameter: &str) -> f64 {
+    let row = table["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["parameter"] == parameter)
+        .unwrap_or_else(|| panic!("no {parameter} in {table}"));
+    f(&row["derivative"])
+}
+
+#[test]
+fn sensitivity_of_the_14_mph_worked_case_is_the_analytic_one() {
+    // physics.md section 3: 14 mph, c = 10 in, spring-mass; 5 in and 6 in.
+    let r = &json(&[
+        "sensitivity",
+        "--v0",
+        "14mph",
+        "--crush",
+        "10in",
+        "--clearance",
+        "5in",
+        "--clearance",
+        "6in",
+    ])[0];
+    assert_eq!(r["model"], "sine");
+    let (v0, c) = (14.0 * MPH, 0.254);
+    for (i, (delta, rttf)) in [(0.127, 30.8e-3), (0.1524, 34.9e-3)]
+        .into_iter()
+        .enumerate()
+    {
+        let t = &r["tables"][i];
+        // t = tc p, p - sin p = delta/c, tc = c/v0 (written out here).
+        let p = p_of(delta / c);
+        let time = c / v0 * p;
+        assert!((f(&t["rttf_s"]) - rttf).abs() < 0.05e-3, "{t}");
+        assert!((f(&t["rttf_s"]) - (time - 0.030)).abs() < 1e-9, "{t}");
+        let tol = |x: f64| 1e-6 * x.abs() + 1e-9;
+        let want_v0 = -time / v0;
+        let want_c = (p - (delta / c) / (1.0 - p.cos())) / v0;
+        let want_delta = 1.0 / (v0 * (1.0 - p.cos()));
+        assert!((d_of(t, "v0_mps") - want_v0).abs() < tol(want_v0), "{t}");
+        assert!((d_of(t, "crush_m") - want_c).abs() < tol(want_c), "{t}");
+        assert!(
+            (d_of(t, "clearance_m") - want_delta).abs() < tol(want_delta),
+            "{t}"
+        );
+        assert!((d_of(t, "inflation_s") + 1.0).abs() < 1e-9, "{t}");
+    }
+    // The ESW: t = tm sqrt(delta/c), tm = 2c/v0.
+    let r = &json(&[
+        "sensitivity",
+        "--v0",
+        "14mph",
+        "--crush",
+        "10in",
+        "--model",
+        "esw",
+    ])[0];
+    let t = &r["tables"][0];
+    let time = 2.0 * c / v0 * (0.127_f64 / c).sqrt();
+    assert!((f(&t["rttf_s"]) - (time - 0.030)).abs() < 1e-9, "{t}");
+    assert!(
+        (d_of(t, "v0_mps") + time / v0).abs() < 1e-6 * time / v0,
+        "{t}"
+    );
+    assert!(
+        (d_of(t, "crush_m") - time / (2.0 * c)).abs() < 1e-6 * time / c,
+        "{t}"
+    );
+    assert!(
+        (d_of(t, "clearance_m") - time / (2.0 * 0.127)).abs() < 1e-6 * time / 0.127,
+        "{t}"
+    );
+}
+
+#[test]
+fn sensitivity_of_a_kelvin_model_against_its_closed_form() {
+    // Kelvin (v0, z, f): s = v0 (t - g(t)), g = exp(-z wn t) sin(wd t)/wd,
+    // so at fixed z, f: dt/dv0 = -delta / (v0^2 (1 - g'(t))) and
+    // dt/ddelta = 1 / (v0 (1 - g'(t))), written out here.
+    let r = &json(&[
+        "sensitivity",
+        "--v0",
+        "35mph",
+        "--damping",
+        "0.2835",
+        "--frequency",
+        "2.84Hz",
+    ])[0];
+    assert_eq!(r["model"], "kelvin");
+    let t = &r["tables"][0];
+    let (v0, z, wn) = (35.0 * MPH, 0.2835_f64, 2.0 * std::f64::consts::PI * 2.84);
+    let wd = wn * (1.0 - z * z).sqrt();
+    let g = |t: f64| (-z * wn * t).exp() * (wd * t).sin() / wd;
+    let dg = |t: f64| (-z * wn * t).exp() * ((wd * t).cos() - z * wn * (wd * t).sin() / wd);
+    let mut time = 0.03_f64;
+    for _ in 0..60 {
+        time -= (v0 * (time - g(time)) - 0.127) / (v0 * (1.0 - dg(time)));
+    }
+    // physics.md: t(127 mm) = 36.56 ms.
+    assert!((time - 36.56e-3).abs() < 0.01e-3, "{time}");
+    assert!((f(&t["rttf_s"]) - (time - 0.030)).abs() < 1e-9, "{t}");
+    let want_v0 = -0.127 / (v0 * v0 * (1.0 - dg(time)));
+    let want_delta = 1.0 / (v0 * (1.0 - dg(time)));
+    assert!(
+        (d_of(t, "v0_mps") - want_v0).abs() < 1e-6 * want_v0.abs(),
+        "{t}"
+    );
+    assert!(
+        (d_of(t, "clearance_m") - want_delta).abs() < 1e-6 * want_delta,
+        "{t}"
+    );
+    // Stiffer (higher f) structure: earlier clearance, so dRTTF/df < 0.
+    assert!(d_of(t, "frequency_hz") < 0.0, "{t}");
+}
+
+#[test]
+fn sensitivity_names_missing_or_bad_parameters() {
+    sim()
+        .args(["sensitivity", "--crush", "10in"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("give --v0"));
+    sim()
+        .args([
+            "sensitivity",
+            "--v0",
+            "35mph",
+            "--crush",
+            "900mm",
+            "--tm",
+            "75ms",
+            "--model",
+            "kelvin",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "kelvin from v0_mps 15.6464, crush_m 0.9, tm_s 0.075 (--crush/--tm): tc/tm = C/(v0 tm) must lie in (0.368, 0.637]",
+        ));
+}

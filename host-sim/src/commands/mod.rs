@@ -6,5 +6,6 @@ pub mod evaluate;
 pub mod fit;
 pub mod replay;
 pub mod ridedown;
+pub mod sensitivity;
 pub mod synth;
 pub mod v2v;
