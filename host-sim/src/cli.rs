@@ -163,6 +163,9 @@ pub enum Command {
     /// The partial derivatives of the RTTF with respect to a model's
     /// parameters, the clearance and the inflation time (chapter 4.3.4).
     Sensitivity(SensitivityCli),
+    /// Scale a recorded pulse to another test weight and/or speed (assumes
+    /// a linear structure), written as canonical CSV.
+    Scale(ScaleCli),
 }
 
 /// The evaluation options shared by `evaluate`, `check`, `batch`, `replay`.
@@ -381,6 +384,15 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         ),
         Command::Replay(args) => commands::replay::run(&args),
         Command::V2v(args) => commands::v2v::run(&args.into_args()?),
+        Command::Scale(args) => commands::scale::run(
+            &commands::scale::ScaleArgs {
+                file: args.file,
+                mass_ratio: args.mass_ratio,
+                speed_mps: args.speed.map(Speed::si),
+                output: args.output,
+            },
+            &args.eval,
+        ),
         Command::Sensitivity(args) => {
             let a = args.into_args()?;
             commands::sensitivity::run(&a.0, &a.1)
@@ -657,4 +669,23 @@ impl SensitivityCli {
             self.eval,
         ))
     }
+}
+
+/// `rttf-sim scale` options.
+#[derive(Debug, Args)]
+pub struct ScaleCli {
+    /// The recorded pulse.
+    file: PathBuf,
+    /// Test weight ratio m'/m.
+    #[arg(long, value_name = "R", required_unless_present = "speed")]
+    mass_ratio: Option<f64>,
+    /// The new impact speed (the record's is its file's, or --v0).
+    #[arg(long, value_name = "SPEED")]
+    speed: Option<Speed>,
+    /// Output CSV.
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+    /// How to read the record (--v0, --channel, --cfc, ...).
+    #[command(flatten)]
+    eval: EvalArgs,
 }

@@ -738,3 +738,54 @@ fn sensitivity_names_missing_or_bad_parameters() {
             "kelvin from v0_mps 15.6464, crush_m 0.9, tm_s 0.075 (--crush/--tm): tc/tm = C/(v0 tm) must lie in (0.368, 0.637]",
         ));
 }
+
+#[test]
+fn scale_gives_physics_md_weight_and_speed_scaling_of_a_linear_pulse() {
+    // physics.md section 6: the same spring-mass structure at r = 4 times
+    // the mass: C' = C sqrt(r), tm' = tm sqrt(r); at twice the speed the
+    // crush doubles and tm stays.
+    let dir = tempfile::tempdir().unwrap();
+    let sine = synth(
+        dir.path(),
+        "sine.csv",
+        &["sine", "--v0", "14mph", "--crush", "10in"],
+    );
+    let heavy = dir.path().join("heavy.csv");
+    sim()
+        .args(["scale", s(&sine), "--mass-ratio", "4", "-o", s(&heavy)])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("assumption of a linear structure"));
+    let fast = dir.path().join("fast.csv");
+    sim()
+        .args(["scale", s(&sine), "--speed", "28mph", "-o", s(&fast)])
+        .assert()
+        .success();
+    let (v0, c, tm) = (
+        14.0 * MPH,
+        0.254,
+        std::f64::consts::FRAC_PI_2 * 0.254 / (14.0 * MPH),
+    );
+    for (file, v, c2, tm2) in [
+        (&heavy, v0, 2.0 * c, 2.0 * tm),
+        (&fast, 2.0 * v0, 2.0 * c, tm),
+    ] {
+        let e = &json(&["evaluate", s(file)])[0];
+        assert!((f(&e["v0_mps"]) - v).abs() < 1e-9, "{e}");
+        assert!((f(&e["dynamic_crush_m"]) - c2).abs() < 1e-4, "{e}");
+        assert!((f(&e["t_dynamic_crush_s"]) - tm2).abs() < 0.1e-3, "{e}");
+        // RTTF of the scaled spring-mass model: tc p(delta/c) - 30 ms.
+        let want = c2 / v * p_of(0.127 / c2) - 0.030;
+        let got = f(&e["clearances"][0]["rttf_s"]);
+        assert!((got - want).abs() < 0.05e-3, "{got} {want}");
+        let text = std::fs::read_to_string(file).unwrap();
+        assert!(text.contains("# warning: scaled on the assumption of a linear structure"));
+    }
+    sim()
+        .args(["scale", s(&sine), "--mass-ratio=-1", "-o", s(&heavy)])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "--mass-ratio: -1 is outside 1e-6 to 1e6",
+        ));
+}

@@ -6,6 +6,7 @@ pub mod evaluate;
 pub mod fit;
 pub mod replay;
 pub mod ridedown;
+pub mod scale;
 pub mod sensitivity;
 pub mod synth;
 pub mod v2v;
