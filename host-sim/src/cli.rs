@@ -467,16 +467,76 @@ pub struct V2vCli {
     /// Output format (text or json).
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
+    /// Vehicle 1's front from its recorded barrier test: v0, C, tm of the
+    /// pulse summary, Kelvin identification (as `fit --model kelvin`).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["crush1", "damping1"])]
+    vehicle1_from: Option<PathBuf>,
+    /// The impact speed of --vehicle1-from's test (default: the file's).
+    #[arg(long, value_name = "SPEED", requires = "vehicle1_from")]
+    vehicle1_v0: Option<Speed>,
+    /// Vehicle 2's front from its recorded barrier test.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["crush2", "damping2"])]
+    vehicle2_from: Option<PathBuf>,
+    /// The impact speed of --vehicle2-from's test (default: the file's).
+    #[arg(long, value_name = "SPEED", requires = "vehicle2_from")]
+    vehicle2_v0: Option<Speed>,
+    /// Write `v2v.svg` (both pulses, dv and occupant travel) here.
+    #[arg(long, value_name = "DIR")]
+    plot: Option<PathBuf>,
+}
+
+/// The Kelvin front of a recorded barrier test (`v2v --vehicleN-from`).
+fn front_from_record(
+    n: usize,
+    file: &std::path::Path,
+    v0: Option<Speed>,
+) -> anyhow::Result<crate::commands::v2v::Front> {
+    let options = EvalOptions {
+        v0_mps: v0.map(Speed::si),
+        ..EvalOptions::default()
+    };
+    let (record, _) =
+        crate::commands::fit::read_record(file, &crate::input::ReadOptions::default(), &options)
+            .map_err(|e| anyhow::anyhow!("--vehicle{n}-from: {e}"))?;
+    let (k, method) = crate::fit::kelvin_front(&record)
+        .map_err(|e| anyhow::anyhow!("--vehicle{n}-from {}: {e}", file.display()))?;
+    eprintln!(
+        "rttf-sim: vehicle {n} from {}: v0 {:.3} m/s, C {:.1} mm, tm {:.2} ms -> z {:.4}, f {:.3} Hz ({method})",
+        file.display(),
+        record.v0,
+        record.crush * 1e3,
+        record.tm * 1e3,
+        k.damping_ratio(),
+        k.frequency_hz()
+    );
+    Ok(crate::commands::v2v::Front::Kelvin {
+        damping: k.damping_ratio(),
+        frequency_hz: k.frequency_hz(),
+    })
 }
 
 impl V2vCli {
-    fn into_args(self) -> anyhow::Result<crate::commands::v2v::V2vArgs> {
+    fn into_args(&self) -> anyhow::Result<crate::commands::v2v::V2vArgs> {
         use crate::commands::v2v::{Front, V2vArgs};
         let front = |n: usize,
                      test: (Option<Length>, Option<Duration>, Option<Speed>),
                      kelvin: (Option<f64>, Option<Frequency>)|
          -> anyhow::Result<Front> {
             match (test, kelvin) {
+                _ if n == 1 && self.vehicle1_from.is_some() => front_from_record(
+                    1,
+                    self.vehicle1_from
+                        .as_deref()
+                        .unwrap_or(std::path::Path::new("")),
+                    self.vehicle1_v0,
+                ),
+                _ if n == 2 && self.vehicle2_from.is_some() => front_from_record(
+                    2,
+                    self.vehicle2_from
+                        .as_deref()
+                        .unwrap_or(std::path::Path::new("")),
+                    self.vehicle2_v0,
+                ),
                 ((Some(c), Some(tm), Some(v)), _) => Ok(Front::BarrierTest {
                     speed_mps: v.si(),
                     crush_m: c.si(),
@@ -487,7 +547,7 @@ impl V2vCli {
                     frequency_hz: f.si(),
                 }),
                 _ => anyhow::bail!(
-                    "vehicle {n}: give --crush{n} --tm{n} --test-speed{n}, or --damping{n} --frequency{n}"
+                    "vehicle {n}: give --crush{n} --tm{n} --test-speed{n}, --damping{n} --frequency{n}, or --vehicle{n}-from FILE"
                 ),
             }
         };
@@ -509,8 +569,9 @@ impl V2vCli {
             clearances_m: self.clearance.iter().map(|c| c.si()).collect(),
             inflation_s: self.inflation.si(),
             rate_hz: self.rate.si(),
-            output: self.output,
+            output: self.output.clone(),
             format: self.format,
+            plot: self.plot.clone(),
         })
     }
 }

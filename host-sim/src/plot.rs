@@ -498,3 +498,86 @@ pub fn write_normalized_svg(
         .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path.clone())
 }
+
+/// `rttf-sim v2v --plot`: `DIR/v2v.svg`, each vehicle's pulse (g), velocity
+/// change and occupant travel with each clearance and RTTF marked.
+pub fn write_v2v_svg(
+    dir: &Path,
+    pulses: &[rttf_core::models::V2vPulse],
+    clearances: &[f64],
+    inflation_s: f64,
+) -> anyhow::Result<PathBuf> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let path = dir.join("v2v.svg");
+    let end = pulses.iter().map(PulseModel::duration).fold(0.0, f64::max);
+    let t_max = end * 1.2;
+    let ts: Vec<f64> = (0..=600).map(|i| t_max * f64::from(i) / 600.0).collect();
+    let root = SVGBackend::new(&path, (W, H)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (title, body) = root.split_vertically(50);
+    title.titled(
+        &format!("Two vehicles head-on: separation {:.1} ms", end * 1e3),
+        ("sans-serif", 20),
+    )?;
+    let panels = body.split_evenly((3, 1));
+    let quantities: [(&str, &str, fn(&dyn PulseModel, f64) -> f64); 3] = [
+        (
+            "Vehicle x acceleration (SAE J211)",
+            "acceleration, g",
+            |m, t| -m.decel(t) / G0,
+        ),
+        ("Velocity change", "dv, m/s", |m, t| m.delta_v(t)),
+        (
+            "Unbelted occupant travel; clearance reached (o), RTTF (|)",
+            "s, mm",
+            |m, t| m.sled_displacement(t) * 1e3,
+        ),
+    ];
+    let top_mm = clearances.iter().copied().fold(0.0, f64::max) * 2.5e3;
+    for (i, (caption, y_desc, q)) in quantities.into_iter().enumerate() {
+        let values = pulses
+            .iter()
+            .flat_map(|p| ts.iter().map(move |&t| q(p, t)))
+            .filter(|v| i < 2 || *v <= top_mm);
+        let (lo, hi) = range(values.chain([0.0]), 0.05);
+        let mut chart = panel_xy(
+            &panels[i],
+            caption,
+            ("time, ms", y_desc),
+            (0.0, t_max * 1e3),
+            (lo, hi),
+        )?;
+        for (j, p) in pulses.iter().enumerate() {
+            let colour = PALETTE[j % PALETTE.len()];
+            let points = ts
+                .iter()
+                .map(|&t| (t * 1e3, q(p, t)))
+                .filter(|(_, v)| i < 2 || *v <= hi);
+            line(
+                &mut chart,
+                points,
+                colour,
+                2,
+                Some(&format!("vehicle {}", j + 1)),
+            )?;
+            if i == 2 {
+                for &c in clearances {
+                    if let Some(t) = p.time_to_travel(c) {
+                        let y = c * 1e3;
+                        chart.draw_series([Circle::new(
+                            (t * 1e3, y),
+                            5,
+                            colour.stroke_width(2),
+                        )])?;
+                        let r = (t - inflation_s) * 1e3;
+                        line(&mut chart, [(r, lo), (r, hi)], colour, 1, None)?;
+                    }
+                }
+            }
+        }
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    }
+    root.present()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path.clone())
+}

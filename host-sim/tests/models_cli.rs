@@ -789,3 +789,71 @@ fn scale_gives_physics_md_weight_and_speed_scaling_of_a_linear_pulse() {
             "--mass-ratio: -1 is outside 1e-6 to 1e6",
         ));
 }
+
+#[test]
+fn v2v_vehicle_from_a_recorded_barrier_test_gives_the_physics_md_check_values() {
+    // Vehicle 1's barrier test as a file (35 mph, C 600 mm, tm 75 ms);
+    // vehicle 2 by its figures: physics.md section 6's V2V check, e 0.4569,
+    // separation 146.0 ms, dv 21.66 / 14.77 m/s, RTTF 6.65 / 13.96 ms.
+    let dir = tempfile::tempdir().unwrap();
+    let test1 = synth(
+        dir.path(),
+        "barrier1.csv",
+        &[
+            "kelvin", "--v0", "35mph", "--crush", "600mm", "--tm", "75ms",
+        ],
+    );
+    let plots = dir.path().join("plots");
+    let r = &json(&[
+        "v2v",
+        "--mass1",
+        "1500kg",
+        "--mass2",
+        "2200kg",
+        "--closing-speed",
+        "90km/h",
+        "--vehicle1-from",
+        s(&test1),
+        "--crush2",
+        "550mm",
+        "--tm2",
+        "70ms",
+        "--test-speed2",
+        "35mph",
+        "--plot",
+        s(&plots),
+    ])[0];
+    // The file's C and tm are the sampled record's (to 0.1 mm, 0.01 ms):
+    // the check values hold to their printed digits.
+    assert!((f(&r["restitution"]) - 0.4569).abs() < 2e-4, "{r}");
+    assert!((f(&r["t_separation_s"]) - 0.1460).abs() < 1e-4, "{r}");
+    let v = &r["vehicles"];
+    for (i, (dv, rttf)) in [(21.66, 6.65e-3), (14.77, 13.96e-3)]
+        .into_iter()
+        .enumerate()
+    {
+        assert!((f(&v[i]["delta_v_mps"]) - dv).abs() < 0.01, "{}", v[i]);
+        assert!(
+            (f(&v[i]["clearances"][0]["rttf_s"]) - rttf).abs() < 0.02e-3,
+            "{}",
+            v[i]
+        );
+    }
+    let svg = std::fs::read_to_string(plots.join("v2v.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("vehicle 2"));
+    sim()
+        .args([
+            "v2v",
+            "--mass1",
+            "1500kg",
+            "--mass2",
+            "2200kg",
+            "--closing-speed",
+            "90km/h",
+        ])
+        .args(["--vehicle1-from", s(&dir.path().join("absent.csv"))])
+        .args(["--damping2", "0.2", "--frequency2", "3Hz"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--vehicle1-from"));
+}

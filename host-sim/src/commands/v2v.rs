@@ -54,6 +54,8 @@ pub struct V2vArgs {
     pub output: Option<PathBuf>,
     /// Output format.
     pub format: OutputFormat,
+    /// Folder for `v2v.svg`.
+    pub plot: Option<PathBuf>,
 }
 
 /// One clearance of one vehicle.
@@ -228,6 +230,10 @@ pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
             let path = write_pulse(dir, i + 1, p, args.masses_kg[i], args.rate_hz)?;
             eprintln!("rttf-sim: wrote {}", path.display());
         }
+    }
+    if let Some(dir) = &args.plot {
+        let path = crate::plot::write_v2v_svg(dir, &pulses, clearances, args.inflation_s)?;
+        eprintln!("rttf-sim: wrote {}", path.display());
     }
     match args.format {
         OutputFormat::Json => println!("{}", serde_json::to_string(&report)?),
