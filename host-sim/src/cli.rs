@@ -383,7 +383,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             format,
         ),
         Command::Replay(args) => commands::replay::run(&args),
-        Command::V2v(args) => commands::v2v::run(&args.into_args()?),
+        Command::V2v(args) => commands::v2v::run(&args.to_args()?),
         Command::Scale(args) => commands::scale::run(
             &commands::scale::ScaleArgs {
                 file: args.file,
@@ -516,7 +516,7 @@ fn front_from_record(
 }
 
 impl V2vCli {
-    fn into_args(&self) -> anyhow::Result<crate::commands::v2v::V2vArgs> {
+    fn to_args(&self) -> anyhow::Result<crate::commands::v2v::V2vArgs> {
         use crate::commands::v2v::{Front, V2vArgs};
         let front = |n: usize,
                      test: (Option<Length>, Option<Duration>, Option<Speed>),

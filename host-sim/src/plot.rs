@@ -499,6 +499,9 @@ pub fn write_normalized_svg(
     Ok(path.clone())
 }
 
+/// A panel's caption, y label and a pulse's value at `t` in the y unit.
+type Quantity = (&'static str, &'static str, fn(&dyn PulseModel, f64) -> f64);
+
 /// `rttf-sim v2v --plot`: `DIR/v2v.svg`, each vehicle's pulse (g), velocity
 /// change and occupant travel with each clearance and RTTF marked.
 pub fn write_v2v_svg(
@@ -520,7 +523,7 @@ pub fn write_v2v_svg(
         ("sans-serif", 20),
     )?;
     let panels = body.split_evenly((3, 1));
-    let quantities: [(&str, &str, fn(&dyn PulseModel, f64) -> f64); 3] = [
+    let quantities: [Quantity; 3] = [
         (
             "Vehicle x acceleration (SAE J211)",
             "acceleration, g",
