@@ -17,3 +17,5 @@ $sim synth halfsine --delta-v 48km/h --duration 90ms --pre 10ms --noise 0.5g --s
 # The 14 mph case in the other input formats.
 $sim synth sine --delta-v 14mph --crush 10in --pre 10ms -o "$out/isomme/BARRIER14/BARRIER14.mme"
 $sim synth sine --delta-v 14mph --crush 10in -o "$out/ev5/BARRIER14/BARRIER14.EV5"
+# physics.md section 6: a Kelvin front identified from its 35 mph barrier test (C 600 mm, tm 75 ms).
+$sim synth kelvin --v0 35mph --crush 600mm --tm 75ms -o "$out/kelvin_35mph_c600mm_tm75ms.csv"

@@ -738,7 +738,7 @@ fn shipped_examples_are_exactly_what_synth_writes() {
         }
     }
     assert_eq!(
-        compared, 8,
-        "3 CSV, an ISO-MME folder (3 files) and an EV5 test (2 files)"
+        compared, 9,
+        "4 CSV, an ISO-MME folder (3 files) and an EV5 test (2 files)"
     );
 }
