@@ -8,7 +8,9 @@ use rttf_core::models::ModelKind;
 
 use crate::evaluate::{EvalOptions, MAX_CLEARANCES};
 use crate::filter::{CfcFilter, parse_cfc};
-use crate::quantity::{Acceleration, Duration, Frequency, Length, Mass, Speed};
+use crate::quantity::{
+    Acceleration, DampingCoefficient, Duration, Frequency, Length, Mass, Speed, Stiffness,
+};
 use crate::report::OutputFormat;
 
 /// The rttf host simulator: crash pulses in, checked required time to fire
@@ -49,17 +51,24 @@ pub enum Command {
     /// ISO-MME or NHTSA EV5, with its parameters recorded in the file.
     Synth {
         /// Model: sine, esw, tesw, halfsine, haversine, front-triangle,
-        /// rear-triangle.
+        /// rear-triangle, kelvin, maxwell, standard-solid.
         #[arg(value_parser = parse_model)]
         model: ModelKind,
-        /// Velocity change (for `sine`, the impact speed v0).
-        #[arg(long, value_name = "SPEED")]
-        delta_v: Speed,
+        /// Velocity change (for `sine`, `esw`, `tesw` and the impact models,
+        /// the impact speed v0).
+        #[arg(
+            long,
+            value_name = "SPEED",
+            required_unless_present = "v0",
+            conflicts_with = "v0"
+        )]
+        delta_v: Option<Speed>,
         /// Pulse duration (for `sine`, to leaving the barrier; for `esw` and
         /// `tesw`, tm).
-        #[arg(long, value_name = "DUR", required_unless_present = "crush")]
+        #[arg(long, value_name = "DUR")]
         duration: Option<Duration>,
-        /// Dynamic crush c (instead of, or for `tesw` with, the duration).
+        /// Dynamic crush c (instead of, or for `tesw` and `kelvin` with, the
+        /// duration or tm).
         #[arg(long, value_name = "LEN")]
         crush: Option<Length>,
         /// Sample rate.
@@ -81,6 +90,9 @@ pub enum Command {
         /// or `.ev5` for an NHTSA EV5 header with its curve file beside it.
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
+        /// The impact models' parameters (and `--v0`, `--tm`).
+        #[command(flatten)]
+        impact: SynthImpactArgs,
     },
     /// Compare the streamed result with the closed form; for a file written
     /// by `synth` it knows the model and fails (exit 1) beyond tolerance.
@@ -146,6 +158,15 @@ pub enum Command {
     /// Two vehicles head-on, each front a Kelvin element (from its barrier
     /// test or its damping and frequency): each vehicle's pulse and RTTF.
     V2v(V2vCli),
+    /// Fit the models to recorded pulses: each fit's parameters, RMS errors
+    /// on dv and s up to tm, and RTTF beside the record's.
+    Fit(FitCli),
+    /// The partial derivatives of the RTTF with respect to a model's
+    /// parameters, the clearance and the inflation time (chapter 4.3.4).
+    Sensitivity(SensitivityCli),
+    /// Scale a recorded pulse to another test weight and/or speed (assumes
+    /// a linear structure), written as canonical CSV.
+    Scale(ScaleCli),
     /// Judge fire times over a vehicle's test matrix: each event's class,
     /// RTTF, fire time, margin and verdict (exit 1 on a false fire, a miss
     /// or a late must-fire).
@@ -356,7 +377,11 @@ fn parse_cfc_arg(s: &str) -> Result<CfcChoice, String> {
 
 fn parse_model(s: &str) -> Result<ModelKind, String> {
     ModelKind::from_name(s).ok_or_else(|| {
-        let names: Vec<&str> = ModelKind::ALL.iter().map(|k| k.name()).collect();
+        let names: Vec<&str> = ModelKind::ALL
+            .iter()
+            .chain(&ModelKind::IMPACT)
+            .map(|k| k.name())
+            .collect();
         format!("unknown model {s:?}: one of {}", names.join(", "))
     })
 }
@@ -453,11 +478,9 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             noise,
             seed,
             output,
+            impact,
         } => commands::synth::run(&commands::synth::SynthArgs {
-            model,
-            delta_v_mps: delta_v.si(),
-            duration_s: duration.map(Duration::si),
-            crush_m: crush.map(Length::si),
+            spec: impact.spec(model, delta_v, duration, crush),
             rate_hz: rate.si(),
             pre_s: pre.si(),
             post_s: post.si(),
@@ -502,7 +525,30 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             format,
         ),
         Command::Replay(args) => commands::replay::run(&args),
-        Command::V2v(args) => commands::v2v::run(&args.into_args()?),
+        Command::V2v(args) => commands::v2v::run(&args.to_args()?),
+        Command::Scale(args) => commands::scale::run(
+            &commands::scale::ScaleArgs {
+                file: args.file,
+                mass_ratio: args.mass_ratio,
+                speed_mps: args.speed.map(Speed::si),
+                output: args.output,
+            },
+            &args.eval,
+        ),
+        Command::Sensitivity(args) => {
+            let a = args.into_args()?;
+            commands::sensitivity::run(&a.0, &a.1)
+        }
+        Command::Fit(args) => commands::fit::run(
+            &commands::fit::FitArgs {
+                files: args.files,
+                models: args.model,
+                normalized: args.normalized,
+                plot: args.plot,
+                format: args.format,
+            },
+            &args.eval,
+        ),
         Command::Score {
             card,
             algorithm,
@@ -638,16 +684,76 @@ pub struct V2vCli {
     /// Output format (text or json).
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
+    /// Vehicle 1's front from its recorded barrier test: v0, C, tm of the
+    /// pulse summary, Kelvin identification (as `fit --model kelvin`).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["crush1", "damping1"])]
+    vehicle1_from: Option<PathBuf>,
+    /// The impact speed of --vehicle1-from's test (default: the file's).
+    #[arg(long, value_name = "SPEED", requires = "vehicle1_from")]
+    vehicle1_v0: Option<Speed>,
+    /// Vehicle 2's front from its recorded barrier test.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["crush2", "damping2"])]
+    vehicle2_from: Option<PathBuf>,
+    /// The impact speed of --vehicle2-from's test (default: the file's).
+    #[arg(long, value_name = "SPEED", requires = "vehicle2_from")]
+    vehicle2_v0: Option<Speed>,
+    /// Write `v2v.svg` (both pulses, dv and occupant travel) here.
+    #[arg(long, value_name = "DIR")]
+    plot: Option<PathBuf>,
+}
+
+/// The Kelvin front of a recorded barrier test (`v2v --vehicleN-from`).
+fn front_from_record(
+    n: usize,
+    file: &std::path::Path,
+    v0: Option<Speed>,
+) -> anyhow::Result<crate::commands::v2v::Front> {
+    let options = EvalOptions {
+        v0_mps: v0.map(Speed::si),
+        ..EvalOptions::default()
+    };
+    let (record, _) =
+        crate::commands::fit::read_record(file, &crate::input::ReadOptions::default(), &options)
+            .map_err(|e| anyhow::anyhow!("--vehicle{n}-from: {e}"))?;
+    let (k, method) = crate::fit::kelvin_front(&record)
+        .map_err(|e| anyhow::anyhow!("--vehicle{n}-from {}: {e}", file.display()))?;
+    eprintln!(
+        "rttf-sim: vehicle {n} from {}: v0 {:.3} m/s, C {:.1} mm, tm {:.2} ms -> z {:.4}, f {:.3} Hz ({method})",
+        file.display(),
+        record.v0,
+        record.crush * 1e3,
+        record.tm * 1e3,
+        k.damping_ratio(),
+        k.frequency_hz()
+    );
+    Ok(crate::commands::v2v::Front::Kelvin {
+        damping: k.damping_ratio(),
+        frequency_hz: k.frequency_hz(),
+    })
 }
 
 impl V2vCli {
-    fn into_args(self) -> anyhow::Result<crate::commands::v2v::V2vArgs> {
+    fn to_args(&self) -> anyhow::Result<crate::commands::v2v::V2vArgs> {
         use crate::commands::v2v::{Front, V2vArgs};
         let front = |n: usize,
                      test: (Option<Length>, Option<Duration>, Option<Speed>),
                      kelvin: (Option<f64>, Option<Frequency>)|
          -> anyhow::Result<Front> {
             match (test, kelvin) {
+                _ if n == 1 && self.vehicle1_from.is_some() => front_from_record(
+                    1,
+                    self.vehicle1_from
+                        .as_deref()
+                        .unwrap_or(std::path::Path::new("")),
+                    self.vehicle1_v0,
+                ),
+                _ if n == 2 && self.vehicle2_from.is_some() => front_from_record(
+                    2,
+                    self.vehicle2_from
+                        .as_deref()
+                        .unwrap_or(std::path::Path::new("")),
+                    self.vehicle2_v0,
+                ),
                 ((Some(c), Some(tm), Some(v)), _) => Ok(Front::BarrierTest {
                     speed_mps: v.si(),
                     crush_m: c.si(),
@@ -658,7 +764,7 @@ impl V2vCli {
                     frequency_hz: f.si(),
                 }),
                 _ => anyhow::bail!(
-                    "vehicle {n}: give --crush{n} --tm{n} --test-speed{n}, or --damping{n} --frequency{n}"
+                    "vehicle {n}: give --crush{n} --tm{n} --test-speed{n}, --damping{n} --frequency{n}, or --vehicle{n}-from FILE"
                 ),
             }
         };
@@ -680,8 +786,184 @@ impl V2vCli {
             clearances_m: self.clearance.iter().map(|c| c.si()).collect(),
             inflation_s: self.inflation.si(),
             rate_hz: self.rate.si(),
-            output: self.output,
+            output: self.output.clone(),
             format: self.format,
+            plot: self.plot.clone(),
         })
     }
+}
+
+/// `rttf-sim synth`'s impact-model options (kelvin, maxwell,
+/// standard-solid), and `--v0` and `--tm` for every model.
+#[derive(Debug, Clone, Args)]
+pub struct SynthImpactArgs {
+    /// Impact speed v0 (instead of --delta-v; for the shapes, their
+    /// velocity change).
+    #[arg(long, value_name = "SPEED")]
+    v0: Option<Speed>,
+    /// Time of dynamic crush tm (kelvin with --crush; for esw and tesw the
+    /// same as --duration).
+    #[arg(long, value_name = "DUR", conflicts_with = "duration")]
+    tm: Option<Duration>,
+    /// Damping ratio z (kelvin: c/(2 sqrt(k m)); maxwell: sqrt(k m)/(2 c)),
+    /// 0 <= z < 1.
+    #[arg(long, value_name = "Z", requires = "frequency")]
+    damping: Option<f64>,
+    /// Natural frequency sqrt(k/m)/(2 pi) (kelvin, maxwell).
+    #[arg(long, value_name = "FREQ", requires = "damping")]
+    frequency: Option<Frequency>,
+    /// Vehicle mass (with the elements).
+    #[arg(long, value_name = "M")]
+    mass: Option<Mass>,
+    /// Spring of a kelvin or maxwell element (e.g. 800kN/m).
+    #[arg(long, value_name = "K", requires_all = ["mass", "damper"])]
+    stiffness: Option<Stiffness>,
+    /// Standard solid: the spring parallel to the Maxwell element.
+    #[arg(long, value_name = "K", requires_all = ["mass", "k2", "damper"])]
+    k1: Option<Stiffness>,
+    /// Standard solid: the Maxwell element's spring.
+    #[arg(long, value_name = "K", requires_all = ["mass", "k1", "damper"])]
+    k2: Option<Stiffness>,
+    /// Damper coefficient (e.g. 20kNs/m).
+    #[arg(long, value_name = "C", requires = "mass")]
+    damper: Option<DampingCoefficient>,
+}
+
+impl SynthImpactArgs {
+    fn spec(
+        &self,
+        kind: ModelKind,
+        delta_v: Option<Speed>,
+        duration: Option<Duration>,
+        crush: Option<Length>,
+    ) -> crate::commands::synth::ModelSpec {
+        crate::commands::synth::ModelSpec {
+            delta_v_mps: delta_v.map(Speed::si),
+            v0_mps: self.v0.map(Speed::si),
+            duration_s: duration.map(Duration::si),
+            crush_m: crush.map(Length::si),
+            tm_s: self.tm.map(Duration::si),
+            damping: self.damping,
+            frequency_hz: self.frequency.map(Frequency::si),
+            mass_kg: self.mass.map(Mass::si),
+            stiffness_n_per_m: self.stiffness.map(Stiffness::si),
+            k1_n_per_m: self.k1.map(Stiffness::si),
+            k2_n_per_m: self.k2.map(Stiffness::si),
+            damper_n_s_per_m: self.damper.map(DampingCoefficient::si),
+            ..crate::commands::synth::ModelSpec::new(kind)
+        }
+    }
+}
+
+/// `rttf-sim fit` options.
+#[derive(Debug, Args)]
+pub struct FitCli {
+    /// Recorded pulse files (several tests of one vehicle for
+    /// `--normalized`).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Model to fit; repeat for several (default: sine, esw, tesw, kelvin,
+    /// maxwell, halfsine, haversine, front-triangle, rear-triangle).
+    #[arg(long, value_name = "MODEL", value_parser = parse_model)]
+    model: Vec<ModelKind>,
+    /// The chapter's normalized view: x/c against p = t/tc per file, and
+    /// the largest spread between the files' curves.
+    #[arg(long)]
+    normalized: bool,
+    /// Write `<stem>_fit.svg` per file (and `normalized.svg`) here.
+    #[arg(long, value_name = "DIR")]
+    plot: Option<PathBuf>,
+    /// Evaluation options (v0, channel, filter, clearances, inflation).
+    #[command(flatten)]
+    eval: EvalArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+}
+
+/// `rttf-sim sensitivity` options.
+#[derive(Debug, Args)]
+pub struct SensitivityCli {
+    /// A recorded pulse: the model fitted to its v0, C, tm.
+    file: Option<PathBuf>,
+    /// Model (default: sine for --v0 --crush, kelvin for the others; for a
+    /// file, kelvin where it identifies, else tesw).
+    #[arg(long, value_name = "MODEL", value_parser = parse_model)]
+    model: Option<ModelKind>,
+    /// Dynamic crush C (with --v0).
+    #[arg(long, value_name = "LEN", conflicts_with_all = ["file", "damping"])]
+    crush: Option<Length>,
+    /// Time of dynamic crush tm (with --v0 --crush: tesw, kelvin).
+    #[arg(long, value_name = "DUR", requires = "crush")]
+    tm: Option<Duration>,
+    /// Damping ratio z (kelvin, maxwell; with --v0 --frequency).
+    #[arg(
+        long,
+        value_name = "Z",
+        requires = "frequency",
+        conflicts_with = "file"
+    )]
+    damping: Option<f64>,
+    /// Natural frequency (with --damping).
+    #[arg(long, value_name = "FREQ", requires = "damping")]
+    frequency: Option<Frequency>,
+    /// Clearances, inflation time, and for a file how to read it.
+    #[command(flatten)]
+    eval: EvalArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+}
+
+impl SensitivityCli {
+    fn into_args(
+        self,
+    ) -> anyhow::Result<(crate::commands::sensitivity::SensitivityArgs, EvalArgs)> {
+        use crate::commands::sensitivity::{Params, SensitivityArgs};
+        let v0 = self.eval.v0.map(Speed::si);
+        let params = match (self.crush, self.tm, self.damping, self.frequency) {
+            (None, None, None, None) => None,
+            (c, tm, z, f) => {
+                let v0 = v0.ok_or_else(|| {
+                    anyhow::anyhow!("sensitivity: give --v0 with the model's parameters")
+                })?;
+                Some(match (c, tm, z, f) {
+                    (Some(c), None, _, _) => Params::SpeedCrush(v0, c.si()),
+                    (Some(c), Some(tm), _, _) => Params::SpeedCrushTm(v0, c.si(), tm.si()),
+                    (None, _, Some(z), Some(f)) => Params::SpeedDampingFrequency(v0, z, f.si()),
+                    _ => {
+                        anyhow::bail!("sensitivity: give --crush [--tm], or --damping --frequency")
+                    }
+                })
+            }
+        };
+        Ok((
+            SensitivityArgs {
+                file: self.file,
+                model: self.model,
+                params,
+                format: self.format,
+            },
+            self.eval,
+        ))
+    }
+}
+
+/// `rttf-sim scale` options.
+#[derive(Debug, Args)]
+pub struct ScaleCli {
+    /// The recorded pulse.
+    file: PathBuf,
+    /// Test weight ratio m'/m.
+    #[arg(long, value_name = "R", required_unless_present = "speed")]
+    mass_ratio: Option<f64>,
+    /// The new impact speed (the record's is its file's, or --v0).
+    #[arg(long, value_name = "SPEED")]
+    speed: Option<Speed>,
+    /// Output CSV.
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+    /// How to read the record (--v0, --channel, --cfc, ...).
+    #[command(flatten)]
+    eval: EvalArgs,
 }
