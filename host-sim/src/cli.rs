@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use rttf_core::models::ModelKind;
 
-use crate::evaluate::{EvalOptions, MAX_CLEARANCES};
+use crate::evaluate::{EvalOptions, EvalPlan, MAX_CLEARANCES};
 use crate::filter::{CfcFilter, parse_cfc};
 use crate::quantity::{
     Acceleration, DampingCoefficient, Duration, Frequency, Length, Mass, Speed, Stiffness,
@@ -154,7 +154,7 @@ pub enum Command {
     },
     /// Stream recorded pulses to a device (QEMU, serial port or TCP) and
     /// compare its results with the host's, step for step.
-    Replay(crate::commands::replay::ReplayArgs),
+    Replay(ReplayCli),
     /// Two vehicles head-on, each front a Kelvin element (from its barrier
     /// test or its damping and frequency): each vehicle's pulse and RTTF.
     V2v(V2vCli),
@@ -403,48 +403,18 @@ impl EvalArgs {
         })
     }
 
-    /// The reader options for each result a file gives: one, or with
-    /// `--vehicle all` one per vehicle of the test
-    /// ([`crate::input::vehicles`]).
-    pub fn read_options_for(
-        &self,
-        file: &std::path::Path,
-    ) -> Result<Vec<crate::input::ReadOptions>, crate::input::InputError> {
-        let one = self.read_options();
-        if self.vehicle != Some(VehicleArg::All) {
-            return Ok(vec![one]);
-        }
-        Ok(crate::input::vehicles(file)?
-            .into_iter()
-            .map(|v| crate::input::ReadOptions {
-                vehicle: v,
-                ..one.clone()
-            })
-            .collect())
-    }
-
-    /// What to read for each result: a file and its reader options, one
-    /// per file, or with `--vehicle all` one per vehicle (a file whose
-    /// vehicles cannot be listed gives its error in place of options).
-    pub fn jobs<'a>(
-        &self,
-        files: &'a [std::path::PathBuf],
-    ) -> Vec<(
-        &'a std::path::Path,
-        Result<crate::input::ReadOptions, crate::input::InputError>,
-    )> {
-        let mut jobs = Vec::new();
-        for file in files {
-            match self.read_options_for(file) {
-                Ok(reads) => jobs.extend(reads.into_iter().map(|r| (file.as_path(), Ok(r)))),
-                Err(e) => jobs.push((file.as_path(), Err(e))),
-            }
-        }
-        jobs
+    /// The plan every file command takes: the evaluation options, the
+    /// reader options, and whether each vehicle of a test is its own result.
+    pub fn plan(&self) -> anyhow::Result<EvalPlan> {
+        Ok(EvalPlan {
+            options: self.options()?,
+            read: self.read_options(),
+            every_vehicle: self.vehicle == Some(VehicleArg::All),
+        })
     }
 
     /// The reader options (for `--vehicle all`, those of vehicle 1: see
-    /// [`EvalArgs::read_options_for`]).
+    /// [`EvalPlan::jobs`]).
     pub fn read_options(&self) -> crate::input::ReadOptions {
         crate::input::ReadOptions {
             channel: self.channel.clone(),
@@ -466,7 +436,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             eval,
             format,
             plot,
-        } => commands::evaluate::run(&files, &eval, format, plot.as_deref()),
+        } => commands::evaluate::run(&files, &eval.plan()?, format, plot.as_deref()),
         Command::Synth {
             model,
             delta_v,
@@ -493,7 +463,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             eval,
             format,
             closed_form,
-        } => commands::check::run(&files, &eval, format, closed_form),
+        } => commands::check::run(&files, &eval.plan()?, format, closed_form),
         Command::Batch {
             paths,
             eval,
@@ -503,7 +473,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             parse_only,
         } => commands::batch::run(
             &paths,
-            &eval,
+            &eval.plan()?,
             &commands::batch::BatchOutput {
                 jobs,
                 out: out.as_deref(),
@@ -524,7 +494,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             frequency.si(),
             format,
         ),
-        Command::Replay(args) => commands::replay::run(&args),
+        Command::Replay(args) => commands::replay::run(&args.to_args()?),
         Command::V2v(args) => commands::v2v::run(&args.to_args()?),
         Command::Scale(args) => commands::scale::run(
             &commands::scale::ScaleArgs {
@@ -533,11 +503,11 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 speed_mps: args.speed.map(Speed::si),
                 output: args.output,
             },
-            &args.eval,
+            &args.eval.plan()?,
         ),
         Command::Sensitivity(args) => {
             let a = args.into_args()?;
-            commands::sensitivity::run(&a.0, &a.1)
+            commands::sensitivity::run(&a.0, &a.1.plan()?)
         }
         Command::Fit(args) => commands::fit::run(
             &commands::fit::FitArgs {
@@ -547,7 +517,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 plot: args.plot,
                 format: args.format,
             },
-            &args.eval,
+            &args.eval.plan()?,
         ),
         Command::Score {
             card,
@@ -966,4 +936,83 @@ pub struct ScaleCli {
     /// How to read the record (--v0, --channel, --cfc, ...).
     #[command(flatten)]
     eval: EvalArgs,
+}
+
+/// `rttf-sim replay` options.
+#[derive(Debug, Args)]
+pub struct ReplayCli {
+    /// Pulse files.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Boot this firmware ELF in QEMU (mps2-an386) and replay over its UART.
+    #[arg(long, value_name = "FIRMWARE_ELF", group = "device")]
+    pub qemu: Option<PathBuf>,
+    /// Replay over this serial port.
+    #[arg(long, value_name = "PORT", group = "device")]
+    pub serial: Option<String>,
+    /// Serial baud rate.
+    #[arg(long, default_value_t = 115_200)]
+    pub baud: u32,
+    /// Replay to a device listening on this TCP address.
+    #[arg(long, value_name = "ADDR", group = "device")]
+    pub tcp: Option<String>,
+    /// Replay to an in-process software device (the core behind the link).
+    #[arg(long, group = "device")]
+    pub loopback: bool,
+    /// Send a frame, wait for its status (deterministic; the default).
+    #[arg(long, conflicts_with = "realtime")]
+    pub lockstep: bool,
+    /// Pace the frames at the file's sample rate.
+    #[arg(long)]
+    pub realtime: bool,
+    /// Samples per frame (1 to 32).
+    #[arg(long, default_value_t = 16)]
+    pub block: usize,
+    /// Evaluation options.
+    #[command(flatten)]
+    pub eval: EvalArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    pub format: OutputFormat,
+    /// The fire algorithm the device runs (and the host beside it):
+    /// `NAME[:k=v,...]`, NAME one of dv-gate, window, predicted, immunity,
+    /// values with units (`window:window=10ms,threshold=1.5m/s`). Its
+    /// latched decision drives the device's fire line.
+    #[arg(long, value_name = "NAME[:k=v,...]")]
+    pub algorithm: Option<String>,
+}
+
+impl ReplayCli {
+    /// The plain options of [`commands::replay::run`](crate::commands::replay::run).
+    pub fn to_args(&self) -> anyhow::Result<crate::commands::replay::ReplayArgs> {
+        use crate::commands::replay::Device;
+        let device = match (&self.qemu, &self.serial, &self.tcp, self.loopback) {
+            (Some(elf), _, _, _) => Device::Qemu(elf.clone()),
+            (_, Some(port), _, _) => Device::Serial {
+                port: port.clone(),
+                baud: self.baud,
+            },
+            (_, _, Some(addr), _) => Device::Tcp(addr.clone()),
+            (_, _, _, true) => Device::Loopback,
+            _ => anyhow::bail!(
+                "replay needs a device: --qemu ELF, --serial PORT, --tcp ADDR or --loopback"
+            ),
+        };
+        let algorithm = match &self.algorithm {
+            Some(spec) => Some(
+                crate::hil::parse_algorithm(spec)
+                    .map_err(|e| anyhow::anyhow!("--algorithm: {e}"))?,
+            ),
+            None => None,
+        };
+        Ok(crate::commands::replay::ReplayArgs {
+            files: self.files.clone(),
+            device,
+            realtime: self.realtime,
+            block: self.block,
+            plan: self.eval.plan()?,
+            format: self.format,
+            algorithm,
+        })
+    }
 }

@@ -52,6 +52,59 @@ impl Default for EvalOptions {
     }
 }
 
+/// What a file command reads and how it evaluates it: the plain options
+/// `cli.rs` builds from the command line (the commands know no clap).
+#[derive(Clone, Debug, Default)]
+pub struct EvalPlan {
+    /// How each record is evaluated.
+    pub options: EvalOptions,
+    /// How each file is read (channel, vehicle, padding).
+    pub read: crate::input::ReadOptions,
+    /// `--vehicle all`: each vehicle of a test is its own result.
+    pub every_vehicle: bool,
+}
+
+impl EvalPlan {
+    /// The reader options for each result `file` gives: one, or with
+    /// [`EvalPlan::every_vehicle`] one per vehicle of the test
+    /// ([`crate::input::vehicles`]).
+    pub fn read_options_for(
+        &self,
+        file: &std::path::Path,
+    ) -> Result<Vec<crate::input::ReadOptions>, crate::input::InputError> {
+        if !self.every_vehicle {
+            return Ok(vec![self.read.clone()]);
+        }
+        Ok(crate::input::vehicles(file)?
+            .into_iter()
+            .map(|v| crate::input::ReadOptions {
+                vehicle: v,
+                ..self.read.clone()
+            })
+            .collect())
+    }
+
+    /// What to read for each result: a file and its reader options, one
+    /// per file, or one per vehicle (a file whose vehicles cannot be listed
+    /// gives its error in place of options).
+    pub fn jobs<'a>(
+        &self,
+        files: &'a [std::path::PathBuf],
+    ) -> Vec<(
+        &'a std::path::Path,
+        Result<crate::input::ReadOptions, crate::input::InputError>,
+    )> {
+        let mut jobs = Vec::new();
+        for file in files {
+            match self.read_options_for(file) {
+                Ok(reads) => jobs.extend(reads.into_iter().map(|r| (file.as_path(), Ok(r)))),
+                Err(e) => jobs.push((file.as_path(), Err(e))),
+            }
+        }
+        jobs
+    }
+}
+
 /// Where the impact speed came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]

@@ -21,7 +21,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::cli::EvalArgs;
+use crate::evaluate::EvalPlan;
 use crate::evaluate::{EvalOptions, Evaluation, evaluate_with_traces};
 use crate::input::ReadOptions;
 use crate::plot;
@@ -143,7 +143,7 @@ pub struct BatchOutput<'a> {
 /// Runs the batch.
 pub fn run(
     paths: &[PathBuf],
-    eval: &EvalArgs,
+    plan: &EvalPlan,
     output: &BatchOutput<'_>,
 ) -> anyhow::Result<ExitCode> {
     let BatchOutput {
@@ -152,7 +152,7 @@ pub fn run(
         plot: plot_dir,
         parse_only,
     } = *output;
-    let options = eval.options()?;
+    let options = plan.options.clone();
     let (files, skipped) = collect(paths)?;
     if !skipped.is_empty() {
         let names: Vec<String> = skipped
@@ -197,7 +197,7 @@ pub fn run(
             .par_iter()
             .flat_map_iter(|f| {
                 // One result per vehicle with `--vehicle all`.
-                let reads = eval.read_options_for(f).map_err(|e| BatchItem::Failed {
+                let reads = plan.read_options_for(f).map_err(|e| BatchItem::Failed {
                     file: f.display().to_string(),
                     error: e.to_string(),
                 });

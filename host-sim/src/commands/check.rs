@@ -25,8 +25,8 @@ use std::process::ExitCode;
 use rttf_core::models::{Model, PulseModel, streaming_tolerance_s};
 use serde::Serialize;
 
-use crate::cli::EvalArgs;
 use crate::commands::synth::ModelSpec;
+use crate::evaluate::EvalPlan;
 use crate::evaluate::evaluate;
 use crate::pulse::RecordedPulse;
 use crate::report::{self, OutputFormat};
@@ -131,13 +131,13 @@ enum Reference {
 /// against the closed form of its own samples.
 pub fn run(
     files: &[PathBuf],
-    eval: &EvalArgs,
+    plan: &EvalPlan,
     format: OutputFormat,
     closed_form: bool,
 ) -> anyhow::Result<ExitCode> {
-    let options = eval.options()?;
+    let options = plan.options.clone();
     let (mut failed, mut errors) = (0usize, 0usize);
-    let jobs = eval.jobs(files);
+    let jobs = plan.jobs(files);
     for (file, read) in jobs {
         let result = (|| -> anyhow::Result<(FileCheck, crate::evaluate::Evaluation)> {
             let pulse = crate::evaluate::load(file, &read?)?;

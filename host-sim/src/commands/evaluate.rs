@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::cli::EvalArgs;
+use crate::evaluate::EvalPlan;
 use crate::evaluate::evaluate_with_traces;
 use crate::plot;
 use crate::report::{self, OutputFormat};
@@ -12,16 +12,16 @@ use crate::report::{self, OutputFormat};
 /// or evaluated is reported on standard error and the exit status is 2.
 pub fn run(
     files: &[PathBuf],
-    eval: &EvalArgs,
+    plan: &EvalPlan,
     format: OutputFormat,
     plot_dir: Option<&Path>,
 ) -> anyhow::Result<ExitCode> {
-    let options = eval.options()?;
+    let options = plan.options.clone();
     let mut failed = 0usize;
     if format == OutputFormat::Csv {
         println!("{}", report::CSV_HEADER);
     }
-    let jobs = eval.jobs(files);
+    let jobs = plan.jobs(files);
     for (n, (file, read)) in jobs.into_iter().enumerate() {
         let result = read
             .and_then(|read| crate::evaluate::load(file, &read))

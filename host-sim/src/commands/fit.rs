@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use rttf_core::models::{ModelKind, PulseModel};
 use serde::Serialize;
 
-use crate::cli::EvalArgs;
+use crate::evaluate::EvalPlan;
 use crate::evaluate::{EvalOptions, evaluate, prepare};
 use crate::fit::{FIT_KINDS, Fit, NormalizedPoint, Record, fit, normalized, normalized_spread};
 use crate::report::OutputFormat;
@@ -191,8 +191,8 @@ pub fn fit_file(
 }
 
 /// Runs `fit`; exit 2 when a file cannot be read or fitted.
-pub fn run(args: &FitArgs, eval: &EvalArgs) -> anyhow::Result<ExitCode> {
-    let options = eval.options()?;
+pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
+    let options = plan.options.clone();
     let kinds: &[ModelKind] = if args.models.is_empty() {
         &FIT_KINDS
     } else {
@@ -200,7 +200,7 @@ pub fn run(args: &FitArgs, eval: &EvalArgs) -> anyhow::Result<ExitCode> {
     };
     let mut failed = 0usize;
     let mut curves: Vec<(String, Vec<NormalizedPoint>)> = Vec::new();
-    for (n, (file, read)) in eval.jobs(&args.files).into_iter().enumerate() {
+    for (n, (file, read)) in plan.jobs(&args.files).into_iter().enumerate() {
         let result = read
             .map_err(anyhow::Error::from)
             .and_then(|read| fit_file(file, &read, &options, kinds));

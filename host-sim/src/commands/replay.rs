@@ -23,58 +23,49 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use anyhow::Context as _;
-use clap::Args;
 use rttf_core::sensing::Algorithm;
 use rttf_link::{EvaluatorApp, IoTransport, Loopback, Transport};
 
-use crate::cli::EvalArgs;
-use crate::evaluate::prepare;
-use crate::hil::{HilOptions, connect_tcp, parse_algorithm, replay_prepared, start_qemu};
+use crate::evaluate::{EvalPlan, prepare};
+use crate::hil::{HilOptions, connect_tcp, replay_prepared, start_qemu};
 pub use crate::hil::{REPLAY_CLEARANCES, ReplayReport};
 use crate::report::OutputFormat;
 
-/// Options of `replay`.
-#[derive(Debug, Args)]
+/// Where `replay` streams to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Device {
+    /// The firmware ELF booted in QEMU (mps2-an386), over its UART.
+    Qemu(PathBuf),
+    /// A serial port at a baud rate.
+    Serial {
+        /// The port.
+        port: String,
+        /// Its baud rate.
+        baud: u32,
+    },
+    /// A device listening on a TCP address.
+    Tcp(String),
+    /// The in-process software device (the core behind the link).
+    Loopback,
+}
+
+/// Options of `replay` (plain: `cli.rs` builds them).
+#[derive(Clone, Debug)]
 pub struct ReplayArgs {
     /// Pulse files.
-    #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Boot this firmware ELF in QEMU (mps2-an386) and replay over its UART.
-    #[arg(long, value_name = "FIRMWARE_ELF", group = "device")]
-    pub qemu: Option<PathBuf>,
-    /// Replay over this serial port.
-    #[arg(long, value_name = "PORT", group = "device")]
-    pub serial: Option<String>,
-    /// Serial baud rate.
-    #[arg(long, default_value_t = 115_200)]
-    pub baud: u32,
-    /// Replay to a device listening on this TCP address.
-    #[arg(long, value_name = "ADDR", group = "device")]
-    pub tcp: Option<String>,
-    /// Replay to an in-process software device (the core behind the link).
-    #[arg(long, group = "device")]
-    pub loopback: bool,
-    /// Send a frame, wait for its status (deterministic; the default).
-    #[arg(long, conflicts_with = "realtime")]
-    pub lockstep: bool,
-    /// Pace the frames at the file's sample rate.
-    #[arg(long)]
+    /// The device.
+    pub device: Device,
+    /// Pace the frames at the file's sample rate (else lockstep).
     pub realtime: bool,
     /// Samples per frame (1 to 32).
-    #[arg(long, default_value_t = 16)]
     pub block: usize,
-    /// Evaluation options.
-    #[command(flatten)]
-    pub eval: EvalArgs,
+    /// How each file is read and prepared (as `evaluate`).
+    pub plan: EvalPlan,
     /// Output format (text or json).
-    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     pub format: OutputFormat,
-    /// The fire algorithm the device runs (and the host beside it):
-    /// `NAME[:k=v,...]`, NAME one of dv-gate, window, predicted, immunity,
-    /// values with units (`window:window=10ms,threshold=1.5m/s`). Its
-    /// latched decision drives the device's fire line.
-    #[arg(long, value_name = "NAME[:k=v,...]")]
-    pub algorithm: Option<String>,
+    /// The fire algorithm the device runs (and the host beside it).
+    pub algorithm: Option<Algorithm>,
 }
 
 /// Loads and prepares one file, then replays it over `transport`.
@@ -89,9 +80,8 @@ fn replay_one<T: Transport>(
 where
     T::Error: std::fmt::Debug,
 {
-    let options = args.eval.options()?;
-    let pulse = crate::evaluate::load(file, &args.eval.read_options())?;
-    let prepared = prepare(pulse, &options)?;
+    let pulse = crate::evaluate::load(file, &args.plan.read)?;
+    let prepared = prepare(pulse, &args.plan.options)?;
     replay_prepared(
         transport,
         &prepared,
@@ -148,45 +138,40 @@ fn print(r: &ReplayReport, format: OutputFormat) -> anyhow::Result<()> {
 
 /// Runs the replay; exit 1 when a device disagrees with the host.
 pub fn run(args: &ReplayArgs) -> anyhow::Result<ExitCode> {
-    let algorithm = match &args.algorithm {
-        Some(spec) => Some(parse_algorithm(spec).map_err(|e| anyhow::anyhow!("--algorithm: {e}"))?),
-        None => None,
-    };
-    let algorithm = algorithm.as_ref();
+    let algorithm = args.algorithm.as_ref();
     let mut disagree = 0usize;
     for (n, file) in args.files.iter().enumerate() {
         let session = u32::try_from(n)
             .unwrap_or(u32::MAX)
             .wrapping_add(0x5254_0001);
-        let report = if let Some(elf) = &args.qemu {
-            // A fresh QEMU per file: every replay starts from reset.
-            let (qemu, addr) = start_qemu(elf)?;
-            let t = connect_tcp(&addr, Duration::from_secs(20))?;
-            let r = replay_one(t, file, args, algorithm, session, true);
-            drop(qemu);
-            r?
-        } else if let Some(addr) = &args.tcp {
-            replay_one(
+        let report = match &args.device {
+            Device::Qemu(elf) => {
+                // A fresh QEMU per file: every replay starts from reset.
+                let (qemu, addr) = start_qemu(elf)?;
+                let t = connect_tcp(&addr, Duration::from_secs(20))?;
+                let r = replay_one(t, file, args, algorithm, session, true);
+                drop(qemu);
+                r?
+            }
+            Device::Tcp(addr) => replay_one(
                 connect_tcp(addr, Duration::from_secs(5))?,
                 file,
                 args,
                 algorithm,
                 session,
                 true,
-            )?
-        } else if let Some(port) = &args.serial {
-            let p = serialport::new(port, args.baud)
-                .timeout(Duration::from_millis(200))
-                .open()
-                .with_context(|| format!("cannot open serial port {port}"))?;
-            replay_one(IoTransport(p), file, args, algorithm, session, true)?
-        } else if args.loopback {
-            let app = EvaluatorApp::<REPLAY_CLEARANCES>::default();
-            replay_one(Loopback::new(app), file, args, algorithm, session, false)?
-        } else {
-            anyhow::bail!(
-                "replay needs a device: --qemu ELF, --serial PORT, --tcp ADDR or --loopback"
-            );
+            )?,
+            Device::Serial { port, baud } => {
+                let p = serialport::new(port, *baud)
+                    .timeout(Duration::from_millis(200))
+                    .open()
+                    .with_context(|| format!("cannot open serial port {port}"))?;
+                replay_one(IoTransport(p), file, args, algorithm, session, true)?
+            }
+            Device::Loopback => {
+                let app = EvaluatorApp::<REPLAY_CLEARANCES>::default();
+                replay_one(Loopback::new(app), file, args, algorithm, session, false)?
+            }
         };
         if !report.agree {
             disagree += 1;

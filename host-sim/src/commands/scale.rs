@@ -15,7 +15,7 @@ use anyhow::Context as _;
 use rttf_core::models::scaling::{scale_pulse, scaled_pulse_len};
 use rttf_core::units::G0;
 
-use crate::cli::EvalArgs;
+use crate::evaluate::EvalPlan;
 
 /// The warning `scale` prints and records.
 pub const LINEAR_WARNING: &str = "scaled on the assumption of a linear structure (a' = (v'/v) a(t/sqrt(r)) / sqrt(r)); a real structure is not linear: use it for what-if studies, not in place of a test";
@@ -34,12 +34,12 @@ pub struct ScaleArgs {
 }
 
 /// Writes the scaled pulse.
-pub fn run(args: &ScaleArgs, eval: &EvalArgs) -> anyhow::Result<ExitCode> {
+pub fn run(args: &ScaleArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     if args.mass_ratio.is_none() && args.speed_mps.is_none() {
         anyhow::bail!("scale: give --mass-ratio R and/or --speed SPEED");
     }
-    let options = eval.options()?;
-    let pulse = crate::evaluate::load(&args.file, &eval.read_options())?;
+    let options = plan.options.clone();
+    let pulse = crate::evaluate::load(&args.file, &plan.read)?;
     let prepared = crate::evaluate::prepare(pulse, &options)?;
     let v0 = prepared.v0;
     let r = args.mass_ratio.unwrap_or(1.0);

@@ -22,7 +22,7 @@ use std::process::ExitCode;
 use rttf_core::models::{Kelvin, Maxwell, Model, ModelError, ModelKind, PulseModel};
 use serde::Serialize;
 
-use crate::cli::EvalArgs;
+use crate::evaluate::EvalPlan;
 use crate::report::OutputFormat;
 
 /// How the model's parameters are given.
@@ -211,11 +211,11 @@ fn analytic(kind: ModelKind, p: Params, delta: f64) -> Option<[f64; 2]> {
 }
 
 /// Runs `sensitivity`.
-pub fn run(args: &SensitivityArgs, eval: &EvalArgs) -> anyhow::Result<ExitCode> {
-    let options = eval.options()?;
+pub fn run(args: &SensitivityArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
+    let options = plan.options.clone();
     let (kind, params, file) = match (&args.file, args.params) {
         (Some(file), None) => {
-            let (r, _) = crate::commands::fit::read_record(file, &eval.read_options(), &options)?;
+            let (r, _) = crate::commands::fit::read_record(file, &plan.read, &options)?;
             let p = Params::SpeedCrushTm(r.v0, r.crush, r.tm);
             let kind = args.model.unwrap_or_else(|| {
                 if Kelvin::from_barrier_test(r.v0, r.crush, r.tm).is_ok() {
