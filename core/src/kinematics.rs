@@ -16,7 +16,7 @@
 //! (m/s) and, integrating that, `t^2 h^2 max|d''| / 24` in `s` (m), at time
 //! `t` from the start (s), for a sample period `h` (s) and `d''` in m/s^4.
 //! The vehicle displacement is not integrated: it follows from the travel as
-//! `x = v0 t - s` (physics.md section 1), computed when it is asked for
+//! `x = v0 t - s` (docs/method.md section 2), computed when it is asked for
 //! ([`crate::Evaluator::vehicle_displacement`]); an ECU, which does not know
 //! `v0`, spends nothing on it.
 

@@ -1,5 +1,5 @@
 //! Ridedown: a restrained occupant in an equivalent-square-wave pulse
-//! (physics.md section 4).
+//! (docs/method.md section 5).
 //!
 //! The vehicle decelerates at a constant `A` (m/s^2) from `t = 0` until it
 //! stops at `tm = v0 / A` and then stays at rest (an [`Esw`]). The occupant,
@@ -385,7 +385,7 @@ impl Ridedown {
         self.w * self.w * self.restraint_deflection(t)
     }
 
-    /// The peak of physics.md, `a_max = A + sqrt(A^2 + (V* w)^2)` at
+    /// The peak of docs/method.md, `a_max = A + sqrt(A^2 + (V* w)^2)` at
     /// `t* + (pi - atan(V* w / A)) / w`; `None` when the contact comes after
     /// the vehicle has stopped. It is the history's peak only if
     /// [`Ridedown::peak_before_stop`].
@@ -485,7 +485,7 @@ mod tests {
         assert_eq!(Some(p), r.peak_formula());
         assert!((p.decel_mps2 - (a + (a * a + (v * w) * (v * w)).sqrt())).abs() < 1e-9);
         // A = v0^2/(2c) = 204.0 m/s^2, t* = 31.31 ms, peak 59.59 g at 73.82 ms
-        // (tm = 76.69 ms), by hand from the formulas of physics.md.
+        // (tm = 76.69 ms), by hand from the formulas of docs/method.md.
         assert!((a - 204.008).abs() < 1e-3, "{a}");
         assert!((r.contact_time() - 0.031_311).abs() < 1e-6);
         assert!((p.decel_mps2 / 9.80665 - 59.594).abs() < 1e-3);

@@ -1,7 +1,7 @@
-//! The lumped-parameter impact models (physics.md section 6) against an
+//! The lumped-parameter impact models (docs/method.md section 7) against an
 //! independent fixed-step RK4 integration of their ODEs written here (1e-6 s
 //! step, contact end found on the integrated force), against the check
-//! values of physics.md, and their limits and errors.
+//! values of docs/method.md, and their limits and errors.
 
 use rttf_core::models::scaling::{scale_pulse, scaled_pulse_len};
 use rttf_core::models::{

@@ -1,5 +1,5 @@
 //! Closed-form pulse models: kinematics against numerical integration of the
-//! deceleration, the identities of physics.md section 3, the fits, the
+//! deceleration, the identities of docs/method.md section 4, the fits, the
 //! solver and the errors.
 
 use rttf_core::models::{

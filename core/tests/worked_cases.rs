@@ -1,4 +1,4 @@
-//! The worked cases of physics.md (after Huang, *Vehicle Crash Dynamics*,
+//! The worked cases of docs/method.md (after Huang, *Vehicle Crash Dynamics*,
 //! chapter 4), to the 0.1 ms the chapter quotes.
 
 use rttf_core::models::{Esw, Model, ModelKind, PulseModel, SpringMass, Tesw};
@@ -23,7 +23,7 @@ fn sine_full_size_bag_5_in() {
     let tc = m.t_centroid().unwrap();
     assert!(rounds_to_ms(tc, 40.6), "tc = {} ms", tc / MS);
     let t = m.time_to_travel(5.0 * INCH).unwrap();
-    // p - sin p = 0.5 at p = 1.4973 (physics.md quotes 1.498; 1.4973 rounds
+    // p - sin p = 0.5 at p = 1.4973 (docs/method.md quotes 1.498; 1.4973 rounds
     // to 1.497), t = p tc = 60.767 ms.
     let p = t / tc;
     assert!((p - p.sin() - 0.5).abs() < 1e-12);
@@ -71,7 +71,7 @@ fn truck_35_mph() {
     assert!((m.dynamic_crush().unwrap() - c).abs() < 1e-15);
     assert_eq!(m.t_dynamic_crush(), Some(tm));
     let tc = m.t_centroid().unwrap();
-    // tc = 23 / (35 * 17.6) s = 37.338 ms. physics.md quotes 37.4 ms; the exact
+    // tc = 23 / (35 * 17.6) s = 37.338 ms. docs/method.md quotes 37.4 ms; the exact
     // value rounds to 37.3 ms, so the quoted figure is met only to 0.1 ms.
     assert!((tc - 23.0 / (35.0 * 17.6)).abs() < 1e-15);
     assert!((tc / MS - 37.4).abs() < 0.1, "tc = {} ms", tc / MS);

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the example pulse fixtures in examples/pulses/ (committed; rerun
-only to change them). Closed-form pulses of physics.md section 3 at 10 kHz,
+only to change them). Closed-form pulses of docs/method.md section 4 at 10 kHz,
 in g with SAE J211 signs (deceleration negative), each value the nearest
 float32 printed with 9 significant digits (so it reads back exactly), then
 30 ms at rest so that the evaluator's event ends.
@@ -44,7 +44,7 @@ def spring_mass():
     write(
         "spring_mass_14mph_10in.csv",
         [
-            "spring-mass (sine) model, physics.md section 3: 14 mph barrier test, c = 10 in",
+            "spring-mass (sine) model, docs/method.md section 4: 14 mph barrier test, c = 10 in",
             "d(t) = v0 w sin(w t), w = v0 / c, for 0 <= w t <= pi (rebound included), then rest",
             "closed form: 5 in reached at p = t/tc = 1.498 (60.8 ms), RTTF 30.8 ms",
             f"v0_mps: {v0:.5f}",
@@ -61,7 +61,7 @@ def esw():
     write(
         "esw_30mph_24in.csv",
         [
-            "equivalent square wave (ESW), physics.md section 3: 30 mph, c = 24 in",
+            "equivalent square wave (ESW), docs/method.md section 4: 30 mph, c = 24 in",
             "d = v0^2 / (2 c) for 0 <= t <= tm = 2 c / v0, then rest",
             f"closed form: t_delta = tm sqrt(delta / c) = {1e3 * tm * math.sqrt(5 / 24):.2f} ms for 5 in",
             f"v0_mps: {v0:.5f}",
@@ -77,7 +77,7 @@ def halfsine():
     write(
         "halfsine_56kmh_90ms.csv",
         [
-            "halfsine, physics.md section 3: velocity change 56 km/h over T = 90 ms",
+            "halfsine, docs/method.md section 4: velocity change 56 km/h over T = 90 ms",
             "d = D sin(pi t / T), D = dv pi / (2 T), then rest",
             f"v0_mps: {dv:.5f}",
         ],

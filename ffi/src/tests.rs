@@ -280,7 +280,7 @@ fn every_code_has_a_message() {
     assert_eq!(s, c"a required pointer is NULL");
 }
 
-/// The worked cases of physics.md: 14 mph, c = 10 in, spring-mass model.
+/// The worked cases of docs/method.md: 14 mph, c = 10 in, spring-mass model.
 #[test]
 fn spring_mass_worked_cases() {
     let (v0, c) = (14.0 * 0.447_04, 10.0 * 0.0254);

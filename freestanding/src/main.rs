@@ -13,7 +13,7 @@
 //! * It builds every impact model of [`rttf_core::models`] (Kelvin from a
 //!   barrier test, Maxwell, standard solid, vehicle-to-vehicle, the scaling
 //!   of a recorded pulse) from opaque inputs, bad ones included, and checks
-//!   physics.md's Kelvin time to 127 mm (36.56 ms) and V2V restitution
+//!   docs/method.md's Kelvin time to 127 mm (36.56 ms) and V2V restitution
 //!   (0.4569).
 //!
 //! Build with `cargo build --release` only: a debug build keeps panic paths
@@ -102,7 +102,7 @@ fn exercise<M: PulseModel>(m: &M, t: f64) -> f64 {
     acc + m.time_to_travel(black_box(0.127)).unwrap_or(0.0)
 }
 
-/// The impact models, with physics.md's check values.
+/// The impact models, with docs/method.md's check values.
 fn impact_models() -> bool {
     const MPH: f64 = 0.447_04;
     let t = black_box(0.05);

@@ -134,7 +134,7 @@ pub enum Command {
         #[arg(long, conflicts_with = "plot")]
         parse_only: bool,
     },
-    /// The restrained occupant under an ESW pulse (physics.md section 4).
+    /// The restrained occupant under an ESW pulse (docs/method.md section 5).
     Ridedown {
         /// Velocity change (the impact speed v0).
         #[arg(long, value_name = "SPEED")]

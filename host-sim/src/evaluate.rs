@@ -115,7 +115,7 @@ pub enum V0Source {
     /// CSV `# v0_mps:`).
     File,
     /// The largest velocity change of the record: overestimates `v0` when
-    /// the vehicle rebounds (physics.md section 3).
+    /// the vehicle rebounds (docs/method.md section 4).
     MaxDeltaV,
 }
 

@@ -1,5 +1,5 @@
 //! End-to-end tests of the `rttf-sim` binary: every printed number is held
-//! against an independent value (physics.md's worked cases, the closed
+//! against an independent value (docs/method.md's worked cases, the closed
 //! forms, hand formulas).
 
 use std::path::{Path, PathBuf};
@@ -50,7 +50,7 @@ fn worked_case_14_mph_barrier_comes_out_of_evaluate() {
         "--clearance",
         "6in",
     ])[0];
-    // physics.md: 60.8 ms / RTTF 30.8 ms at 5 in, 64.9 ms / 34.9 ms at 6 in.
+    // docs/method.md: 60.8 ms / RTTF 30.8 ms at 5 in, 64.9 ms / 34.9 ms at 6 in.
     let c = e["clearances"].as_array().unwrap();
     for (i, (t, rttf)) in [(60.8e-3, 30.8e-3), (64.9e-3, 34.9e-3)]
         .into_iter()
@@ -108,7 +108,7 @@ fn worked_case_14_mph_barrier_comes_out_of_evaluate() {
 
 #[test]
 fn esw_contact_velocity_holds_the_ridedown_identity() {
-    // physics.md section 4: for an ESW, V*/v0 = t*/tm = sqrt(delta/c).
+    // docs/method.md section 5: for an ESW, V*/v0 = t*/tm = sqrt(delta/c).
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("esw.csv");
     sim()

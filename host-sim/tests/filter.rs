@@ -51,7 +51,7 @@ fn expected_gain(filter: CfcFilter, f: f64) -> f64 {
 
 #[test]
 fn coefficient_table_of_the_physics_notes() {
-    // physics.md section 5, T = 1e-4 s, to the printed digits.
+    // docs/method.md section 6, T = 1e-4 s, to the printed digits.
     let c60 = CfcCoefficients::new(CfcClass::Cfc60, CfcVariant::J211, T).unwrap();
     assert_eq!(format!("{:.6e}", c60.a0), "1.452367e-3");
     assert_eq!(format!("{:.9}", c60.b1), "1.889343224");

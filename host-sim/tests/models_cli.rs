@@ -1,7 +1,7 @@
 //! The impact-model commands end to end: `synth kelvin|maxwell|standard-solid`
 //! in each documented form, `check` rebuilding each from the recorded
 //! parameters, and `fit`, `scale`, `sensitivity`. Every number is held
-//! against an independent value: physics.md's check values, the models'
+//! against an independent value: docs/method.md's check values, the models'
 //! closed forms (written out here), or a hand calculation.
 
 use std::path::{Path, PathBuf};
@@ -54,7 +54,7 @@ const MPH: f64 = 0.447_04;
 #[test]
 fn synth_kelvin_forms_give_the_physics_md_check_values_and_check_passes() {
     let dir = tempfile::tempdir().unwrap();
-    // physics.md section 6: 35 mph, C 600 mm, tm 75 ms: z 0.2835, f 2.840 Hz,
+    // docs/method.md section 7: 35 mph, C 600 mm, tm 75 ms: z 0.2835, f 2.840 Hz,
     // e 0.468, dv 22.97 m/s, t(127 mm) 36.56 ms.
     let files = [
         synth(
@@ -222,7 +222,7 @@ fn synth_maxwell_and_standard_solid_check_and_agree_in_the_limits() {
     assert!((t_mx - t_mz).abs() < 1e-6, "{t_mx} {t_mz}");
     // A very stiff damper makes the Maxwell element a spring: the
     // spring-mass model, t(127 mm) from p - sin p = delta / c with
-    // c = v0 / wn (physics.md section 3).
+    // c = v0 / wn (docs/method.md section 4).
     let stiff = synth(
         dir.path(),
         "maxwell_stiff.csv",
@@ -431,7 +431,7 @@ fn fit_recovers_the_parameters_of_synthetic_pulses() {
         f(&k["rms_delta_v_mps"]) < 1e-3 && f(&k["rms_sled_m"]) < 1e-4,
         "{k}"
     );
-    // Its RTTF is the model's: physics.md's 36.56 ms - 30 ms.
+    // Its RTTF is the model's: docs/method.md's 36.56 ms - 30 ms.
     assert!(
         (f(&k["clearances"][0]["rttf_s"]) - 6.56e-3).abs() < 0.01e-3,
         "{k}"
@@ -609,7 +609,7 @@ fn d_of(table: &Value, parameter: &str) -> f64 {
 
 #[test]
 fn sensitivity_of_the_14_mph_worked_case_is_the_analytic_one() {
-    // physics.md section 3: 14 mph, c = 10 in, spring-mass; 5 in and 6 in.
+    // docs/method.md section 4: 14 mph, c = 10 in, spring-mass; 5 in and 6 in.
     let r = &json(&[
         "sensitivity",
         "--v0",
@@ -696,7 +696,7 @@ fn sensitivity_of_a_kelvin_model_against_its_closed_form() {
     for _ in 0..60 {
         time -= (v0 * (time - g(time)) - 0.127) / (v0 * (1.0 - dg(time)));
     }
-    // physics.md: t(127 mm) = 36.56 ms.
+    // docs/method.md: t(127 mm) = 36.56 ms.
     assert!((time - 36.56e-3).abs() < 0.01e-3, "{time}");
     assert!((f(&t["rttf_s"]) - (time - 0.030)).abs() < 1e-9, "{t}");
     let want_v0 = -0.127 / (v0 * v0 * (1.0 - dg(time)));
@@ -741,7 +741,7 @@ fn sensitivity_names_missing_or_bad_parameters() {
 
 #[test]
 fn scale_gives_physics_md_weight_and_speed_scaling_of_a_linear_pulse() {
-    // physics.md section 6: the same spring-mass structure at r = 4 times
+    // docs/method.md section 7: the same spring-mass structure at r = 4 times
     // the mass: C' = C sqrt(r), tm' = tm sqrt(r); at twice the speed the
     // crush doubles and tm stays.
     let dir = tempfile::tempdir().unwrap();
@@ -793,7 +793,7 @@ fn scale_gives_physics_md_weight_and_speed_scaling_of_a_linear_pulse() {
 #[test]
 fn v2v_vehicle_from_a_recorded_barrier_test_gives_the_physics_md_check_values() {
     // Vehicle 1's barrier test as a file (35 mph, C 600 mm, tm 75 ms);
-    // vehicle 2 by its figures: physics.md section 6's V2V check, e 0.4569,
+    // vehicle 2 by its figures: docs/method.md section 7's V2V check, e 0.4569,
     // separation 146.0 ms, dv 21.66 / 14.77 m/s, RTTF 6.65 / 13.96 ms.
     let dir = tempfile::tempdir().unwrap();
     let test1 = synth(

@@ -1,4 +1,4 @@
-//! `rttf-sim v2v` end to end, against physics.md section 6's V2V check
+//! `rttf-sim v2v` end to end, against docs/method.md section 7's V2V check
 //! values (oracle: numerical integration) and the written pulses against the
 //! printed figures.
 

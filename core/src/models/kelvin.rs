@@ -61,7 +61,7 @@ pub fn kelvin_centroid_ratio(z: f64) -> f64 {
 ///
 /// ```
 /// use rttf_core::models::{Kelvin, PulseModel};
-/// // physics.md: 35 mph barrier test, C = 600 mm at tm = 75 ms.
+/// // docs/method.md: 35 mph barrier test, C = 600 mm at tm = 75 ms.
 /// let m = Kelvin::from_barrier_test(35.0 * 0.447_04, 0.600, 0.075).unwrap();
 /// assert!((m.damping_ratio() - 0.2835).abs() < 5e-5);
 /// assert!((m.frequency_hz() - 2.840).abs() < 5e-4);

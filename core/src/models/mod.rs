@@ -44,7 +44,7 @@
 //!
 //! (`c`, `tm` and `tc/tm` for the last four with the default `v0 = dv`.)
 //!
-//! Lumped-parameter impact models (physics.md section 6): a vehicle of mass
+//! Lumped-parameter impact models (docs/method.md section 7): a vehicle of mass
 //! `m` against a rigid barrier through a massless linear structure, the
 //! contact ending when the force returns to zero, with a rebound of
 //! restitution `e` ([`PulseModel::restitution`]) at the separation time

@@ -52,7 +52,7 @@ pub struct V2vResultant {
 }
 
 /// Head-on collision of two vehicles, each front a Kelvin element
-/// `(k_i, c_i)`, in series through a massless interface (physics.md
+/// `(k_i, c_i)`, in series through a massless interface (docs/method.md
 /// section 6). With approach `u = x1 - x2` (m, positive closing), reduced
 /// mass `mu = m1 m2/(m1 + m2)`, closing speed `vr`, and `u1` the crush of
 /// vehicle 1's element (`u2 = u - u1`):

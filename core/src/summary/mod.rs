@@ -37,7 +37,7 @@
 //! sample by sample. About 6 ns a sample on a noisy record
 //! (`cargo bench -p rttf-sim --bench evaluate_stages`).
 //!
-//! **Occupant load criterion (OLC)**, physics.md section 5: a virtual
+//! **Occupant load criterion (OLC)**, docs/method.md section 6: a virtual
 //! occupant flies freely (its travel relative to the vehicle is the sled
 //! displacement `s`) until `s(t1) = 65 mm`; it then decelerates at a
 //! constant rate `a` from `v0` so that its velocity equals the vehicle's,

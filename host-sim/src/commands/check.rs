@@ -14,7 +14,7 @@
 //! With `--closed-form` every file is judged: a `synth` file against its
 //! model as above, any other (a recorded test) against the closed-form
 //! double integral of its own samples. The core's rule (first-order hold,
-//! physics.md section 2) makes the sampled record piecewise linear, so its
+//! docs/method.md section 3) makes the sampled record piecewise linear, so its
 //! travel is an exact cubic in each interval: [`exact_time_to_travel`]
 //! solves it in `f64`, and the `f32` stream must agree within
 //! [`RECORD_TOLERANCE_S`].

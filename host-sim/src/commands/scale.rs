@@ -1,7 +1,7 @@
 //! `rttf-sim scale`: a recorded pulse scaled to another test weight and/or
 //! impact speed ([`rttf_core::models::scaling::scale_pulse`]), written as
 //! canonical CSV with its parameters recorded. **An approximation**: it
-//! holds only for a linear structure (physics.md section 6), and says so.
+//! holds only for a linear structure (docs/method.md section 7), and says so.
 //!
 //! `a'(t) = (v'/v) a(t / sqrt(r)) / sqrt(r)` from time zero (pre-trigger
 //! samples are not carried over): `dv' = (v'/v) dv`, the crush and `tm`

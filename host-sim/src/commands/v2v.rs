@@ -1,5 +1,5 @@
 //! `rttf-sim v2v`: two vehicles head-on, each front a Kelvin element
-//! (physics.md section 6), each vehicle's pulse and RTTF.
+//! (docs/method.md section 7), each vehicle's pulse and RTTF.
 
 use std::fmt::Write as _;
 use std::fs;

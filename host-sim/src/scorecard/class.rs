@@ -1,4 +1,4 @@
-//! Event classes (physics.md section 7) and the rules that give a class to
+//! Event classes (docs/method.md section 8) and the rules that give a class to
 //! an event whose matrix row has none.
 //!
 //! A row's own `class` wins. Without one, the impact speed decides:

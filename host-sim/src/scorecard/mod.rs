@@ -1,5 +1,5 @@
 //! The scorecard: a sensing algorithm judged over a vehicle's test matrix
-//! (physics.md section 7).
+//! (docs/method.md section 8).
 //!
 //! * [`matrix`]: the matrix CSV reader (errors name the file, line and
 //!   column);

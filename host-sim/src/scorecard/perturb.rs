@@ -1,5 +1,5 @@
 //! Perturbations: every event repeated under sensor errors and scored at
-//! its worst case (physics.md section 7, robustness).
+//! its worst case (docs/method.md section 8, robustness).
 //!
 //! `--perturb SPEC` (repeatable) lists `key=value` items, comma-separated;
 //! a value may be a range `a..b` (3 values: `a`, the middle, `b`) or

@@ -3,7 +3,7 @@
 //! # The vehicle
 //!
 //! A vehicle is a lumped front structure against a rigid barrier
-//! (physics.md section 6): a Kelvin element (natural frequency `wn`,
+//! (docs/method.md section 7): a Kelvin element (natural frequency `wn`,
 //! damping factor `z`) while it loads, to the dynamic crush at `tm`, then
 //! a stiffer elastic unloading that returns the chosen restitution `e`:
 //!

@@ -1,5 +1,5 @@
 //! Verdicts: an event's class, its RTTF and a fire time in; on time, late,
-//! missed, ok, false fire or late fire out (physics.md section 7).
+//! missed, ok, false fire or late fire out (docs/method.md section 8).
 //!
 //! The margin is `rttf_s - fire_s` (positive: early). With a tolerance `T`
 //! (default 0: there is no allowance in practice):
