@@ -578,6 +578,78 @@ typedef struct rttf_evaluator_status {
 typedef uint32_t rttf_model_kind;
 
 /**
+ * A lumped-parameter front (Kelvin or Maxwell element) against a rigid
+ * barrier, as `rttf_model_kelvin_*` and `rttf_model_maxwell_*` describe it:
+ * SI units, `double` (the models are the reference the evaluator is judged
+ * against).
+ */
+typedef struct rttf_impact_model {
+  /**
+   * Impact speed, m/s.
+   */
+  double v0_mps;
+  /**
+   * Damping ratio `z` (0 to below 1).
+   */
+  double damping_ratio;
+  /**
+   * Undamped natural frequency `f = wn / 2 pi`, Hz.
+   */
+  double frequency_hz;
+  /**
+   * Dynamic crush `C`, m.
+   */
+  double crush_m;
+  /**
+   * Time of dynamic crush `tm`, s.
+   */
+  double t_crush_s;
+  /**
+   * Separation from the barrier (the contact force back to zero), s.
+   */
+  double t_separation_s;
+  /**
+   * Coefficient of restitution `e` (rebound speed over `v0`).
+   */
+  double restitution;
+  /**
+   * Largest deceleration, m/s^2.
+   */
+  double peak_decel_mps2;
+} rttf_impact_model;
+
+/**
+ * Two vehicles head-on, each front a Kelvin element, in series through a
+ * massless interface (`rttf_model_v2v`). Index 0 is vehicle 1.
+ */
+typedef struct rttf_v2v_result {
+  /**
+   * Coefficient of restitution of the crash.
+   */
+  double restitution;
+  /**
+   * Separation, s.
+   */
+  double t_separation_s;
+  /**
+   * Each vehicle's velocity change, m/s.
+   */
+  double delta_v_mps[2];
+  /**
+   * Each vehicle's peak deceleration, m/s^2.
+   */
+  double peak_decel_mps2[2];
+  /**
+   * Each vehicle's time to the clearance, s (NaN: never reached).
+   */
+  double t_clearance_s[2];
+  /**
+   * Each vehicle's required time to fire, s (NaN: never reached).
+   */
+  double rttf_s[2];
+} rttf_v2v_result;
+
+/**
  * Built-in fire algorithm: one of `RTTF_ALGORITHM_*`, rttf-core's
  * `AlgorithmKind` codes (the replay link carries the same byte).
  */
@@ -945,6 +1017,62 @@ rttf_status rttf_model_sled_displacement(rttf_model_kind kind, double v0_mps, do
  * NULL; "unknown status code" for a value that is not one).
  */
 const char *rttf_status_message(int32_t status);
+
+/**
+ * A Kelvin front (spring and damper in parallel) identified from a barrier
+ * test: impact speed `v0_mps` (m/s), dynamic crush `crush_m` (m) at
+ * `t_crush_s` (s). The test's `tc/tm = C/(v0 tm)` fixes the damping ratio
+ * (it must lie in the underdamped range 0.368 to 0.637); its figures are
+ * written to `*out`.
+ *
+ * Errors: `RTTF_E_NULL`/`RTTF_E_ALIGNMENT` for `out`,
+ * `RTTF_E_MODEL_CENTROID_RATIO` for a `tc/tm` no Kelvin element gives,
+ * `RTTF_E_MODEL_*` for the other parameters.
+ *
+ * # Safety
+ *
+ * `out` is NULL or points to a writable `rttf_impact_model`.
+ */
+rttf_status rttf_model_kelvin_from_barrier_test(double v0_mps, double crush_m, double t_crush_s, struct rttf_impact_model *out);
+
+/**
+ * A Kelvin or (with `maxwell` non-zero) a Maxwell front against a rigid
+ * barrier from its impact speed `v0_mps` (m/s), damping ratio
+ * `damping_ratio` (0 to below 1) and natural frequency `frequency_hz`
+ * (Hz); its figures are written to `*out`, and, for the clearance
+ * `clearance_m` (m) and inflation time `inflation_s` (s), its required
+ * time to fire to `*out_rttf_s` (NaN when the clearance is never reached).
+ *
+ * Errors: `RTTF_E_NULL`/`RTTF_E_ALIGNMENT` for the outputs, `RTTF_E_RANGE`
+ * for a parameter out of range (a damping ratio of 1 or more, a negative
+ * clearance, ...), `RTTF_E_MODEL_SPEED` for the speed.
+ *
+ * # Safety
+ *
+ * `out` and `out_rttf_s` are NULL or point to writable storage of their
+ * types.
+ */
+rttf_status rttf_model_lumped(uint32_t maxwell, double v0_mps, double damping_ratio, double frequency_hz, double clearance_m, double inflation_s, struct rttf_impact_model *out, double *out_rttf_s);
+
+/**
+ * Two vehicles head-on (masses `mass1_kg`, `mass2_kg`, kg), each front a
+ * Kelvin element given by its damping ratio and natural frequency (Hz, as
+ * identified from its own barrier test by
+ * `rttf_model_kelvin_from_barrier_test`), at `closing_speed_mps` (m/s), the
+ * two in series through a massless interface; for the clearance
+ * `clearance_m` (m) and inflation time `inflation_s` (s), each vehicle's
+ * velocity change, peak, time to the clearance and required time to fire
+ * are written to `*out`.
+ *
+ * Errors: `RTTF_E_NULL`/`RTTF_E_ALIGNMENT` for `out`, `RTTF_E_RANGE` for a
+ * mass, damping ratio, frequency, clearance or inflation time out of range,
+ * `RTTF_E_MODEL_SPEED` for the closing speed.
+ *
+ * # Safety
+ *
+ * `out` is NULL or points to a writable `rttf_v2v_result`.
+ */
+rttf_status rttf_model_v2v(double mass1_kg, double damping_ratio1, double frequency1_hz, double mass2_kg, double damping_ratio2, double frequency2_hz, double closing_speed_mps, double clearance_m, double inflation_s, struct rttf_v2v_result *out);
 
 /**
  * The number of parameters of algorithm `kind` (its table's length) in

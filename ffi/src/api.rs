@@ -485,3 +485,179 @@ pub unsafe extern "C" fn rttf_model_sled_displacement(
 pub extern "C" fn rttf_status_message(status: i32) -> *const c_char {
     crate::types::message(status).as_ptr()
 }
+
+/// The figures of a lumped-parameter barrier model, NaN where one does not
+/// exist.
+fn impact_summary<M: PulseModel>(m: &M, z: f64, f_hz: f64) -> crate::types::rttf_impact_model {
+    crate::types::rttf_impact_model {
+        v0_mps: m.impact_speed(),
+        damping_ratio: z,
+        frequency_hz: f_hz,
+        crush_m: m.dynamic_crush().unwrap_or(f64::NAN),
+        t_crush_s: m.t_dynamic_crush().unwrap_or(f64::NAN),
+        t_separation_s: m.separation_time().unwrap_or(f64::NAN),
+        restitution: m.restitution().unwrap_or(f64::NAN),
+        peak_decel_mps2: m.peak_decel(),
+    }
+}
+
+/// Writes `value` to a checked output pointer.
+fn write_out<T>(p: *mut T, value: T) -> rttf_status {
+    let out = tri!(check_out(p));
+    // SAFETY: `out` checked (non-null, aligned), writable (each caller's
+    // `# Safety` contract).
+    unsafe { out.write(value) };
+    rttf_status::RTTF_OK
+}
+
+/// A Kelvin front (spring and damper in parallel) identified from a barrier
+/// test: impact speed `v0_mps` (m/s), dynamic crush `crush_m` (m) at
+/// `t_crush_s` (s). The test's `tc/tm = C/(v0 tm)` fixes the damping ratio
+/// (it must lie in the underdamped range 0.368 to 0.637); its figures are
+/// written to `*out`.
+///
+/// Errors: `RTTF_E_NULL`/`RTTF_E_ALIGNMENT` for `out`,
+/// `RTTF_E_MODEL_CENTROID_RATIO` for a `tc/tm` no Kelvin element gives,
+/// `RTTF_E_MODEL_*` for the other parameters.
+///
+/// # Safety
+///
+/// `out` is NULL or points to a writable `rttf_impact_model`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rttf_model_kelvin_from_barrier_test(
+    v0_mps: f64,
+    crush_m: f64,
+    t_crush_s: f64,
+    out: *mut crate::types::rttf_impact_model,
+) -> rttf_status {
+    tri!(check_out(out));
+    let k = tri!(
+        rttf_core::models::Kelvin::from_barrier_test(v0_mps, crush_m, t_crush_s)
+            .map_err(rttf_status::from)
+    );
+    write_out(out, impact_summary(&k, k.damping_ratio(), k.frequency_hz()))
+}
+
+/// A Kelvin or (with `maxwell` non-zero) a Maxwell front against a rigid
+/// barrier from its impact speed `v0_mps` (m/s), damping ratio
+/// `damping_ratio` (0 to below 1) and natural frequency `frequency_hz`
+/// (Hz); its figures are written to `*out`, and, for the clearance
+/// `clearance_m` (m) and inflation time `inflation_s` (s), its required
+/// time to fire to `*out_rttf_s` (NaN when the clearance is never reached).
+///
+/// Errors: `RTTF_E_NULL`/`RTTF_E_ALIGNMENT` for the outputs, `RTTF_E_RANGE`
+/// for a parameter out of range (a damping ratio of 1 or more, a negative
+/// clearance, ...), `RTTF_E_MODEL_SPEED` for the speed.
+///
+/// # Safety
+///
+/// `out` and `out_rttf_s` are NULL or point to writable storage of their
+/// types.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rttf_model_lumped(
+    maxwell: u32,
+    v0_mps: f64,
+    damping_ratio: f64,
+    frequency_hz: f64,
+    clearance_m: f64,
+    inflation_s: f64,
+    out: *mut crate::types::rttf_impact_model,
+    out_rttf_s: *mut f64,
+) -> rttf_status {
+    tri!(check_out(out));
+    tri!(check_out(out_rttf_s));
+    if !(clearance_m >= 0.0 && clearance_m.is_finite() && inflation_s.is_finite()) {
+        return rttf_status::RTTF_E_RANGE;
+    }
+    let (summary, rttf) = if maxwell == 0 {
+        let m = tri!(
+            rttf_core::models::Kelvin::new(v0_mps, damping_ratio, frequency_hz)
+                .map_err(rttf_status::from)
+        );
+        (
+            impact_summary(&m, damping_ratio, frequency_hz),
+            m.required_time_to_fire(clearance_m, inflation_s),
+        )
+    } else {
+        let m = tri!(
+            rttf_core::models::Maxwell::new(v0_mps, damping_ratio, frequency_hz)
+                .map_err(rttf_status::from)
+        );
+        (
+            impact_summary(&m, damping_ratio, frequency_hz),
+            m.required_time_to_fire(clearance_m, inflation_s),
+        )
+    };
+    match write_out(out, summary) {
+        rttf_status::RTTF_OK => write_out(out_rttf_s, rttf.unwrap_or(f64::NAN)),
+        e => e,
+    }
+}
+
+/// Two vehicles head-on (masses `mass1_kg`, `mass2_kg`, kg), each front a
+/// Kelvin element given by its damping ratio and natural frequency (Hz, as
+/// identified from its own barrier test by
+/// `rttf_model_kelvin_from_barrier_test`), at `closing_speed_mps` (m/s), the
+/// two in series through a massless interface; for the clearance
+/// `clearance_m` (m) and inflation time `inflation_s` (s), each vehicle's
+/// velocity change, peak, time to the clearance and required time to fire
+/// are written to `*out`.
+///
+/// Errors: `RTTF_E_NULL`/`RTTF_E_ALIGNMENT` for `out`, `RTTF_E_RANGE` for a
+/// mass, damping ratio, frequency, clearance or inflation time out of range,
+/// `RTTF_E_MODEL_SPEED` for the closing speed.
+///
+/// # Safety
+///
+/// `out` is NULL or points to a writable `rttf_v2v_result`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rttf_model_v2v(
+    mass1_kg: f64,
+    damping_ratio1: f64,
+    frequency1_hz: f64,
+    mass2_kg: f64,
+    damping_ratio2: f64,
+    frequency2_hz: f64,
+    closing_speed_mps: f64,
+    clearance_m: f64,
+    inflation_s: f64,
+    out: *mut crate::types::rttf_v2v_result,
+) -> rttf_status {
+    use rttf_core::models::{Kelvin, V2v};
+    tri!(check_out(out));
+    if !(clearance_m >= 0.0 && clearance_m.is_finite() && inflation_s.is_finite()) {
+        return rttf_status::RTTF_E_RANGE;
+    }
+    // The fronts' own speed does not enter the series solution: only their
+    // structure (z, f) does; the closing speed drives the crash.
+    let front1 = tri!(
+        Kelvin::new(closing_speed_mps, damping_ratio1, frequency1_hz).map_err(rttf_status::from)
+    );
+    let front2 = tri!(
+        Kelvin::new(closing_speed_mps, damping_ratio2, frequency2_hz).map_err(rttf_status::from)
+    );
+    let crash = tri!(
+        V2v::new(mass1_kg, &front1, mass2_kg, &front2, closing_speed_mps)
+            .map_err(rttf_status::from)
+    );
+    let [v1, v2] = crash.vehicles();
+    let (p1, p2) = (crash.pulse1(), crash.pulse2());
+    let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
+    write_out(
+        out,
+        crate::types::rttf_v2v_result {
+            restitution: crash.restitution(),
+            t_separation_s: crash.separation_time(),
+            delta_v_mps: [v1.delta_v_mps, v2.delta_v_mps],
+            peak_decel_mps2: [v1.peak_decel_mps2, v2.peak_decel_mps2],
+            t_clearance_s: [
+                nan(p1.time_to_travel(clearance_m)),
+                nan(p2.time_to_travel(clearance_m)),
+            ],
+            rttf_s: [
+                nan(p1.required_time_to_fire(clearance_m, inflation_s)),
+                nan(p2.required_time_to_fire(clearance_m, inflation_s)),
+            ],
+        },
+    )
+}

@@ -560,3 +560,114 @@ fn sensor_in_c_storage_matches_the_core_sensor() {
         S::RTTF_E_NOT_INITIALISED
     );
 }
+
+#[test]
+fn impact_models_give_the_method_s_check_values() {
+    // docs/method.md section 7: a 35 mph barrier test with C = 600 mm at
+    // tm = 75 ms is a Kelvin front with z 0.2835, f 2.840 Hz, e 0.468, and
+    // t(127 mm) 36.56 ms (RTTF 6.56 ms).
+    let v0 = 35.0 * 0.447_04;
+    let mut k = rttf_impact_model::default();
+    assert_eq!(
+        unsafe { rttf_model_kelvin_from_barrier_test(v0, 0.600, 0.075, &mut k) },
+        S::RTTF_OK
+    );
+    assert!((k.damping_ratio - 0.2835).abs() < 1e-4, "{k:?}");
+    assert!((k.frequency_hz - 2.840).abs() < 1e-3);
+    assert!((k.restitution - 0.468).abs() < 1e-3);
+    assert!((k.crush_m - 0.600).abs() < 1e-9 && (k.t_crush_s - 0.075).abs() < 1e-9);
+    assert!(
+        (k.t_separation_s - 0.150).abs() < 1e-9,
+        "separation at 2 tm"
+    );
+    let (mut m, mut rttf) = (rttf_impact_model::default(), 0.0);
+    assert_eq!(
+        unsafe {
+            rttf_model_lumped(
+                0,
+                v0,
+                k.damping_ratio,
+                k.frequency_hz,
+                0.127,
+                0.030,
+                &mut m,
+                &mut rttf,
+            )
+        },
+        S::RTTF_OK
+    );
+    assert!((rttf - 0.006_56).abs() < 0.01e-3, "{rttf}");
+    assert_eq!(m.restitution, k.restitution);
+    // Maxwell with the same z and f: its own closed form e = exp(-pi z / sqrt(1 - z^2)).
+    assert_eq!(
+        unsafe { rttf_model_lumped(1, v0, 0.35, 3.2, 0.127, 0.030, &mut m, &mut rttf) },
+        S::RTTF_OK
+    );
+    let e = (-core::f64::consts::PI * 0.35 / (1.0f64 - 0.35 * 0.35).sqrt()).exp();
+    assert!((m.restitution - e).abs() < 1e-9, "{m:?}");
+
+    // The head-on check: 1500 kg (that front) against 2200 kg (35 mph,
+    // C 550 mm, tm 70 ms) at 90 km/h.
+    let mut k2 = rttf_impact_model::default();
+    assert_eq!(
+        unsafe { rttf_model_kelvin_from_barrier_test(v0, 0.550, 0.070, &mut k2) },
+        S::RTTF_OK
+    );
+    let mut r = rttf_v2v_result::default();
+    assert_eq!(
+        unsafe {
+            rttf_model_v2v(
+                1500.0,
+                k.damping_ratio,
+                k.frequency_hz,
+                2200.0,
+                k2.damping_ratio,
+                k2.frequency_hz,
+                25.0,
+                0.127,
+                0.030,
+                &mut r,
+            )
+        },
+        S::RTTF_OK
+    );
+    assert!((r.restitution - 0.4569).abs() < 1e-4, "{r:?}");
+    assert!((r.t_separation_s - 0.1460).abs() < 0.1e-3);
+    assert!((r.delta_v_mps[0] - 21.66).abs() < 0.01 && (r.delta_v_mps[1] - 14.77).abs() < 0.01);
+    assert!(
+        (r.peak_decel_mps2[0] - 220.2).abs() < 0.1 && (r.peak_decel_mps2[1] - 150.1).abs() < 0.1
+    );
+    assert!((r.rttf_s[0] - 0.006_65).abs() < 0.01e-3 && (r.rttf_s[1] - 0.013_96).abs() < 0.01e-3);
+    // Momentum: m1 dv1 = m2 dv2.
+    assert!((1500.0 * r.delta_v_mps[0] - 2200.0 * r.delta_v_mps[1]).abs() < 1e-6);
+}
+
+#[test]
+fn impact_model_errors() {
+    let v0 = 15.0;
+    let mut k = rttf_impact_model::default();
+    // tc/tm = C / (v0 tm) = 0.9: no Kelvin element gives it.
+    assert_eq!(
+        unsafe { rttf_model_kelvin_from_barrier_test(v0, 0.9 * v0 * 0.08, 0.08, &mut k) },
+        S::RTTF_E_MODEL_CENTROID_RATIO
+    );
+    assert_eq!(
+        unsafe { rttf_model_kelvin_from_barrier_test(v0, 0.6, 0.075, null_mut()) },
+        S::RTTF_E_NULL
+    );
+    let mut t = 0.0;
+    // An overdamped structure (z >= 1) is out of range.
+    assert_eq!(
+        unsafe { rttf_model_lumped(0, v0, 1.0, 3.0, 0.127, 0.03, &mut k, &mut t) },
+        S::RTTF_E_RANGE
+    );
+    assert_eq!(
+        unsafe { rttf_model_lumped(0, v0, 0.3, 3.0, -0.1, 0.03, &mut k, &mut t) },
+        S::RTTF_E_RANGE
+    );
+    let mut r = rttf_v2v_result::default();
+    assert_eq!(
+        unsafe { rttf_model_v2v(-1.0, 0.3, 3.0, 1000.0, 0.3, 3.0, 20.0, 0.127, 0.03, &mut r) },
+        S::RTTF_E_RANGE
+    );
+}

@@ -436,3 +436,47 @@ pub struct rttf_sensing_input {
     /// event, else 0 (read as "non-zero" from C).
     pub degraded: u8,
 }
+
+/// A lumped-parameter front (Kelvin or Maxwell element) against a rigid
+/// barrier, as `rttf_model_kelvin_*` and `rttf_model_maxwell_*` describe it:
+/// SI units, `double` (the models are the reference the evaluator is judged
+/// against).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rttf_impact_model {
+    /// Impact speed, m/s.
+    pub v0_mps: f64,
+    /// Damping ratio `z` (0 to below 1).
+    pub damping_ratio: f64,
+    /// Undamped natural frequency `f = wn / 2 pi`, Hz.
+    pub frequency_hz: f64,
+    /// Dynamic crush `C`, m.
+    pub crush_m: f64,
+    /// Time of dynamic crush `tm`, s.
+    pub t_crush_s: f64,
+    /// Separation from the barrier (the contact force back to zero), s.
+    pub t_separation_s: f64,
+    /// Coefficient of restitution `e` (rebound speed over `v0`).
+    pub restitution: f64,
+    /// Largest deceleration, m/s^2.
+    pub peak_decel_mps2: f64,
+}
+
+/// Two vehicles head-on, each front a Kelvin element, in series through a
+/// massless interface (`rttf_model_v2v`). Index 0 is vehicle 1.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rttf_v2v_result {
+    /// Coefficient of restitution of the crash.
+    pub restitution: f64,
+    /// Separation, s.
+    pub t_separation_s: f64,
+    /// Each vehicle's velocity change, m/s.
+    pub delta_v_mps: [f64; 2],
+    /// Each vehicle's peak deceleration, m/s^2.
+    pub peak_decel_mps2: [f64; 2],
+    /// Each vehicle's time to the clearance, s (NaN: never reached).
+    pub t_clearance_s: [f64; 2],
+    /// Each vehicle's required time to fire, s (NaN: never reached).
+    pub rttf_s: [f64; 2],
+}

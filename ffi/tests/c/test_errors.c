@@ -229,6 +229,33 @@ static void test_models(void) {
 }
 
 /* The good path: a 20 g square wave reaches 127 mm at sqrt(2 delta / A). */
+static void test_impact_models(void) {
+    /* docs/method.md section 7: a 35 mph barrier test, C 600 mm at tm 75 ms. */
+    const double v0 = 35.0 * 0.44704;
+    rttf_impact_model k1, k2, m;
+    double rttf = 0.0;
+    rttf_v2v_result r;
+    CHECK_CODE(rttf_model_kelvin_from_barrier_test(v0, 0.600, 0.075, &k1), RTTF_OK);
+    CHECK(fabs(k1.damping_ratio - 0.2835) < 1e-4);
+    CHECK(fabs(k1.restitution - 0.468) < 1e-3);
+    CHECK_CODE(rttf_model_lumped(0, v0, k1.damping_ratio, k1.frequency_hz, 0.127, 0.030, &m, &rttf),
+               RTTF_OK);
+    CHECK(fabs(rttf - 0.00656) < 1e-5);
+    /* Against a 2200 kg car (35 mph, C 550 mm, tm 70 ms) at 90 km/h. */
+    CHECK_CODE(rttf_model_kelvin_from_barrier_test(v0, 0.550, 0.070, &k2), RTTF_OK);
+    CHECK_CODE(rttf_model_v2v(1500.0, k1.damping_ratio, k1.frequency_hz, 2200.0, k2.damping_ratio,
+                              k2.frequency_hz, 25.0, 0.127, 0.030, &r),
+               RTTF_OK);
+    CHECK(fabs(r.restitution - 0.4569) < 1e-4);
+    CHECK(fabs(r.rttf_s[0] - 0.00665) < 1e-5);
+    CHECK(fabs(r.rttf_s[1] - 0.01396) < 1e-5);
+    /* tc/tm = 0.9: no Kelvin element; NULL out; an overdamped front. */
+    CHECK_CODE(rttf_model_kelvin_from_barrier_test(15.0, 0.9 * 15.0 * 0.08, 0.08, &k1),
+               RTTF_E_MODEL_CENTROID_RATIO);
+    CHECK_CODE(rttf_model_kelvin_from_barrier_test(v0, 0.6, 0.075, NULL), RTTF_E_NULL);
+    CHECK_CODE(rttf_model_lumped(0, v0, 1.0, 3.0, 0.127, 0.030, &m, &rttf), RTTF_E_RANGE);
+}
+
 static void test_square_wave(void) {
     rttf_evaluator *ev = init_default();
     float samples[2000];
@@ -254,6 +281,7 @@ int main(void) {
     test_non_finite_samples();
     test_ranges_and_events();
     test_models();
+    test_impact_models();
     test_square_wave();
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
