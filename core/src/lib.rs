@@ -27,7 +27,7 @@
 //! * [`cfc`]: SAE J211-1 / ISO 6487 channel frequency class filters.
 //! * [`sensing`]: the fire-algorithm interface fed by the evaluator, its
 //!   per-event latch ([`sensing::Sensor`]) and the built-in algorithms
-//!   (`dv-gate`, `window`, `predicted`, `immunity`) with their parameter
+//!   (`dv-gate`, `window`, `predicted`, `immunity`, `vt-boundary`, `combined`) with their parameter
 //!   tables.
 //!
 //! Units are SI inside (m, s, m/s^2); samples may be in g or m/s^2. Signs

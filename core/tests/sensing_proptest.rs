@@ -44,7 +44,7 @@ fn feed(faults: bool) -> impl Strategy<Value = Vec<Feed>> {
 /// A built-in with every parameter drawn from its valid range.
 fn algorithm() -> impl Strategy<Value = Algorithm> {
     let kind = prop::sample::select(AlgorithmKind::ALL.to_vec());
-    (kind, prop::collection::vec(0.0f32..=1.0, 4)).prop_map(|(kind, u)| {
+    (kind, prop::collection::vec(0.0f32..=1.0, AlgorithmKind::MAX_PARAMS)).prop_map(|(kind, u)| {
         let mut a = Algorithm::new(kind);
         for (p, u) in kind.params().iter().zip(u) {
             // Log-uniform for positive ranges: small windows and gates too.

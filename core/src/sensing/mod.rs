@@ -18,6 +18,8 @@
 //! | `window` | [`Window`] | the velocity change over the last `W` reaches a threshold |
 //! | `predicted` | [`Predicted`] | the travel projected over `T_f` with the window-mean deceleration reaches the clearance, and the windowed `dv` (severity) reaches a threshold |
 //! | `immunity` | [`Immunity`] | `dv` leaves the velocity–displacement immunity box through its velocity edge |
+//! | `vt-boundary` | [`VtBoundary`] | `dv` crosses a velocity–time boundary: a floor, then a parabola `k t^2` (after a start time) |
+//! | `combined` | [`Combined`] | `dv` crosses the velocity–time boundary while the windowed `dv` (the pulse still on) reaches a severity |
 //!
 //! [`Algorithm`] is the enum over them, with one parameter table per
 //! algorithm ([`AlgorithmKind::params`]): the names, SI units, defaults and
@@ -53,16 +55,20 @@
 //! assert!((margin - 0.000_887).abs() < 1e-6);
 //! ```
 
+mod combined;
 mod dv_gate;
 mod immunity;
 mod params;
 mod predicted;
+mod vt_boundary;
 mod window;
 
+pub use combined::Combined;
 pub use dv_gate::DvGate;
 pub use immunity::Immunity;
 pub use params::{Algorithm, AlgorithmKind, Param, ParamError, Unit};
 pub use predicted::Predicted;
+pub use vt_boundary::VtBoundary;
 pub use window::{HISTORY_SLOTS, Window};
 
 use crate::evaluator::{Evaluator, Phase};

@@ -5,7 +5,9 @@
 //! same names and are validated against the same ranges. Values are SI
 //! (m, s, m/s); a host that reads `10ms` converts before it sets.
 
-use super::{DvGate, FireAlgorithm, Immunity, Predicted, SensingInput, Window};
+use super::{
+    Combined, DvGate, FireAlgorithm, Immunity, Predicted, SensingInput, VtBoundary, Window,
+};
 
 /// The SI unit of a parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,22 +73,29 @@ pub enum AlgorithmKind {
     Predicted = 3,
     /// `immunity`: velocity–displacement immunity box ([`Immunity`]). Code 4.
     Immunity = 4,
+    /// `vt-boundary`: velocity–time boundary ([`VtBoundary`]). Code 5.
+    VtBoundary = 5,
+    /// `combined`: velocity–time boundary gated by the windowed velocity
+    /// change ([`Combined`]). Code 6.
+    Combined = 6,
 }
 
 impl AlgorithmKind {
     /// Every built-in, in the order of the module docs.
-    pub const ALL: [AlgorithmKind; 4] = [
+    pub const ALL: [AlgorithmKind; 6] = [
         AlgorithmKind::DvGate,
         AlgorithmKind::Window,
         AlgorithmKind::Predicted,
         AlgorithmKind::Immunity,
+        AlgorithmKind::VtBoundary,
+        AlgorithmKind::Combined,
     ];
 
     /// Most parameters any built-in has (the longest table).
     pub const MAX_PARAMS: usize = max_params();
 
     /// The stable code (the discriminant): 1 `dv-gate`, 2 `window`,
-    /// 3 `predicted`, 4 `immunity`.
+    /// 3 `predicted`, 4 `immunity`, 5 `vt-boundary`, 6 `combined`.
     ///
     /// ```
     /// use rttf_core::sensing::AlgorithmKind;
@@ -106,17 +115,22 @@ impl AlgorithmKind {
             2 => Some(AlgorithmKind::Window),
             3 => Some(AlgorithmKind::Predicted),
             4 => Some(AlgorithmKind::Immunity),
+            5 => Some(AlgorithmKind::VtBoundary),
+            6 => Some(AlgorithmKind::Combined),
             _ => None,
         }
     }
 
-    /// The name: `dv-gate`, `window`, `predicted` or `immunity`.
+    /// The name: `dv-gate`, `window`, `predicted`, `immunity`,
+    /// `vt-boundary` or `combined`.
     pub const fn name(self) -> &'static str {
         match self {
             AlgorithmKind::DvGate => "dv-gate",
             AlgorithmKind::Window => "window",
             AlgorithmKind::Predicted => "predicted",
             AlgorithmKind::Immunity => "immunity",
+            AlgorithmKind::VtBoundary => "vt-boundary",
+            AlgorithmKind::Combined => "combined",
         }
     }
 
@@ -147,6 +161,8 @@ impl AlgorithmKind {
             AlgorithmKind::Window => &Window::PARAMS,
             AlgorithmKind::Predicted => &Predicted::PARAMS,
             AlgorithmKind::Immunity => &Immunity::PARAMS,
+            AlgorithmKind::VtBoundary => &VtBoundary::PARAMS,
+            AlgorithmKind::Combined => &Combined::PARAMS,
         }
     }
 
@@ -167,6 +183,12 @@ impl AlgorithmKind {
             }
             AlgorithmKind::Immunity => {
                 "velocity change leaves the velocity-displacement immunity box before the travel does"
+            }
+            AlgorithmKind::VtBoundary => {
+                "velocity change since time zero crosses a floor-and-parabola velocity-time boundary"
+            }
+            AlgorithmKind::Combined => {
+                "velocity-time boundary crossed while the velocity change over a short window reaches a severity"
             }
         }
     }
@@ -334,6 +356,10 @@ pub enum Algorithm {
     Predicted(Predicted),
     /// `immunity`.
     Immunity(Immunity),
+    /// `vt-boundary`.
+    VtBoundary(VtBoundary),
+    /// `combined`.
+    Combined(Combined),
 }
 
 impl Algorithm {
@@ -344,6 +370,8 @@ impl Algorithm {
             AlgorithmKind::Window => Algorithm::Window(Window::default()),
             AlgorithmKind::Predicted => Algorithm::Predicted(Predicted::default()),
             AlgorithmKind::Immunity => Algorithm::Immunity(Immunity::default()),
+            AlgorithmKind::VtBoundary => Algorithm::VtBoundary(VtBoundary::default()),
+            AlgorithmKind::Combined => Algorithm::Combined(Combined::default()),
         }
     }
 
@@ -354,6 +382,8 @@ impl Algorithm {
             Algorithm::Window(_) => AlgorithmKind::Window,
             Algorithm::Predicted(_) => AlgorithmKind::Predicted,
             Algorithm::Immunity(_) => AlgorithmKind::Immunity,
+            Algorithm::VtBoundary(_) => AlgorithmKind::VtBoundary,
+            Algorithm::Combined(_) => AlgorithmKind::Combined,
         }
     }
 
@@ -363,6 +393,8 @@ impl Algorithm {
             Algorithm::Window(a) => a.values(),
             Algorithm::Predicted(a) => a.values(),
             Algorithm::Immunity(a) => a.values(),
+            Algorithm::VtBoundary(a) => a.values(),
+            Algorithm::Combined(a) => a.values(),
         }
     }
 
@@ -382,6 +414,8 @@ impl Algorithm {
             Algorithm::Window(a) => a.set_value(index, value),
             Algorithm::Predicted(a) => a.set_value(index, value),
             Algorithm::Immunity(a) => a.set_value(index, value),
+            Algorithm::VtBoundary(a) => a.set_value(index, value),
+            Algorithm::Combined(a) => a.set_value(index, value),
         }
         self.reset();
         Ok(())
@@ -473,6 +507,8 @@ impl FireAlgorithm for Algorithm {
             Algorithm::Window(a) => a.reset(),
             Algorithm::Predicted(a) => a.reset(),
             Algorithm::Immunity(a) => a.reset(),
+            Algorithm::VtBoundary(a) => a.reset(),
+            Algorithm::Combined(a) => a.reset(),
         }
     }
 
@@ -482,6 +518,8 @@ impl FireAlgorithm for Algorithm {
             Algorithm::Window(a) => a.decide(input),
             Algorithm::Predicted(a) => a.decide(input),
             Algorithm::Immunity(a) => a.decide(input),
+            Algorithm::VtBoundary(a) => a.decide(input),
+            Algorithm::Combined(a) => a.decide(input),
         }
     }
 }
@@ -507,5 +545,17 @@ impl From<Predicted> for Algorithm {
 impl From<Immunity> for Algorithm {
     fn from(a: Immunity) -> Self {
         Algorithm::Immunity(a)
+    }
+}
+
+impl From<VtBoundary> for Algorithm {
+    fn from(a: VtBoundary) -> Self {
+        Algorithm::VtBoundary(a)
+    }
+}
+
+impl From<Combined> for Algorithm {
+    fn from(a: Combined) -> Self {
+        Algorithm::Combined(a)
     }
 }
