@@ -157,7 +157,7 @@ replay_examples() {
     # The sensing algorithm's fire command, carried over the link.
     timeout 120 "$sim" replay --qemu "$ELF_DIR/replay" --fire-at 20ms "$ex/barrier_14mph_c10in_sine.csv"
     # Each built-in algorithm on the device, driving its fire line.
-    for alg in dv-gate window predicted immunity; do
+    for alg in dv-gate window predicted immunity vt-boundary combined; do
         timeout 300 "$sim" replay --qemu "$ELF_DIR/replay" --algorithm "$alg" "${files[@]}"
     done
     # Recorded real tests (CSV, NHTSA EV5 folders, NHTSA per-curve TSV).

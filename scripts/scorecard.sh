@@ -14,12 +14,12 @@ pert='gain=0.9..1.1,noise=0.5g,seeds=3'
 {
   echo "Scorecard of the standard matrix (rttf-sim matrix: default vehicle fitted to NHTSA 10146),"
   echo "127 mm, 30 ms, 10 kHz, tolerance 0. Written by scripts/scorecard.sh."
-  for a in predicted immunity window dv-gate; do
+  for a in combined vt-boundary predicted immunity window dv-gate; do
     echo
     echo "=== calibrate --algorithm $a"
     (cd "$dir" && "$root/$sim" calibrate standard/matrix.csv --algorithm $a || true)
   done
-  for a in predicted immunity; do
+  for a in combined vt-boundary predicted immunity; do
     echo
     echo "=== calibrate --algorithm $a --perturb $pert (worst case per event)"
     (cd "$dir" && "$root/$sim" calibrate standard/matrix.csv --algorithm $a --perturb "$pert" || true)

@@ -44,19 +44,23 @@ fn feed(faults: bool) -> impl Strategy<Value = Vec<Feed>> {
 /// A built-in with every parameter drawn from its valid range.
 fn algorithm() -> impl Strategy<Value = Algorithm> {
     let kind = prop::sample::select(AlgorithmKind::ALL.to_vec());
-    (kind, prop::collection::vec(0.0f32..=1.0, AlgorithmKind::MAX_PARAMS)).prop_map(|(kind, u)| {
-        let mut a = Algorithm::new(kind);
-        for (p, u) in kind.params().iter().zip(u) {
-            // Log-uniform for positive ranges: small windows and gates too.
-            let x = if p.min > 0.0 {
-                p.min * (p.max / p.min).powf(u)
-            } else {
-                p.min + (p.max - p.min) * u
-            };
-            a.set(p.name, x.clamp(p.min, p.max)).unwrap();
-        }
-        a
-    })
+    (
+        kind,
+        prop::collection::vec(0.0f32..=1.0, AlgorithmKind::MAX_PARAMS),
+    )
+        .prop_map(|(kind, u)| {
+            let mut a = Algorithm::new(kind);
+            for (p, u) in kind.params().iter().zip(u) {
+                // Log-uniform for positive ranges: small windows and gates too.
+                let x = if p.min > 0.0 {
+                    p.min * (p.max / p.min).powf(u)
+                } else {
+                    p.min + (p.max - p.min) * u
+                };
+                a.set(p.name, x.clamp(p.min, p.max)).unwrap();
+            }
+            a
+        })
 }
 
 fn config() -> impl Strategy<Value = Config<1>> {

@@ -90,7 +90,7 @@
 /**
  * Most parameters any built-in fire algorithm has.
  */
-#define RTTF_ALGORITHM_MAX_PARAMS 4
+#define RTTF_ALGORITHM_MAX_PARAMS 5
 
 /**
  * Result of every fallible call. `RTTF_OK` (0) is success; negative values
@@ -749,6 +749,20 @@ typedef struct rttf_sensor_storage {
  * Parameters: velocity (m/s), travel (m).
  */
 #define RTTF_ALGORITHM_IMMUNITY 4
+
+/**
+ * `vt-boundary`: dv crosses the velocity-time boundary `max(floor,
+ * floor (t / knee)^2)` at or after the start. Parameters: floor (m/s),
+ * knee (s), start (s).
+ */
+#define RTTF_ALGORITHM_VT_BOUNDARY 5
+
+/**
+ * `combined`: the velocity-time boundary of `vt-boundary`, gated by the
+ * velocity change over a window reaching a severity. Parameters: floor
+ * (m/s), knee (s), start (s), window (s), severity (m/s).
+ */
+#define RTTF_ALGORITHM_COMBINED 6
 
 #ifdef __cplusplus
 extern "C" {

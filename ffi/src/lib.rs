@@ -110,7 +110,7 @@ pub const RTTF_SENSOR_ALIGN: usize = 8;
 pub const RTTF_SENSOR_WORDS: usize = RTTF_SENSOR_SIZE / 8;
 
 /// Most parameters any built-in fire algorithm has.
-pub const RTTF_ALGORITHM_MAX_PARAMS: usize = 4;
+pub const RTTF_ALGORITHM_MAX_PARAMS: usize = 5;
 
 /// Storage for one fire-algorithm sensor, reserved by the caller and passed
 /// to `rttf_sensor_init`. Size `RTTF_SENSOR_SIZE`, alignment
@@ -158,7 +158,9 @@ const _: () = {
     assert!(RTTF_ALGORITHM_WINDOW == K::Window.code() as u32);
     assert!(RTTF_ALGORITHM_PREDICTED == K::Predicted.code() as u32);
     assert!(RTTF_ALGORITHM_IMMUNITY == K::Immunity.code() as u32);
-    assert!(K::ALL.len() == 4);
+    assert!(RTTF_ALGORITHM_VT_BOUNDARY == K::VtBoundary.code() as u32);
+    assert!(RTTF_ALGORITHM_COMBINED == K::Combined.code() as u32);
+    assert!(K::ALL.len() == 6);
 };
 // The plug-in ABI's layout (rttf_algorithm.h checks the same numbers).
 const _: () = {

@@ -1,6 +1,7 @@
 //! The fire-algorithm step contract in C: a built-in algorithm of
-//! rttf-core (`dv-gate`, `window`, `predicted`, `immunity`), latched per
-//! event (`Sensor<Algorithm>`), in caller storage, fed after every
+//! rttf-core (`dv-gate`, `window`, `predicted`, `immunity`, `vt-boundary`,
+//! `combined`), latched per event (`Sensor<Algorithm>`), in caller storage,
+//! fed after every
 //! `rttf_step` (`rttf_sensor_update`) or with hand-made inputs
 //! (`rttf_sensor_observe`); and the evaluator's `SensingInput` for a C
 //! algorithm of the ECU's own (`rttf_sensing_input_get`).

@@ -408,6 +408,14 @@ pub const RTTF_ALGORITHM_PREDICTED: rttf_algorithm_kind = 3;
 /// `immunity`: dv leaves the velocity-displacement immunity box.
 /// Parameters: velocity (m/s), travel (m).
 pub const RTTF_ALGORITHM_IMMUNITY: rttf_algorithm_kind = 4;
+/// `vt-boundary`: dv crosses the velocity-time boundary `max(floor,
+/// floor (t / knee)^2)` at or after the start. Parameters: floor (m/s),
+/// knee (s), start (s).
+pub const RTTF_ALGORITHM_VT_BOUNDARY: rttf_algorithm_kind = 5;
+/// `combined`: the velocity-time boundary of `vt-boundary`, gated by the
+/// velocity change over a window reaching a severity. Parameters: floor
+/// (m/s), knee (s), start (s), window (s), severity (m/s).
+pub const RTTF_ALGORITHM_COMBINED: rttf_algorithm_kind = 6;
 
 /// What a fire algorithm sees at one step of an event: rttf-core's
 /// `SensingInput`, field for field, SI units, deceleration positive when

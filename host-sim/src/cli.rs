@@ -153,7 +153,8 @@ pub enum Command {
         #[command(flatten)]
         card: ScorecardArgs,
         /// Fire times from a built-in algorithm: `NAME[:k=v,...]` (dv-gate,
-        /// window, predicted, immunity), values with units (`window=10ms`);
+        /// window, predicted, immunity, vt-boundary, combined), values with
+        /// units (`window=10ms`);
         /// with `--qemu`, the algorithm the device runs.
         #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg,
               conflicts_with = "algorithm_lib")]

@@ -38,17 +38,19 @@ const SEVERITY: usize = 4;
 ///
 /// | parameter | unit | default | range | what |
 /// |---|---|---|---|---|
-/// | `floor` | m/s | 0.9 | 0.01 to 20 | the boundary's floor `v_min` |
-/// | `knee` | s | 0.030 | 0.001 to 0.5 | where the boundary's parabola leaves the floor, `t_k` |
-/// | `start` | s | 0.018 | 0 to 0.1 | no fire before this time from time zero, `t_0` |
-/// | `window` | s | 0.002 | 0.0005 to 0.1 | window of the severity, `W` |
-/// | `severity` | m/s | 0.14 | 0 to 20 | velocity change over the window needed to fire, `v_sev` |
+/// | `floor` | m/s | 0.8 | 0.01 to 20 | the boundary's floor `v_min` |
+/// | `knee` | s | 0.028 | 0.001 to 0.5 | where the boundary's parabola leaves the floor, `t_k` |
+/// | `start` | s | 0.0175 | 0 to 0.1 | no fire before this time from time zero, `t_0` |
+/// | `window` | s | 0.0015 | 0.0005 to 0.1 | window of the severity, `W` |
+/// | `severity` | m/s | 0.11 | 0 to 20 | velocity change over the window needed to fire, `v_sev` |
 ///
-/// The defaults are an illustration, near the calibration on the default
-/// vehicle's standard matrix (`rttf-sim calibrate --algorithm combined`);
-/// the start in particular is that vehicle's: a stiff vehicle whose fast
-/// barriers must fire before 18 ms needs another one, and then another
-/// way to reject the curb strike.
+/// The defaults are an illustration: the calibration on the default
+/// vehicle's standard matrix (`rttf-sim calibrate --algorithm combined
+/// --perturb gain=0.9..1.1,noise=0.5g,seeds=3`) with margin added by hand
+/// towards the no-fire events (README, the scorecard). The start in
+/// particular is that vehicle's: a stiff vehicle whose fast barriers must
+/// fire before 17 ms needs another one, and then another way to reject
+/// the curb strike.
 ///
 /// Good: it fires a barrier once it crosses the floor before the knee, so
 /// the fast barriers fire near `t_0` or when they reach the floor; a ±10 %
@@ -63,8 +65,8 @@ const SEVERITY: usize = 4;
 /// ```
 /// use rttf_core::sensing::{Combined, FireAlgorithm, SensingInput};
 /// // 12 g (117.68 m/s^2) held from time zero, 10 kHz, defaults: dv is
-/// // above the floor from 7.65 ms and dv_W = 0.235 m/s above the severity
-/// // from 1.2 ms, so the start decides: step 180 (18 ms).
+/// // above the floor from 6.8 ms and dv_W = 0.177 m/s above the severity
+/// // from 0.94 ms, so the start decides: step 175 (17.5 ms).
 /// let d = 12.0 * 9.80665;
 /// let run = |stop: f32| {
 ///     let mut a = Combined::default();
@@ -74,9 +76,9 @@ const SEVERITY: usize = 4;
 ///         a.decide(&SensingInput::at(n, 1e-4, d, dv, 0.0))
 ///     })
 /// };
-/// assert_eq!(run(1.0), Some(180));
+/// assert_eq!(run(1.0), Some(175));
 /// // The same level stopped at 15 ms (1.77 m/s, a curb-strike-like blow):
-/// // dv_W is 0 from 17 ms on, so the gate never opens after the start.
+/// // dv_W is 0 from 16.5 ms on, so the gate never opens after the start.
 /// assert_eq!(run(0.015), None);
 /// ```
 #[derive(Clone, Debug, PartialEq)]
@@ -91,7 +93,7 @@ impl Combined {
         Param {
             name: "floor",
             unit: Unit::MetrePerSecond,
-            default: 0.9,
+            default: 0.8,
             min: 0.01,
             max: 20.0,
             doc: "floor of the velocity-time boundary",
@@ -99,7 +101,7 @@ impl Combined {
         Param {
             name: "knee",
             unit: Unit::Second,
-            default: 0.030,
+            default: 0.028,
             min: 0.001,
             max: 0.5,
             doc: "time the boundary's parabola leaves the floor",
@@ -107,7 +109,7 @@ impl Combined {
         Param {
             name: "start",
             unit: Unit::Second,
-            default: 0.018,
+            default: 0.0175,
             min: 0.0,
             max: 0.1,
             doc: "no fire before this time from time zero",
@@ -115,7 +117,7 @@ impl Combined {
         Param {
             name: "window",
             unit: Unit::Second,
-            default: 0.002,
+            default: 0.0015,
             min: 0.0005,
             max: 0.1,
             doc: "window of the severity",
@@ -123,7 +125,7 @@ impl Combined {
         Param {
             name: "severity",
             unit: Unit::MetrePerSecond,
-            default: 0.14,
+            default: 0.11,
             min: 0.0,
             max: 20.0,
             doc: "velocity change over the window needed to fire",
@@ -276,7 +278,13 @@ mod tests {
         // 2.25) and at 31.0 ms (2.4 < 2.4025), above it at 31.1 ms (2.44 >
         // 2.418): step 311.
         let mut a = Combined::new(1.0, 0.020, 0.0, 0.001, 0.0).unwrap();
-        let f = |t: f32| if t < 0.030 { 0.0 } else { 2.0 + 400.0 * (t - 0.030) };
+        let f = |t: f32| {
+            if t < 0.030 {
+                0.0
+            } else {
+                2.0 + 400.0 * (t - 0.030)
+            }
+        };
         assert_eq!(first_fire(&mut a, 1000, f), Some(311));
     }
 

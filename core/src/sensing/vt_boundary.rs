@@ -14,7 +14,11 @@ const START: usize = 2;
 /// first, and a NaN fails that comparison.
 pub(crate) fn boundary_mps(floor_mps: f32, knee_s: f32, t_s: f32) -> f32 {
     let r = t_s / knee_s;
-    if r > 1.0 { floor_mps * r * r } else { floor_mps }
+    if r > 1.0 {
+        floor_mps * r * r
+    } else {
+        floor_mps
+    }
 }
 
 /// `vt-boundary`: fire when the velocity change since time zero crosses a

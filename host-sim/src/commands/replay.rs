@@ -71,6 +71,7 @@ pub struct ReplayArgs {
     pub format: OutputFormat,
     /// The fire algorithm the device runs (and the host beside it):
     /// `NAME[:k=v,...]`, NAME one of dv-gate, window, predicted, immunity,
+    /// vt-boundary, combined,
     /// values with units (`window:window=10ms,threshold=1.5m/s`). Its
     /// latched decision drives the device's fire line.
     #[arg(long, value_name = "NAME[:k=v,...]")]

@@ -10,6 +10,8 @@
 //! | `window` | `threshold` | `window` 1 to 30 ms | — |
 //! | `predicted` | `severity` | `window` 2 to 20 ms x `horizon` 30 to 50 ms | `clearance` |
 //! | `immunity` | `velocity` | `travel` 3 to 60 mm | — |
+//! | `vt-boundary` | `floor` | `knee` 14 to 60 ms x `start` 0 to 15 ms | — |
+//! | `combined` | `floor` | `knee` 24 to 36 ms x `start` 0 to 18.5 ms x `window` 1.5 to 4 ms x `severity` 0.08 to 0.17 m/s | — |
 //!
 //! For every grid point the threshold is the lowest that fires no no-fire
 //! event in any perturbation (bisection over the parameter's range, to
@@ -75,6 +77,33 @@ fn plan(kind: AlgorithmKind) -> (&'static str, Vec<(&'static str, Vec<f32>)>) {
                 (0..39).map(|i| (3.0 + 1.5 * i as f32) * 1e-3).collect(),
             )],
         ),
+        // The floor is raised (the whole boundary with it, the parabola's
+        // `k = floor / knee^2` too) until no no-fire event fires.
+        AlgorithmKind::VtBoundary => (
+            "floor",
+            vec![
+                (
+                    "knee",
+                    (0..24).map(|i| (14.0 + 2.0 * i as f32) * 1e-3).collect(),
+                ),
+                ("start", ms(&[0.0, 5.0, 10.0, 15.0])),
+            ],
+        ),
+        // The start and the severity reject the short misuse pulses (the
+        // curb strike), the knee the slow barriers: their grid is fine
+        // where the default vehicle's calibration lies (README).
+        AlgorithmKind::Combined => (
+            "floor",
+            vec![
+                (
+                    "knee",
+                    ms(&[24.0, 26.0, 28.0, 29.0, 30.0, 31.0, 32.0, 34.0, 36.0]),
+                ),
+                ("start", ms(&[0.0, 10.0, 15.0, 17.0, 17.5, 18.0, 18.5])),
+                ("window", ms(&[1.5, 2.0, 3.0, 4.0])),
+                ("severity", vec![0.08, 0.11, 0.13, 0.14, 0.15, 0.17]),
+            ],
+        ),
     }
 }
 
@@ -126,7 +155,10 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
         AlgorithmKind::Predicted => {
             let _ = base.set("clearance", options.clearance_m as f32);
         }
-        AlgorithmKind::Window | AlgorithmKind::Immunity => {}
+        AlgorithmKind::Window
+        | AlgorithmKind::Immunity
+        | AlgorithmKind::VtBoundary
+        | AlgorithmKind::Combined => {}
     }
     let candidates = grid(&base, &axes);
     let param = kind.param(threshold).copied();
