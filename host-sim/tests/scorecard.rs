@@ -372,6 +372,34 @@ fn the_standard_matrix_scores_and_calibrates() {
     assert!(svg.contains("<svg") && svg.contains("fire = RTTF"));
 }
 
+/// The README's claim: `combined` with its defaults (the perturbed
+/// calibration with margin towards the no-fire events) meets both goals on
+/// the default vehicle's standard matrix: nominal, 0 false fires and every
+/// must-fire event on time; under a gain of 0.9 to 1.1 and 0.5 g of noise
+/// (worst case per event), the same.
+#[test]
+fn combined_meets_the_goals_on_the_standard_matrix() {
+    let dir = tempfile::tempdir().unwrap();
+    sim()
+        .args(["matrix", "-o"])
+        .arg(dir.path())
+        .assert()
+        .success();
+    let m = dir.path().join("matrix.csv");
+    for extra in [
+        &[][..],
+        &["--perturb", "gain=0.9..1.1,noise=0.5g,seeds=3"][..],
+    ] {
+        let mut args = vec!["--algorithm", "combined"];
+        args.extend_from_slice(extra);
+        let (v, code) = score_json(&m, &args);
+        let s = &v.last().unwrap()["summary"];
+        assert_eq!(code, 0, "{extra:?}: {s}");
+        assert_eq!(s["false_fire"], 0, "{extra:?}: {s}");
+        assert_eq!(s["on_time"], 9, "{extra:?}: {s}");
+    }
+}
+
 #[test]
 fn the_default_vehicle_against_the_real_camry_test() {
     let real = Path::new(CAMRY);
