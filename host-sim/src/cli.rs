@@ -175,7 +175,8 @@ pub enum Command {
         #[command(flatten)]
         card: ScorecardArgs,
         /// Fire times from a built-in algorithm: `NAME[:k=v,...]` (dv-gate,
-        /// window, predicted, immunity), values with units (`window=10ms`);
+        /// window, predicted, immunity, vt-boundary, combined), values with
+        /// units (`window=10ms`);
         /// with `--qemu`, the algorithm the device runs.
         #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg,
               conflicts_with = "algorithm_lib")]
@@ -976,7 +977,8 @@ pub struct ReplayCli {
     pub format: OutputFormat,
     /// The fire algorithm the device runs (and the host beside it):
     /// `NAME[:k=v,...]`, NAME one of dv-gate, window, predicted, immunity,
-    /// values with units (`window:window=10ms,threshold=1.5m/s`). Its
+    /// vt-boundary, combined, values with units
+    /// (`window:window=10ms,threshold=1.5m/s`). Its
     /// latched decision drives the device's fire line.
     #[arg(long, value_name = "NAME[:k=v,...]")]
     pub algorithm: Option<String>,
