@@ -6,9 +6,13 @@
 #                                           missing when root (apt-get), else
 #                                           print what is missing and exit 1
 #   scripts/firmware-toolchain.sh build     build both firmware binaries (release),
-#                                           and the panic-freedom proof of `replay`
+#                                           the panic-freedom proof of `replay`, and
+#                                           `selftest-defmt` (`--features defmt`)
 #   scripts/firmware-toolchain.sh selftest  run the built-in self-test in QEMU
 #                                           (exit status from semihosting)
+#   scripts/firmware-toolchain.sh selftest-defmt  the defmt self-test in QEMU, its
+#                                           frames decoded by `defmt-print` (installed
+#                                           when missing) and the log checked
 #   scripts/firmware-toolchain.sh replay    replay a pulse to the `replay` firmware
 #                                           over QEMU's UART0 on a loopback TCP port
 #   scripts/firmware-toolchain.sh measure   flash/RAM (llvm-size), evaluator size,
@@ -19,8 +23,9 @@
 #                                           with `rttf-sim replay --qemu`
 #   scripts/firmware-toolchain.sh score-qemu  a matrix scored by the firmware in
 #                                           QEMU equals the host's scorecard
-#   scripts/firmware-toolchain.sh test      check, host tests, build, self-test,
-#                                           replays, score --qemu and measurements
+#   scripts/firmware-toolchain.sh test      check, host tests, build, self-test (plain
+#                                           and defmt), replays, score --qemu and
+#                                           measurements
 #
 # The firmware builds with Debian's Rust (rustc-web/cargo-web, 1.96, with the
 # standard library's source for -Zbuild-std), not the rustup toolchain: it is
@@ -32,6 +37,9 @@ FW="$ROOT/firmware-example"
 BOARD="$FW/board"
 ELF_DIR="$FW/target/thumbv7em-none-eabihf/release"
 QEMU_TIMEOUT="${QEMU_TIMEOUT:-60}"
+# The defmt decoder (crates.io, `cargo install --locked`), the version of the
+# `defmt` 1.x wire format the firmware's `defmt` 1.2 writes.
+DEFMT_PRINT_VERSION=1.2.0
 QEMU=(qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -semihosting-config enable=on,target=native)
 
 # tool-or-path:debian-package
@@ -105,14 +113,74 @@ build() {
     # binaries, which are the ones run and measured.
     debian_cargo build --release --features panic-proof --bin replay
     echo "panic-proof: the replay firmware links with no reachable panic path"
+    # The self-test logging through defmt alone, kept apart as
+    # `selftest-defmt` (the plain build below puts the plain `selftest` back,
+    # which is the one run and measured).
+    debian_cargo build --release --features defmt --bin selftest
+    cp "$ELF_DIR/selftest" "$ELF_DIR/selftest-defmt"
     debian_cargo build --release
-    echo "built: $ELF_DIR/selftest $ELF_DIR/replay"
+    echo "built: $ELF_DIR/selftest $ELF_DIR/replay $ELF_DIR/selftest-defmt"
 }
 
 selftest() {
     [ -x "$ELF_DIR/selftest" ] || build
     echo "running the self-test in QEMU (timeout ${QEMU_TIMEOUT}s)"
     timeout "$QEMU_TIMEOUT" "${QEMU[@]}" -nographic -kernel "$ELF_DIR/selftest"
+}
+
+# defmt-print, the host decoder of the defmt frames, from crates.io (with the
+# machine's normal cargo) when missing or of another version.
+defmt_print() {
+    local bin="${CARGO_HOME:-$HOME/.cargo}/bin/defmt-print"
+    if ! "$bin" --version 2>/dev/null | grep -qF "$DEFMT_PRINT_VERSION"; then
+        echo "installing defmt-print $DEFMT_PRINT_VERSION" >&2
+        cargo install --locked --version "$DEFMT_PRINT_VERSION" defmt-print >&2
+    fi
+    echo "$bin"
+}
+
+# The self-test built with `--features defmt`: its report goes out as defmt
+# frames on semihosting's stdout (QEMU's own stdout with target=native, so
+# nothing else may print there: no -nographic), captured to a file, decoded
+# with `defmt-print -e ELF`, and checked: QEMU's exit status, the PASS line,
+# no error line, both RTTFs within 0.1 ms of their closed forms, the fire
+# algorithm's step equal to the host's, and the firmware library's own
+# `fire at step` line (rttf-firmware's `info!`) at that step.
+selftest_defmt() {
+    [ -x "$ELF_DIR/selftest-defmt" ] || build
+    local decoder dir status=0
+    decoder="$(defmt_print)"
+    dir="$(mktemp -d)"
+    echo "running the defmt self-test in QEMU (timeout ${QEMU_TIMEOUT}s), frames decoded by defmt-print"
+    timeout "$QEMU_TIMEOUT" "${QEMU[@]}" -display none -monitor none -serial null \
+        -kernel "$ELF_DIR/selftest-defmt" > "$dir/frames.bin" || status=$?
+    "$decoder" -e "$ELF_DIR/selftest-defmt" --log-format "{L} {s}" < "$dir/frames.bin" \
+        > "$dir/log.txt" || status=1
+    echo "-- decoded ($(wc -c < "$dir/frames.bin") bytes of frames, QEMU exit status $status):"
+    cat "$dir/log.txt"
+    python3 - "$dir/log.txt" <<'PY' || status=1
+import re, sys
+# One space between the fields (defmt-print pads the level to five).
+log = [" ".join(l.split()) for l in open(sys.argv[1])]
+def one(pattern):
+    hits = [m for m in map(re.compile(pattern).fullmatch, log) if m]
+    assert len(hits) == 1, f"{pattern!r}: {len(hits)} matching lines in {log}"
+    return hits[0]
+assert not [l for l in log if l.startswith(("ERROR", "WARN"))], log
+for i in range(2):
+    m = one(rf"INFO selftest: clearance {i}: RTTF Some\(([0-9.e-]+)\) s \(closed form ([0-9.e-]+) s\), fire required at step (Some\(\d+\)|None)")
+    got, want = float(m[1]), float(m[2])
+    assert abs(got - want) <= 0.1e-3, (i, got, want)
+m = one(r"INFO selftest: fire algorithm window: fire step Some\((\d+)\) \(computed on the host: (\d+)\)")
+assert m[1] == m[2], m[0]
+step = m[2]
+one(rf"INFO fire at step {step}")
+one(rf"INFO selftest: fire line: 1 pulse\(s\), fire step Some\({step}\), seen high true, phase Latched, degraded false")
+one(r"INFO selftest: PASS")
+print(f"selftest-defmt: decoded log checked ({len(log)} lines): RTTFs, fire step {step}, PASS")
+PY
+    rm -rf "$dir"
+    return $status
 }
 
 free_port() {
@@ -222,6 +290,10 @@ measure() {
     [ -x "$ELF_DIR/selftest" ] || build
     echo "== flash and RAM (text = flash, bss + data = static RAM; stack not included)"
     llvm-size "$ELF_DIR/selftest" "$ELF_DIR/replay"
+    if [ -e "$ELF_DIR/selftest-defmt" ]; then
+        echo "== the same, the self-test built with --features defmt (no core::fmt)"
+        llvm-size "$ELF_DIR/selftest-defmt"
+    fi
     echo "== evaluator size on the target (printed by the self-test)"
     timeout "$QEMU_TIMEOUT" "${QEMU[@]}" -nographic -kernel "$ELF_DIR/selftest" | grep "size_of" || true
     echo "== longest paths through the per-sample step (Thumb-2 instructions)"
@@ -236,11 +308,12 @@ case "${1:-check}" in
     measure) measure ;;
     host-tests) host_tests ;;
     replay-examples) replay_examples ;;
-    all) check && build && selftest && replay && measure ;;
+    selftest-defmt) selftest_defmt ;;
+    all) check && build && selftest && selftest_defmt && replay && measure ;;
     score-qemu) score_qemu ;;
-    test) check && host_tests && build && selftest && replay && replay_examples && score_qemu && measure ;;
+    test) check && host_tests && build && selftest && selftest_defmt && replay && replay_examples && score_qemu && measure ;;
     *)
-        sed -n '2,20p' "$0"
+        sed -n '2,28p' "$0"
         exit 2
         ;;
 esac

@@ -154,6 +154,12 @@ fn main() {
         fs::copy("memory.x", out.join("memory.x")).expect("copy memory.x");
         println!("cargo:rustc-link-search={}", out.display());
         println!("cargo:rustc-link-arg-bins=-Tlink.x");
+        // defmt's linker script (its interned strings and the logger's
+        // symbols), only with the `defmt` feature: the plain binaries link
+        // exactly as before.
+        if env::var_os("CARGO_FEATURE_DEFMT").is_some() {
+            println!("cargo:rustc-link-arg-bins=-Tdefmt.x");
+        }
     }
     println!("cargo:rerun-if-changed=memory.x");
     println!("cargo:rerun-if-changed=build.rs");

@@ -84,7 +84,7 @@ fn target_steps(root: &Path) -> Vec<Step> {
             command: script(root, "scripts/firmware-toolchain.sh", &["check"]),
         },
         Step {
-            name: "firmware: host tests, Cortex-M build, QEMU self-test, replays, sizes",
+            name: "firmware: host tests, Cortex-M build, QEMU self-test (plain and defmt, decoded), replays, sizes",
             command: script(root, "scripts/firmware-toolchain.sh", &["test"]),
         },
         Step {

@@ -122,6 +122,7 @@ pub fn outcome<P: OutputPin>(fw: &Firmware<2, P>) -> Outcome {
 
 /// Why the self-test failed.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Failure {
     /// A clearance was never reached.
     NotReached(usize),

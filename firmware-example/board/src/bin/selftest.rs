@@ -6,6 +6,11 @@
 //! 0.1 ms, no sample was lost, the fire line pulsed once, and the
 //! algorithm's fire step is the one the build script computed on the host.
 //!
+//! With the `defmt` feature the same report goes out as defmt frames over
+//! semihosting (`defmt-semihosting`), and nothing else does: semihosting text
+//! on the same console would corrupt the frames. The host decodes them with
+//! `defmt-print -e ELF` (`scripts/firmware-toolchain.sh selftest-defmt`).
+//!
 //! On the host this file builds to an empty `main` (the logic is tested in
 //! `rttf_firmware_mps2::selftest`).
 #![cfg_attr(target_os = "none", no_std)]
@@ -20,14 +25,70 @@ mod app {
 
     use cortex_m::peripheral::syst::SystClkSource;
     use cortex_m_rt::{entry, exception};
-    use cortex_m_semihosting::{debug, hprintln};
+    use cortex_m_semihosting::debug;
+    #[cfg(not(feature = "defmt"))]
+    use cortex_m_semihosting::hprintln;
     use critical_section::Mutex;
+    #[cfg(feature = "defmt")]
+    use defmt_semihosting as _;
     use heapless::spsc::Queue;
+    #[cfg(feature = "defmt")]
+    use rttf_core::Phase;
     use rttf_core::{Evaluator, StepOutcome};
     use rttf_firmware::{Firmware, Sample, SampleProducer};
     use rttf_firmware_mps2::mps2::FireLed;
     use rttf_firmware_mps2::pulse::{ALGORITHM_SPEC, EXPECTED_FIRE_STEP, EXPECTED_RTTF_S, PULSE_G};
     use rttf_firmware_mps2::selftest::{self, SAMPLES, TableSensor};
+
+    /// A report line: semihosting text, or with the `defmt` feature a defmt
+    /// frame at level `info` (the same format string and arguments).
+    #[cfg(not(feature = "defmt"))]
+    macro_rules! say {
+        ($($arg:tt)*) => { hprintln!($($arg)*) };
+    }
+    #[cfg(feature = "defmt")]
+    macro_rules! say {
+        ($($arg:tt)*) => { defmt::info!($($arg)*) };
+    }
+    /// A failure line: as `say!`, at level `error` with defmt.
+    #[cfg(not(feature = "defmt"))]
+    macro_rules! say_error {
+        ($($arg:tt)*) => { hprintln!($($arg)*) };
+    }
+    #[cfg(feature = "defmt")]
+    macro_rules! say_error {
+        ($($arg:tt)*) => { defmt::error!($($arg)*) };
+    }
+
+    /// The phase as the report prints it: `Debug` for the text, the variant's
+    /// name for defmt (`Phase` has no `defmt::Format`; no `core::fmt` here).
+    #[cfg(not(feature = "defmt"))]
+    macro_rules! phase {
+        ($p:expr) => {
+            $p
+        };
+    }
+    #[cfg(feature = "defmt")]
+    macro_rules! phase {
+        ($p:expr) => {
+            PhaseName($p)
+        };
+    }
+    #[cfg(feature = "defmt")]
+    struct PhaseName(Phase);
+    #[cfg(feature = "defmt")]
+    impl defmt::Format for PhaseName {
+        fn format(&self, f: defmt::Formatter<'_>) {
+            // Literal text: a `str` argument would be quoted under `{:?}`.
+            match self.0 {
+                Phase::AwaitingFirstSample => defmt::write!(f, "AwaitingFirstSample"),
+                Phase::Armed => defmt::write!(f, "Armed"),
+                Phase::Debouncing => defmt::write!(f, "Debouncing"),
+                Phase::InEvent => defmt::write!(f, "InEvent"),
+                Phase::Latched => defmt::write!(f, "Latched"),
+            }
+        }
+    }
 
     /// mps2-an386 system clock, Hz.
     const SYSCLK_HZ: u32 = 25_000_000;
@@ -67,7 +128,7 @@ mod app {
     }
 
     fn fail(msg: &str) -> ! {
-        hprintln!("selftest: FAIL: {}", msg);
+        say_error!("selftest: FAIL: {}", msg);
         debug::exit(debug::EXIT_FAILURE);
         #[allow(clippy::empty_loop)]
         loop {}
@@ -139,7 +200,7 @@ mod app {
         let rttf1 = ev1.clearance(0).and_then(|r| r.rttf_s);
 
         let o = selftest::outcome(&fw);
-        hprintln!(
+        say!(
             "selftest: {} samples, {} processed, {} overruns, {} read errors",
             SAMPLES,
             processed,
@@ -147,7 +208,7 @@ mod app {
             read_errors
         );
         for i in 0..2 {
-            hprintln!(
+            say!(
                 "selftest: clearance {}: RTTF {:?} s (closed form {} s), fire required at step {:?}",
                 i,
                 o.rttf_s[i],
@@ -155,22 +216,22 @@ mod app {
                 o.fire_required_step[i]
             );
         }
-        hprintln!(
+        say!(
             "selftest: fire line: {} pulse(s), fire step {:?}, seen high {}, phase {:?}, degraded {}",
             o.pulses,
             o.fire_step,
             fire_seen_high,
-            o.phase,
+            phase!(o.phase),
             o.degraded
         );
-        hprintln!(
+        say!(
             "selftest: fire algorithm {}: fire step {:?} (computed on the host: {})",
             ALGORITHM_SPEC,
             o.sensor_fire_step,
             EXPECTED_FIRE_STEP
         );
-        hprintln!("selftest: Evaluator<1> alone: RTTF {:?} s", rttf1);
-        hprintln!(
+        say!("selftest: Evaluator<1> alone: RTTF {:?} s", rttf1);
+        say!(
             "selftest: size_of Evaluator<1> = {} B, Evaluator<2> = {} B, Firmware<2> = {} B",
             core::mem::size_of::<Evaluator<1>>(),
             core::mem::size_of::<Evaluator<2>>(),
@@ -184,11 +245,11 @@ mod app {
         }
         match selftest::verdict(&o) {
             Ok(()) => {
-                hprintln!("selftest: PASS");
+                say!("selftest: PASS");
                 debug::exit(debug::EXIT_SUCCESS);
             }
             Err(e) => {
-                hprintln!("selftest: FAIL: {:?}", e);
+                say_error!("selftest: FAIL: {:?}", e);
                 debug::exit(debug::EXIT_FAILURE);
             }
         }
@@ -198,7 +259,7 @@ mod app {
 
     #[panic_handler]
     fn panic(_: &core::panic::PanicInfo) -> ! {
-        hprintln!("selftest: PANIC");
+        say_error!("selftest: PANIC");
         debug::exit(debug::EXIT_FAILURE);
         #[allow(clippy::empty_loop)]
         loop {}
