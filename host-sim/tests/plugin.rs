@@ -3,15 +3,14 @@
 //! by `rttf_sim::plugin`, and must give exactly the fire step of rttf-core's
 //! `window` on closed-form pulses; and the loader's errors are clear.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 
 use rttf_core::sensing::{Algorithm, Sensor};
 use rttf_core::{Config, Evaluator};
 use rttf_sim::plugin::{ABI_VERSION, Plugin, PluginError, parse_lib_spec};
 
 mod common;
-use common::{build_so, repo, window_plugin};
+use common::{build_so, window_plugin};
 
 /// Closed-form pulses, in g (SAE J211, deceleration negative), 10 kHz.
 fn pulses() -> Vec<(&'static str, Vec<f32>)> {

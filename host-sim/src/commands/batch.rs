@@ -9,10 +9,19 @@
 //! error, never dropped without a word. With `--vehicle all` each vehicle
 //! of a test is its own row. A file that fails is listed with its error in the
 //! summary, and the exit status is 1.
+//!
+//! Nothing found stops the batch: a path that does not exist, a folder that
+//! cannot be listed, a folder reached a second time (a symlink loop), a
+//! file that cannot be read (no permission, a dangling link, a FIFO, gone
+//! since the folder was listed, past the [input limits](crate::input)) is
+//! each a failed row, and every other file is still evaluated. Results are
+//! written chunk by chunk as they are made, so memory stays flat however
+//! many files there are.
 
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::fs;
-use std::io::Write as _;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -23,7 +32,7 @@ use serde::Serialize;
 
 use crate::cli::EvalArgs;
 use crate::evaluate::{EvalOptions, Evaluation, evaluate_with_traces};
-use crate::input::ReadOptions;
+use crate::input::{InputError, InputErrorKind, ReadOptions};
 use crate::plot;
 use crate::report;
 
@@ -51,51 +60,87 @@ pub enum BatchItem {
     },
 }
 
-/// Finds the pulse files under `paths`; returns them sorted, and the files
-/// passed over (not pulse files by extension).
-pub fn collect(paths: &[PathBuf]) -> anyhow::Result<(Vec<PathBuf>, Vec<PathBuf>)> {
-    let (mut files, mut skipped) = (Vec::new(), Vec::new());
-    for p in paths {
-        let meta = fs::metadata(p).with_context(|| format!("{}: cannot read", p.display()))?;
-        if meta.is_dir() {
-            walk(p, &mut files, &mut skipped)?;
-        } else {
-            files.push(p.clone());
-        }
-    }
-    files.sort();
-    files.dedup();
-    Ok((files, skipped))
+/// What [`collect`] found under the paths.
+#[derive(Debug, Default)]
+pub struct Collected {
+    /// The pulse files, sorted.
+    pub files: Vec<PathBuf>,
+    /// The files passed over (not pulse files by extension).
+    pub skipped: Vec<PathBuf>,
+    /// Paths that could not be walked, each with its error: a path given
+    /// that does not exist, a folder that cannot be listed, a folder
+    /// reached a second time (a symlink loop). Each is a failed row of the
+    /// batch; the walk goes on past it.
+    pub failed: Vec<InputError>,
 }
 
-fn walk(dir: &Path, files: &mut Vec<PathBuf>, skipped: &mut Vec<PathBuf>) -> anyhow::Result<()> {
-    let mut entries: Vec<PathBuf> = fs::read_dir(dir)
-        .with_context(|| format!("{}: cannot list the folder", dir.display()))?
-        .map(|e| e.map(|e| e.path()))
-        .collect::<Result<_, _>>()
-        .with_context(|| format!("{}: cannot list the folder", dir.display()))?;
+/// Finds the pulse files under `paths`. Nothing stops the walk: a path
+/// that cannot be read or walked is recorded in [`Collected::failed`] and
+/// the rest is walked. Folders are entered once each, by their canonical
+/// path, so a symlink loop ends (and is reported) at its first turn.
+pub fn collect(paths: &[PathBuf]) -> Collected {
+    let mut found = Collected::default();
+    let mut walked = HashMap::new();
+    for p in paths {
+        match fs::metadata(p) {
+            Ok(meta) if meta.is_dir() => walk(p, &mut walked, &mut found),
+            Ok(_) => found.files.push(p.clone()),
+            Err(e) => found.failed.push(InputError::file(p, e.into())),
+        }
+    }
+    found.files.sort();
+    found.files.dedup();
+    found
+}
+
+fn walk(dir: &Path, walked: &mut HashMap<PathBuf, PathBuf>, found: &mut Collected) {
+    match fs::canonicalize(dir) {
+        Ok(real) => {
+            if let Some(first) = walked.get(&real) {
+                let kind = InputErrorKind::FolderLoop(first.clone());
+                found.failed.push(InputError::file(dir, kind));
+                return;
+            }
+            walked.insert(real, dir.to_path_buf());
+        }
+        Err(e) => {
+            found.failed.push(InputError::file(dir, e.into()));
+            return;
+        }
+    }
+    let listed: std::io::Result<Vec<PathBuf>> =
+        fs::read_dir(dir).and_then(|entries| entries.map(|e| e.map(|e| e.path())).collect());
+    let mut entries = match listed {
+        Ok(entries) => entries,
+        Err(e) => {
+            found.failed.push(InputError::file(dir, e.into()));
+            return;
+        }
+    };
     entries.sort();
     // An ISO-MME test folder is read through its .mme file; an EV5 test
     // through its .ev5 header: their channel and curve files are not pulses.
     let is_test_folder = entries.iter().any(|p| has_ext(p, &["mme", "ev5"]));
     for p in entries {
-        if p.is_dir() {
+        // Follows symlinks; a dangling link or one that loops on itself is
+        // not a folder, and is read (and its error reported) if its name is
+        // a pulse file's.
+        if fs::metadata(&p).is_ok_and(|m| m.is_dir()) {
             if is_test_folder
                 && p.file_name()
                     .is_some_and(|n| n.eq_ignore_ascii_case("channel"))
             {
                 continue;
             }
-            walk(&p, files, skipped)?;
+            walk(&p, walked, found);
         } else if has_ext(&p, &PULSE_EXTENSIONS)
             || (!is_test_folder && crate::input::nhtsa_tsv::name_pattern(&p).is_some())
         {
-            files.push(p);
+            found.files.push(p);
         } else if !is_test_folder {
-            skipped.push(p);
+            found.skipped.push(p);
         }
     }
-    Ok(())
 }
 
 fn has_ext(p: &Path, exts: &[&str]) -> bool {
@@ -140,8 +185,39 @@ pub struct BatchOutput<'a> {
     pub parse_only: bool,
 }
 
+/// Files evaluated together before their rows are written: results are
+/// written (in file order) and dropped chunk by chunk, so a batch's memory
+/// does not grow with its number of files.
+const CHUNK: usize = 256;
+
+/// One row's source: a file to read, or a path that could not be walked.
+enum Job {
+    File(PathBuf),
+    Failed(InputError),
+}
+
+impl Job {
+    fn path(&self) -> &Path {
+        match self {
+            Job::File(p) => p,
+            Job::Failed(e) => &e.path,
+        }
+    }
+}
+
 /// Runs the batch.
 pub fn run(
+    paths: &[PathBuf],
+    eval: &EvalArgs,
+    output: &BatchOutput<'_>,
+) -> anyhow::Result<ExitCode> {
+    run_collected(collect(paths), paths, eval, output)
+}
+
+/// Runs the batch on what [`collect`] found under `paths` (a file that
+/// has gone since, or cannot be read, is a failed row like any other).
+pub fn run_collected(
+    found: Collected,
     paths: &[PathBuf],
     eval: &EvalArgs,
     output: &BatchOutput<'_>,
@@ -153,7 +229,11 @@ pub fn run(
         parse_only,
     } = *output;
     let options = eval.options()?;
-    let (files, skipped) = collect(paths)?;
+    let Collected {
+        files,
+        skipped,
+        failed: unwalked,
+    } = found;
     if !skipped.is_empty() {
         let names: Vec<String> = skipped
             .iter()
@@ -167,7 +247,7 @@ pub fn run(
             if skipped.len() > 5 { ", ..." } else { "" }
         );
     }
-    if files.is_empty() {
+    if files.is_empty() && unwalked.is_empty() {
         anyhow::bail!(
             "no pulse files under {}",
             paths
@@ -177,11 +257,16 @@ pub fn run(
                 .join(", ")
         );
     }
+    let n_files = files.len();
+    let mut work: Vec<Job> = files.into_iter().map(Job::File).collect();
+    work.extend(unwalked.into_iter().map(Job::Failed));
+    work.sort_by(|a, b| a.path().cmp(b.path()));
+
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.unwrap_or(0))
         .build()
         .context("cannot start the worker threads")?;
-    let bar = ProgressBar::new(files.len() as u64);
+    let bar = ProgressBar::new(work.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} files, {elapsed} ({eta} left)")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
@@ -190,78 +275,140 @@ pub fn run(
         .and_then(|p| p.extension())
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    // Each worker also writes its file's CSV rows: formatting is a share of
-    // the work, and would otherwise run on one thread after the rest.
-    let done: Vec<(BatchItem, String)> = pool.install(|| {
-        files
-            .par_iter()
-            .flat_map_iter(|f| {
-                // One result per vehicle with `--vehicle all`.
-                let reads = eval.read_options_for(f).map_err(|e| BatchItem::Failed {
-                    file: f.display().to_string(),
-                    error: e.to_string(),
-                });
-                let items: Vec<BatchItem> = match reads {
-                    Ok(reads) => reads
-                        .iter()
-                        .map(|read| {
-                            if parse_only {
-                                parse(f, read)
-                            } else {
-                                one(f, read, &options, plot_dir)
-                            }
-                        })
-                        .collect(),
-                    Err(failed) => vec![failed],
-                };
-                bar.inc(1);
-                items.into_iter().map(|item| {
-                    let rows = if json {
-                        String::new()
-                    } else {
-                        summary_rows(&item)
-                    };
-                    (item, rows)
-                })
-            })
-            .collect()
-    });
-    bar.finish_and_clear();
-    let (items, rows): (Vec<BatchItem>, Vec<String>) = done.into_iter().unzip();
-    let failed = items
-        .iter()
-        .filter(|i| matches!(i, BatchItem::Failed { .. }))
-        .count();
-    let text = if json {
-        serde_json::to_string_pretty(&items)? + "\n"
-    } else {
-        format!("{},error\n", report::CSV_HEADER) + &rows.concat()
+    // The summary is written as it is made (the file is created first: an
+    // unwritable `--out` fails before any work).
+    let writer: Box<dyn Write> = match out {
+        Some(p) => Box::new(std::io::BufWriter::new(
+            fs::File::create(p).with_context(|| format!("cannot write {}", p.display()))?,
+        )),
+        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
-    match out {
-        Some(p) => {
-            fs::write(p, text).with_context(|| format!("cannot write {}", p.display()))?;
-            eprintln!("rttf-sim: wrote {}", p.display());
-        }
-        None => {
-            std::io::stdout().write_all(text.as_bytes())?;
-        }
+    let context = Context {
+        eval,
+        options: &options,
+        plot_dir,
+        parse_only,
+        json,
+    };
+    let mut w = writer;
+    let (results, errors) = if json {
+        let mut serializer = serde_json::Serializer::pretty(&mut w);
+        let mut seq = serde::Serializer::serialize_seq(&mut serializer, None)?;
+        let done = evaluate_all(&work, &pool, &bar, &context, &mut |item, _| {
+            Ok(serde::ser::SerializeSeq::serialize_element(&mut seq, item)?)
+        })?;
+        serde::ser::SerializeSeq::end(seq)?;
+        w.write_all(b"\n")?;
+        done
+    } else {
+        writeln!(w, "{},error", report::CSV_HEADER)?;
+        evaluate_all(&work, &pool, &bar, &context, &mut |_, rows| {
+            Ok(w.write_all(rows.as_bytes())?)
+        })?
+    };
+    w.flush()?;
+    bar.finish_and_clear();
+    if let Some(p) = out {
+        eprintln!("rttf-sim: wrote {}", p.display());
     }
-    for i in &items {
-        if let BatchItem::Failed { error, .. } = i {
-            eprintln!("rttf-sim: {error}");
-        }
+    for e in &errors {
+        eprintln!("rttf-sim: {e}");
     }
+    let failed = errors.len();
     eprintln!(
-        "rttf-sim: {} files, {} results: {} evaluated, {failed} failed",
-        files.len(),
-        items.len(),
-        items.len() - failed
+        "rttf-sim: {n_files} files, {results} results: {} evaluated, {failed} failed",
+        results - failed
     );
     Ok(if failed > 0 {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// What every file of a batch is read and evaluated with.
+struct Context<'a> {
+    eval: &'a EvalArgs,
+    options: &'a EvalOptions,
+    plot_dir: Option<&'a Path>,
+    parse_only: bool,
+    json: bool,
+}
+
+/// Evaluates `work` chunk by chunk in parallel and hands each result and
+/// its CSV rows to `emit`, in order; returns the number of results and the
+/// errors of those that failed.
+fn evaluate_all(
+    work: &[Job],
+    pool: &rayon::ThreadPool,
+    bar: &ProgressBar,
+    cx: &Context<'_>,
+    emit: &mut dyn FnMut(&BatchItem, &str) -> anyhow::Result<()>,
+) -> anyhow::Result<(usize, Vec<String>)> {
+    let (mut results, mut errors) = (0usize, Vec::new());
+    for chunk in work.chunks(CHUNK) {
+        // Each worker also writes its file's CSV rows: formatting is a share
+        // of the work, and would otherwise run on one thread after the rest.
+        let done: Vec<(BatchItem, String)> = pool.install(|| {
+            chunk
+                .par_iter()
+                .flat_map_iter(|job| {
+                    let items = match job {
+                        Job::File(f) => {
+                            items_of(f, cx.eval, cx.options, cx.plot_dir, cx.parse_only)
+                        }
+                        Job::Failed(e) => vec![BatchItem::Failed {
+                            file: e.path.display().to_string(),
+                            error: e.to_string(),
+                        }],
+                    };
+                    bar.inc(1);
+                    items.into_iter().map(|item| {
+                        let rows = if cx.json {
+                            String::new()
+                        } else {
+                            summary_rows(&item)
+                        };
+                        (item, rows)
+                    })
+                })
+                .collect()
+        });
+        for (item, rows) in done {
+            results += 1;
+            if let BatchItem::Failed { error, .. } = &item {
+                errors.push(error.clone());
+            }
+            emit(&item, &rows)?;
+        }
+    }
+    Ok((results, errors))
+}
+
+/// The results of one file: one, or with `--vehicle all` one per vehicle.
+fn items_of(
+    f: &Path,
+    eval: &EvalArgs,
+    options: &EvalOptions,
+    plot_dir: Option<&Path>,
+    parse_only: bool,
+) -> Vec<BatchItem> {
+    match eval.read_options_for(f) {
+        Ok(reads) => reads
+            .iter()
+            .map(|read| {
+                if parse_only {
+                    parse(f, read)
+                } else {
+                    one(f, read, options, plot_dir)
+                }
+            })
+            .collect(),
+        Err(e) => vec![BatchItem::Failed {
+            file: f.display().to_string(),
+            error: e.to_string(),
+        }],
+    }
 }
 
 /// Reads a file only (`--parse-only`); the summary lists its sample count.

@@ -2,13 +2,10 @@
 //! Paths inside are relative, `/`-separated.
 
 use std::fs::File;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use super::{InputError, InputErrorKind, is_zip};
+use super::{InputError, InputErrorKind, MAX_FILE_BYTES, MAX_ZIP_ENTRIES, is_zip};
 
-/// Largest file read from an archive, bytes (a guard against zip bombs).
-const MAX_ENTRY_BYTES: u64 = 1 << 30;
 /// How deep a test folder is listed.
 const MAX_DEPTH: usize = 3;
 
@@ -34,9 +31,30 @@ impl Bundle {
     /// `.zip`.
     pub fn open_depth(path: &Path, depth: usize) -> Result<Self, InputError> {
         if is_zip(path) && !path.is_dir() {
+            // The archive itself may be large (a test with its films); its
+            // entries are what the limits bound.
             let f = File::open(path).map_err(|e| InputError::file(path, e.into()))?;
+            if !f
+                .metadata()
+                .map_err(|e| InputError::file(path, e.into()))?
+                .is_file()
+            {
+                return Err(InputError::file(
+                    path,
+                    InputErrorKind::NotRegularFile("not a regular file"),
+                ));
+            }
             let archive = zip::ZipArchive::new(f)
                 .map_err(|e| InputError::file(path, InputErrorKind::Zip(e.to_string())))?;
+            if archive.len() > MAX_ZIP_ENTRIES {
+                return Err(InputError::file(
+                    path,
+                    InputErrorKind::TooManyEntries {
+                        count: archive.len(),
+                        limit: MAX_ZIP_ENTRIES,
+                    },
+                ));
+            }
             let mut files = Vec::new();
             for name in archive.file_names() {
                 let name =
@@ -127,22 +145,29 @@ impl Bundle {
         }
     }
 
-    /// Reads a whole file.
+    /// Reads a whole file: a regular file, or a zip entry, of at most
+    /// [`MAX_FILE_BYTES`] (a zip entry that declares more, or inflates past
+    /// it whatever it declares, is an error saying so: never truncated).
     pub fn read(&mut self, rel: &str) -> Result<Vec<u8>, InputError> {
         let shown = self.display(rel);
         match self {
-            Bundle::Dir { root, .. } => {
-                std::fs::read(root.join(rel)).map_err(|e| InputError::file(shown, e.into()))
-            }
+            Bundle::Dir { root, .. } => super::text::read_file(&root.join(rel), &shown),
             Bundle::Zip { archive, .. } => {
                 let entry = archive
                     .by_name(rel)
                     .map_err(|e| InputError::file(&shown, InputErrorKind::Zip(e.to_string())))?;
-                let mut buf = Vec::with_capacity(entry.size().min(MAX_ENTRY_BYTES) as usize);
-                entry
-                    .take(MAX_ENTRY_BYTES)
-                    .read_to_end(&mut buf)
-                    .map_err(|e| InputError::file(&shown, e.into()))?;
+                if entry.size() > MAX_FILE_BYTES {
+                    let kind = InputErrorKind::InflatesPastLimit {
+                        declared: Some(entry.size()),
+                        limit: MAX_FILE_BYTES,
+                    };
+                    return Err(InputError::file(&shown, kind));
+                }
+                // The declared size is a hint only: what counts is what
+                // inflates.
+                let hint = usize::try_from(entry.size().min(MAX_FILE_BYTES)).unwrap_or(0);
+                let mut buf = Vec::with_capacity(hint.min(16 << 20));
+                super::read_bounded(&shown, entry, &mut buf, true)?;
                 Ok(buf)
             }
         }

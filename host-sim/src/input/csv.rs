@@ -197,10 +197,10 @@ pub fn parse_csv(
     // error included, falls through to the general reader below, which
     // reports it with its line.
     if let Some(fast) = fast_body(&body, &cols, headers.len()) {
-        return Ok(finish(path, meta, &headers, &cols, fast));
+        return finish(path, meta, &headers, &cols, fast);
     }
     // One sample per line at most: an exact-enough capacity, no regrowth.
-    let mut values = Vec::with_capacity(count_newlines(body.bytes) + 1);
+    let mut values = Vec::with_capacity(row_capacity(body.bytes));
     let mut rec = ::csv::ByteRecord::new();
     let (ti, ai) = (cols.time, cols.accel);
     // The time axis is checked on the fly against the first step; only a
@@ -246,7 +246,7 @@ pub fn parse_csv(
             return Err(InputError::at(path, line, kind));
         }
     }
-    Ok(finish(
+    finish(
         path,
         meta,
         &headers,
@@ -256,7 +256,7 @@ pub fn parse_csv(
             t_first: axis.first,
             t_last: axis.last,
         },
-    ))
+    )
 }
 
 /// The time axis as rows arrive: strictly increasing, each step within 1 %
@@ -329,7 +329,15 @@ fn finish(
     headers: &[String],
     cols: &Columns,
     p: Parsed,
-) -> RecordedPulse {
+) -> Result<RecordedPulse, InputError> {
+    // Bounded already by the file's size (4 bytes a row at least); the
+    // record limit is the same for every format.
+    super::check_samples(
+        path,
+        None,
+        "the count of sample rows",
+        p.values.len() as u64,
+    )?;
     let mut metadata = meta.pairs;
     if cols.decel {
         metadata.push((
@@ -350,7 +358,7 @@ fn finish(
     pulse.v0_mps = meta.v0_mps;
     pulse.static_crush_m = meta.static_crush_m;
     pulse.metadata = metadata;
-    pulse
+    Ok(pulse)
 }
 
 /// The fast path of [`parse_csv`]: `None` unless every data line is
@@ -371,7 +379,7 @@ fn fast_body(body: &Body<'_>, cols: &Columns, fields: usize) -> Option<Parsed> {
     };
     // Past the header row.
     let mut pos = memchr::memchr(b'\n', bytes)? + 1;
-    let mut values = Vec::with_capacity(count_newlines(bytes) + 1);
+    let mut values = Vec::with_capacity(row_capacity(bytes));
     let (ti, ai) = (cols.time, cols.accel);
     let mut axis = TimeAxis::default();
     while let Some(&c) = bytes.get(pos) {
@@ -430,9 +438,16 @@ fn fast_body(body: &Body<'_>, cols: &Columns, fields: usize) -> Option<Parsed> {
     })
 }
 
-/// Lines in `bytes` (for the sample vector's capacity).
+/// Lines in `bytes`.
 fn count_newlines(bytes: &[u8]) -> usize {
     memchr::memchr_iter(b'\n', bytes).count()
+}
+
+/// The sample vector's capacity: one per line, but no more than one per 4
+/// bytes (the shortest data row, `0,0\n`), so that a file of blank lines
+/// does not reserve 8 bytes for each.
+fn row_capacity(bytes: &[u8]) -> usize {
+    (count_newlines(bytes) + 1).min(bytes.len() / 4 + 1)
 }
 
 /// Parses one numeric field (ASCII spaces around it allowed): NaN and

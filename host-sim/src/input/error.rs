@@ -268,6 +268,52 @@ pub enum InputErrorKind {
     /// A zip archive error.
     #[error("zip: {0}")]
     Zip(String),
+    /// A file larger than [`super::MAX_FILE_BYTES`].
+    #[error("{size} bytes, more than the limit of {limit} bytes a file (refused, not read)")]
+    TooLarge {
+        /// Its size (on disk, or as far as it was read), bytes.
+        size: u64,
+        /// The limit, bytes.
+        limit: u64,
+    },
+    /// A zip entry that declares or inflates to more than
+    /// [`super::MAX_FILE_BYTES`] (a zip bomb, or a file too large).
+    #[error(
+        "zip entry inflates past the limit of {limit} bytes{} (refused, not truncated)",
+        .declared.map(|d| format!(" (it declares {d} bytes)")).unwrap_or_default()
+    )]
+    InflatesPastLimit {
+        /// The inflated size the archive declares, when that is past the
+        /// limit.
+        declared: Option<u64>,
+        /// The limit, bytes.
+        limit: u64,
+    },
+    /// A record with more samples than [`super::MAX_SAMPLES`].
+    #[error("{field} is {count}, more than the limit of {limit} samples a record")]
+    TooManySamples {
+        /// What announces or counts them (`Number of samples`, `rows`...).
+        field: &'static str,
+        /// How many.
+        count: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// A zip archive with more entries than [`super::MAX_ZIP_ENTRIES`].
+    #[error("{count} entries, more than the limit of {limit} a zip archive")]
+    TooManyEntries {
+        /// Entries in the archive.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A path that is not a regular file (a FIFO, a device, a socket...).
+    #[error("{0}, not a regular file: not read")]
+    NotRegularFile(&'static str),
+    /// A folder reached a second time while walking (a symlink loop, or a
+    /// second link to a folder already walked): not walked again.
+    #[error("the same folder as {}, already walked (a symlink loop or a second link): not walked again", .0.display())]
+    FolderLoop(PathBuf),
 }
 
 fn candidate_list(c: &[String]) -> String {

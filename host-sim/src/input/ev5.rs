@@ -679,6 +679,14 @@ pub fn read_ev5(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, Inp
 
     let curve = curve_file(&bundle, &ev5, &shown, ch)?;
     let curve_shown = bundle.display(&curve);
+    // The count the header announces is checked before the curve is read.
+    if let (Ok(nfp), Ok(nlp)) = (
+        ch.record.get(NFP).parse::<i64>(),
+        ch.record.get(NLP).parse::<i64>(),
+    ) {
+        let announced = u64::try_from(i128::from(nlp) - i128::from(nfp) + 1).unwrap_or(0);
+        super::check_samples(&shown, Some(ch.record.line), "NLP - NFP + 1", announced)?;
+    }
     let curve_bytes = bundle.read(&curve)?;
     let (times, values) = parse_curve(&curve_shown, &curve_bytes, time_scale)?;
     let (times, lines): (Vec<f64>, Vec<u64>) = times.into_iter().unzip();
@@ -767,6 +775,10 @@ pub(crate) fn parse_curve(path: &Path, bytes: &[u8], time_scale: f64) -> Result<
                     InputErrorKind::NonMonotonicTime { time: t, previous },
                 ));
             }
+        }
+        if times.len() as u64 == super::MAX_SAMPLES {
+            let rows = times.len() as u64 + 1;
+            super::check_samples(path, Some(line), "the count of sample rows", rows)?;
         }
         times.push((t, line));
         values.push(v);

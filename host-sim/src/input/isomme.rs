@@ -293,7 +293,11 @@ fn field_count(path: &Path, header: &[HeaderLine]) -> Result<u64, InputError> {
             )
         })?;
     match h.value.parse::<u64>() {
-        Ok(n) if n > 0 => Ok(n),
+        Ok(n) if n > 0 => {
+            // Before a single value is read or stored.
+            super::check_samples(path, Some(h.line), "Number of samples", n)?;
+            Ok(n)
+        }
         _ => Err(InputError::at(
             path,
             h.line,

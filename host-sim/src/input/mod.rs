@@ -18,6 +18,24 @@
 //! as binary.
 //!
 //! Files inside a `.zip` are named `archive.zip/inner/path` in messages.
+//!
+//! Resource limits: no file past [`MAX_FILE_BYTES`] (a zip entry as
+//! inflated) is read, no record past [`MAX_SAMPLES`] is allocated, only
+//! regular files are opened: see [Resource limits](#resource-limits).
+//!
+//! # Resource limits
+//!
+//! | limit | value | applies to | refused as |
+//! |---|---|---|---|
+//! | [`MAX_FILE_BYTES`] | 256 MiB | every file read: CSV, ISO-MME `.mme`/`.chn`/channel file, EV5 header and curve, NHTSA TSV, and every `.zip` entry *as inflated* | [`InputErrorKind::TooLarge`] (checked before reading and again while reading), [`InputErrorKind::InflatesPastLimit`] (zip: the declared size, then the bytes as they inflate) |
+//! | [`MAX_SAMPLES`] | 2^25 = 33 554 432 | samples of one record: ISO-MME `Number of samples`, EV5 `NLP - NFP + 1` (checked before any value is read), CSV and TSV rows | [`InputErrorKind::TooManySamples`] |
+//! | [`MAX_ZIP_ENTRIES`] | 65 536 | entries of one `.zip` | [`InputErrorKind::TooManyEntries`] |
+//! | regular files only | | every file read (a FIFO or device would block or never end) | [`InputErrorKind::NotRegularFile`] |
+//!
+//! One file thus costs at most its bytes (a reused buffer per thread, kept
+//! only up to 64 MiB) plus its samples (8 bytes each; a CSV reserves at
+//! most one sample per 4 bytes of text, its shortest row `0,0\n`). 2^25
+//! samples at 10 kHz are 56 minutes, far beyond any crash test.
 
 pub mod channel_rule;
 pub mod csv;
@@ -29,6 +47,7 @@ pub mod padding;
 mod bundle;
 mod error;
 mod fields;
+mod limits;
 mod text;
 
 use std::path::Path;
@@ -38,6 +57,8 @@ pub(crate) use fields::{
     ACCEL_UNITS, TIME_UNITS, accel_unit, glob_match, number_and_unit, speed_unit, split_unit,
     time_unit, uniform_step,
 };
+pub use limits::{MAX_FILE_BYTES, MAX_SAMPLES, MAX_ZIP_ENTRIES};
+pub(crate) use limits::{check_samples, open_regular, read_bounded};
 pub(crate) use text::{decode_text, has_ext, is_zip, read_head, with_file_bytes};
 
 use crate::pulse::RecordedPulse;

@@ -6,7 +6,7 @@ use super::{InputError, InputErrorKind};
 
 pub(crate) fn read_head(path: &Path, n: usize) -> Result<Vec<u8>, InputError> {
     use std::io::Read;
-    let f = std::fs::File::open(path).map_err(|e| InputError::file(path, e.into()))?;
+    let f = super::open_regular(path)?;
     let mut buf = Vec::with_capacity(n);
     f.take(n as u64)
         .read_to_end(&mut buf)
@@ -33,7 +33,8 @@ pub(crate) fn line_of_offset(bytes: &[u8], at: usize) -> u64 {
     before.iter().map(|&b| u64::from(b == b'\n')).sum::<u64>() + 1
 }
 
-/// Reads the whole file at `path` and hands its bytes to `parse`.
+/// Reads the whole file at `path` and hands its bytes to `parse`: a
+/// regular file of at most [`super::MAX_FILE_BYTES`], else an error.
 ///
 /// The bytes go through one buffer per thread, kept from file to file: a
 /// batch then does not hand the allocator back a file-sized block for every
@@ -43,22 +44,32 @@ pub(crate) fn with_file_bytes<T>(
     path: &Path,
     parse: impl FnOnce(&[u8]) -> Result<T, InputError>,
 ) -> Result<T, InputError> {
-    use std::io::Read as _;
     thread_local! {
         static BUFFER: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
     }
     BUFFER.with_borrow_mut(|bytes| {
         bytes.clear();
-        std::fs::File::open(path)
-            .and_then(|mut f| f.read_to_end(bytes))
-            .map_err(|e| InputError::file(path, e.into()))?;
-        let out = parse(bytes);
+        let read =
+            super::open_regular(path).and_then(|f| super::read_bounded(path, f, bytes, false));
+        let out = read.and_then(|()| parse(bytes));
         // A very large file's buffer is not kept.
         if bytes.capacity() > 64 << 20 {
             *bytes = Vec::new();
         }
         out
     })
+}
+
+/// Reads the whole file at `path` (a regular file of at most
+/// [`super::MAX_FILE_BYTES`]) into a new buffer.
+pub(crate) fn read_file(path: &Path, shown: &Path) -> Result<Vec<u8>, InputError> {
+    let f = super::open_regular(path).map_err(|mut e| {
+        shown.clone_into(&mut e.path);
+        e
+    })?;
+    let mut bytes = Vec::new();
+    super::read_bounded(shown, f, &mut bytes, false)?;
+    Ok(bytes)
 }
 
 /// Checks that `bytes` are text and returns them as a string: UTF-8, or

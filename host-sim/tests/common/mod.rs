@@ -45,4 +45,3 @@ pub fn window_plugin(dir: &Path) -> PathBuf {
         &repo().join("ffi/examples/plugin/window_plugin.c"),
     )
 }
-
