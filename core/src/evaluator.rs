@@ -700,7 +700,14 @@ impl<const N: usize> Evaluator<N> {
         self.degraded
     }
 
-    /// Events started since construction or reset (saturating).
+    /// Whether [`Evaluator::events`] has saturated at `u32::MAX` (stopped
+    /// counting; see also [`FaultCounters::saturated`]).
+    pub fn events_saturated(&self) -> bool {
+        self.events == u32::MAX
+    }
+
+    /// Events started since construction or reset (saturating at
+    /// `u32::MAX`: see [`Evaluator::events_saturated`]).
     pub fn events(&self) -> u32 {
         self.events
     }

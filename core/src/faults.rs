@@ -1,4 +1,9 @@
 //! Fault counters: every counter saturates at `u32::MAX`, never wraps.
+//!
+//! A counter at `u32::MAX` has stopped counting: it reads "`u32::MAX` or
+//! more". [`FaultCounters::saturated`] says so explicitly (it is derived
+//! from the counters, so counting costs nothing more), and the soak
+//! (`cargo xtask soak`) drives `missing_samples` there and checks it.
 
 /// Input faults seen by the evaluator since construction or reset.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -25,11 +30,56 @@ impl FaultCounters {
         }
     }
 
+    /// Whether a counter has saturated at `u32::MAX` (stopped counting: it
+    /// means "`u32::MAX` or more" from then on). [`FaultCounters::sample_faults`]
+    /// may saturate before any single counter does.
+    pub fn saturated(&self) -> bool {
+        self.saturated_mask() != 0
+    }
+
+    /// Which counters have saturated at `u32::MAX`: bit 0 `nan`, 1
+    /// `infinite`, 2 `saturated`, 3 `gaps`, 4 `missing_samples`.
+    pub fn saturated_mask(&self) -> u8 {
+        [
+            self.nan,
+            self.infinite,
+            self.saturated,
+            self.gaps,
+            self.missing_samples,
+        ]
+        .iter()
+        .enumerate()
+        .fold(0, |m, (i, &c)| m | (u8::from(c == u32::MAX) << i))
+    }
+
     /// Total of the sample faults (non-finite, saturated, missing).
     pub fn sample_faults(&self) -> u32 {
         self.nan
             .saturating_add(self.infinite)
             .saturating_add(self.saturated)
             .saturating_add(self.missing_samples)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Config, Evaluator};
+
+    #[test]
+    fn a_saturated_counter_says_so() {
+        let mut ev = Evaluator::<1>::new(&Config::<1>::from_rate_hz(10_000.0)).unwrap();
+        assert!(!ev.faults().saturated());
+        ev.report_gap(u32::MAX - 1);
+        assert!(!ev.faults().saturated());
+        ev.report_gap(1);
+        assert_eq!(ev.faults().missing_samples, u32::MAX);
+        assert_eq!(ev.faults().saturated_mask(), 1 << 4);
+        ev.report_gap(5);
+        assert_eq!(ev.faults().missing_samples, u32::MAX, "saturates, no wrap");
+        assert!(ev.faults().saturated());
+        assert_eq!(ev.faults().gaps, 3);
+        assert!(!ev.events_saturated());
+        ev.reset();
+        assert!(!ev.faults().saturated());
     }
 }

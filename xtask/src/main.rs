@@ -10,6 +10,10 @@
 //! * `cargo xtask test --host-only`: the host workspace and the freestanding
 //!   proof only (no cross toolchain needed).
 //! * `cargo xtask bench`: the benchmarks whose figures the README quotes.
+//! * `cargo xtask soak [--samples N]`: 10^10 samples (11.6 days of 10 kHz)
+//!   through one evaluator, events spread through it, every result and
+//!   counter checked (`tests/src/bin/soak.rs`); the test command runs a
+//!   shorter soak that still passes 2^32 samples without a reset.
 
 #![forbid(unsafe_code)]
 use std::path::{Path, PathBuf};
@@ -44,6 +48,27 @@ fn script(dir: &Path, path: &str, args: &[&str]) -> Command {
     c
 }
 
+/// The test command's soak: past 2^32 (4.29e9) samples in its first epoch.
+const SHORT_SOAK_SAMPLES: &str = "4.4e9";
+
+fn soak(root: &Path, samples: &str) -> Command {
+    cargo(
+        root,
+        &[
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "rttf-tests",
+            "--bin",
+            "soak",
+            "--",
+            "--samples",
+            samples,
+        ],
+    )
+}
+
 fn host_steps(root: &Path) -> Vec<Step> {
     vec![
         Step {
@@ -65,6 +90,10 @@ fn host_steps(root: &Path) -> Vec<Step> {
         Step {
             name: "host workspace tests",
             command: cargo(root, &["test", "--workspace", "--no-fail-fast"]),
+        },
+        Step {
+            name: "soak, short: 4.4e9 samples (past 2^32 without a reset), results and counters checked",
+            command: soak(root, SHORT_SOAK_SAMPLES),
         },
         Step {
             name: "freestanding no_std + panic-freedom link proof",
@@ -154,9 +183,23 @@ fn main() -> ExitCode {
             name: "benchmarks",
             command: script(&root, "scripts/bench.sh", &[]),
         }]),
+        Some("soak") => {
+            let samples = match args.get(1).map(String::as_str) {
+                None => "1e10",
+                Some("--samples") if args.len() == 3 => args[2].as_str(),
+                Some(_) => {
+                    eprintln!("usage: cargo xtask soak [--samples N]");
+                    return ExitCode::from(2);
+                }
+            };
+            run(vec![Step {
+                name: "soak: samples through one evaluator, every result and counter checked",
+                command: soak(&root, samples),
+            }])
+        }
         _ => {
             eprintln!(
-                "usage: cargo xtask test [--host-only]   build and test everything\n       cargo xtask bench                 run the benchmarks the README quotes"
+                "usage: cargo xtask test [--host-only]   build and test everything\n       cargo xtask bench                 run the benchmarks the README quotes\n       cargo xtask soak [--samples N]    the soak (default 1e10 samples)\n       cargo xtask fuzz [SECONDS]        every fuzz target for SECONDS each (default 60)"
             );
             ExitCode::from(2)
         }
