@@ -30,7 +30,7 @@
 //! `unsafe` is denied crate-wide and allowed only in [`api`] and [`sensor`] (the exported
 //! functions, which check and dereference the C pointers) and in the panic
 //! handler; each `unsafe` block carries a `// SAFETY:` line.
-#![cfg_attr(not(test), no_std)]
+#![cfg_attr(not(any(test, feature = "std")), no_std)]
 // The exported types keep their C names, as the header spells them.
 #![allow(non_camel_case_types)]
 
@@ -38,7 +38,7 @@ pub mod api;
 mod convert;
 pub mod sensor;
 
-#[cfg(not(test))]
+#[cfg(not(any(test, feature = "std")))]
 mod panic;
 pub mod types;
 
