@@ -6,7 +6,6 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use clap::Parser;
 use rttf_sim::input::{InputErrorKind, MAX_FILE_BYTES, MAX_SAMPLES, ReadOptions, read_pulse};
 
 fn fixtures() -> PathBuf {
@@ -313,12 +312,6 @@ fn a_zip_entry_inflating_past_its_declared_size_is_an_error_not_a_truncation() {
     }
 }
 
-#[derive(Parser)]
-struct Args {
-    #[command(flatten)]
-    eval: rttf_sim::cli::EvalArgs,
-}
-
 /// `batch` on a folder with good files, a dangling link, a link to itself,
 /// a FIFO, an unreadable file (when not root), a symlink loop, a file past
 /// the size limit and a file deleted after the folder was listed: each is
@@ -364,11 +357,11 @@ fn batch_reports_every_unreadable_file_and_loses_no_other() {
     std::fs::remove_file(&doomed).unwrap();
     assert_eq!(found.failed.len(), 1, "the loop: {:?}", found.failed);
     let out = dir.path().join("summary.json");
-    let args = Args::parse_from(["x"]);
+    let plan = rttf_sim::evaluate::EvalPlan::default();
     let code = rttf_sim::commands::batch::run_collected(
         found,
         &paths,
-        &args.eval,
+        &plan,
         &rttf_sim::commands::batch::BatchOutput {
             jobs: Some(2),
             out: Some(&out),
