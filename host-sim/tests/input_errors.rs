@@ -403,3 +403,26 @@ fn unknown_format() {
     let missing = tmp.path().join("nope.csv");
     expect_error(&missing, None, "nope.csv", None, "cannot read");
 }
+
+#[test]
+fn csv_errors_after_comment_lines_name_the_record_s_own_line() {
+    // The csv crate puts a record that follows a `#` comment (or blank)
+    // line at the comment's line; the reader reports the record's own.
+    let tmp = tempfile::tempdir().unwrap();
+    for (text, line) in [
+        ("time_s,accel_g\n0,1\n# a comment\n0.001,abc\n0.002,1\n", 4),
+        (
+            "time_s,accel_g\n0,1\n# one\n# two\n\n0.001,abc\n0.002,1\n",
+            6,
+        ),
+        (
+            "time_s,accel_g\r\n0,1\r\n# crlf\r\n0.001,abc\r\n0.002,1\r\n",
+            4,
+        ),
+        ("time_s,accel_g\n0,1\n0.001,abc\n", 3),
+    ] {
+        let p = tmp.path().join("c.csv");
+        std::fs::write(&p, text).unwrap();
+        expect_error(&p, None, "c.csv", Some(line), "\"abc\" is not a number");
+    }
+}

@@ -85,11 +85,66 @@ fn the_quoted_scorecard_is_the_generated_one() {
     let text = readme();
     let shown = block_after(
         &text,
-        "On the\ndefault vehicle's standard matrix (real output;",
+        "On the default vehicle's standard matrix the best is",
     );
     let generated = std::fs::read_to_string(root().join("docs/scorecard.txt")).unwrap();
     assert!(
         generated.contains(shown.trim_end()),
         "the README's calibrated scorecard is not in docs/scorecard.txt:\n{shown}"
     );
+}
+
+/// Every `$ rttf-sim ...` example in the README whose files ship with the
+/// repository (and that writes no files) prints what the README shows.
+#[test]
+fn every_shipped_command_example_prints_what_the_readme_shows() {
+    let text = readme();
+    let mut checked = 0;
+    for block in text.split("```text\n").skip(1) {
+        let block = &block[..block.find("```").unwrap()];
+        if !block.starts_with("$ rttf-sim") {
+            continue;
+        }
+        // Commands (with `\` continuations) and the output after each.
+        let mut runs: Vec<(String, String)> = Vec::new();
+        let mut continuing = false;
+        for line in block.lines() {
+            if let Some(cmd) = line.strip_prefix("$ ").filter(|_| !continuing) {
+                runs.push((cmd.trim_end_matches('\\').to_string(), String::new()));
+                continuing = cmd.ends_with('\\');
+            } else if continuing {
+                let last = runs.last_mut().unwrap();
+                last.0.push(' ');
+                last.0.push_str(line.trim().trim_end_matches('\\'));
+                continuing = line.ends_with('\\');
+            } else {
+                let last = runs.last_mut().unwrap();
+                last.1.push_str(line);
+                last.1.push('\n');
+            }
+        }
+        for (command, shown) in runs {
+            let args: Vec<&str> = command.split_whitespace().skip(1).collect();
+            let files_ship = args
+                .iter()
+                .filter(|a| a.contains('/') || a.contains('.') && !a.starts_with("--"))
+                .filter(|a| !a.chars().next().unwrap().is_ascii_digit())
+                .all(|a| root().join(a).exists());
+            if command.contains(" -o ") || command.contains('#') || !files_ship {
+                continue;
+            }
+            let out = Command::cargo_bin("rttf-sim")
+                .unwrap()
+                .current_dir(root())
+                .args(&args)
+                .output()
+                .unwrap();
+            let got =
+                String::from_utf8(out.stderr).unwrap() + &String::from_utf8(out.stdout).unwrap();
+            assert_eq!(got, shown, "README example `{command}`");
+            checked += 1;
+        }
+    }
+    // The fit on the shipped Kelvin example and the sensitivity case.
+    assert!(checked >= 2, "{checked} README examples checked");
 }

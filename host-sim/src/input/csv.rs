@@ -123,9 +123,27 @@ impl<'a> Body<'a> {
             .from_reader(self.bytes)
     }
 
-    /// The file line of a record position.
+    /// The file line of a record. The `csv` crate puts a record that
+    /// follows `#` comment or blank lines at the first of them: those are
+    /// skipped here, so the line is the record's own.
     fn line(&self, rec: &::csv::ByteRecord) -> u64 {
-        self.header_line - 1 + rec.position().map_or(1, ::csv::Position::line)
+        let Some(pos) = rec.position() else {
+            return self.header_line;
+        };
+        let (mut at, mut line) = (pos.byte() as usize, pos.line());
+        while let Some(&c) = self.bytes.get(at) {
+            if !matches!(c, b'#' | b'\n' | b'\r') {
+                break;
+            }
+            match memchr::memchr(b'\n', self.bytes.get(at..).unwrap_or(&[])) {
+                Some(i) => {
+                    at += i + 1;
+                    line += 1;
+                }
+                None => break,
+            }
+        }
+        self.header_line - 1 + line
     }
 
     /// Reads records `0..=upto` again (the error path only), pushing their
