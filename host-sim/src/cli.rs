@@ -41,8 +41,8 @@ pub enum Command {
         #[command(flatten)]
         eval: EvalArgs,
         /// Output format.
-        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
-        format: OutputFormat,
+        #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+        format: FormatArg,
         /// Write one SVG plot per file into this folder.
         #[arg(long, value_name = "DIR")]
         plot: Option<PathBuf>,
@@ -104,8 +104,8 @@ pub enum Command {
         #[command(flatten)]
         eval: EvalArgs,
         /// Output format.
-        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
-        format: OutputFormat,
+        #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+        format: FormatArg,
         /// Judge every file: one without a synth model against the closed
         /// form of its own samples (the exact double integral of the
         /// first-order hold, in f64).
@@ -149,8 +149,8 @@ pub enum Command {
         #[arg(long, value_name = "FREQ")]
         frequency: Frequency,
         /// Output format (text or json).
-        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
-        format: OutputFormat,
+        #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+        format: FormatArg,
     },
     /// Stream recorded pulses to a device (QEMU, serial port or TCP) and
     /// compare its results with the host's, step for step.
@@ -277,8 +277,8 @@ pub struct ScorecardArgs {
     #[arg(long, value_name = "DUR", default_value = "0ms")]
     pub tolerance: Duration,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
-    pub format: OutputFormat,
+    #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+    pub format: FormatArg,
     /// Write the scatter of fire time against RTTF as DIR/scorecard.svg.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
@@ -347,6 +347,28 @@ pub struct EvalArgs {
     /// The reference predictor's velocity-change gate.
     #[arg(long, value_name = "SPEED", default_value = "3.7m/s")]
     pub fire_gate: Speed,
+}
+
+/// `--format`: the command line's face of [`OutputFormat`] (clap lives
+/// here only).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FormatArg {
+    /// A readable table.
+    Text,
+    /// One JSON object per line.
+    Json,
+    /// CSV.
+    Csv,
+}
+
+impl From<FormatArg> for OutputFormat {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Text => OutputFormat::Text,
+            FormatArg::Json => OutputFormat::Json,
+            FormatArg::Csv => OutputFormat::Csv,
+        }
+    }
 }
 
 /// A parsed `--vehicle` value.
@@ -437,7 +459,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             eval,
             format,
             plot,
-        } => commands::evaluate::run(&files, &eval.plan()?, format, plot.as_deref()),
+        } => commands::evaluate::run(&files, &eval.plan()?, format.into(), plot.as_deref()),
         Command::Synth {
             model,
             delta_v,
@@ -464,7 +486,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             eval,
             format,
             closed_form,
-        } => commands::check::run(&files, &eval.plan()?, format, closed_form),
+        } => commands::check::run(&files, &eval.plan()?, format.into(), closed_form),
         Command::Batch {
             paths,
             eval,
@@ -493,7 +515,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             duration.si(),
             slack.si(),
             frequency.si(),
-            format,
+            format.into(),
         ),
         Command::Replay(args) => commands::replay::run(&args.to_args()?),
         Command::V2v(args) => commands::v2v::run(&args.to_args()?),
@@ -516,7 +538,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 models: args.model,
                 normalized: args.normalized,
                 plot: args.plot,
-                format: args.format,
+                format: args.format.into(),
             },
             &args.eval.plan()?,
         ),
@@ -544,7 +566,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 options: card.options()?,
                 matrix: card.matrix,
                 source,
-                format: card.format,
+                format: card.format.into(),
                 plot: card.plot,
             })
         }
@@ -591,7 +613,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 options: card.options()?,
                 matrix: card.matrix,
                 algorithm,
-                format: card.format,
+                format: card.format.into(),
                 plot: card.plot,
             })
         }
@@ -653,8 +675,8 @@ pub struct V2vCli {
     #[arg(short, long, value_name = "DIR")]
     output: Option<PathBuf>,
     /// Output format (text or json).
-    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
-    format: OutputFormat,
+    #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+    format: FormatArg,
     /// Vehicle 1's front from its recorded barrier test: v0, C, tm of the
     /// pulse summary, Kelvin identification (as `fit --model kelvin`).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["crush1", "damping1"])]
@@ -758,7 +780,7 @@ impl V2vCli {
             inflation_s: self.inflation.si(),
             rate_hz: self.rate.si(),
             output: self.output.clone(),
-            format: self.format,
+            format: self.format.into(),
             plot: self.plot.clone(),
         })
     }
@@ -848,8 +870,8 @@ pub struct FitCli {
     #[command(flatten)]
     eval: EvalArgs,
     /// Output format (text or json).
-    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
-    format: OutputFormat,
+    #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+    format: FormatArg,
 }
 
 /// `rttf-sim sensitivity` options.
@@ -882,8 +904,8 @@ pub struct SensitivityCli {
     #[command(flatten)]
     eval: EvalArgs,
     /// Output format (text or json).
-    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
-    format: OutputFormat,
+    #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+    format: FormatArg,
 }
 
 impl SensitivityCli {
@@ -913,7 +935,7 @@ impl SensitivityCli {
                 file: self.file,
                 model: self.model,
                 params,
-                format: self.format,
+                format: self.format.into(),
             },
             self.eval,
         ))
@@ -973,8 +995,8 @@ pub struct ReplayCli {
     #[command(flatten)]
     pub eval: EvalArgs,
     /// Output format (text or json).
-    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
-    pub format: OutputFormat,
+    #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+    pub format: FormatArg,
     /// The fire algorithm the device runs (and the host beside it):
     /// `NAME[:k=v,...]`, NAME one of dv-gate, window, predicted, immunity,
     /// vt-boundary, combined, values with units
@@ -1013,7 +1035,7 @@ impl ReplayCli {
             realtime: self.realtime,
             block: self.block,
             plan: self.eval.plan()?,
-            format: self.format,
+            format: self.format.into(),
             algorithm,
         })
     }

@@ -13,7 +13,7 @@ use serde::Serialize;
 use crate::evaluate::{Evaluation, ModelEstimate, V0Source};
 
 /// Output format of `evaluate` and `batch`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutputFormat {
     /// A readable table.
     Text,
