@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The same checks on every workspace of the repository: the host workspace
-# (root) and the three built on their own (firmware-example/, ffi/,
-# freestanding/), whose lint tables (unsafe_code, undocumented_unsafe_blocks,
+# (root) and the four built on their own (firmware-example/, ffi/,
+# freestanding/, fuzz/), whose lint tables (unsafe_code, undocumented_unsafe_blocks,
 # pedantic clippy) are enforced here.
 #
 #   scripts/lint.sh fmt      cargo fmt --check
@@ -16,7 +16,10 @@
 # Each prints the workspaces that failed and exits 1 if any did.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WORKSPACES=(. firmware-example ffi freestanding)
+WORKSPACES=(. firmware-example ffi freestanding fuzz)
+# fuzz/ is checked (not fuzzed) in the host workspace's target folder: its
+# dependencies are the host's, already built there.
+fuzz_env() { if [ "$1" = fuzz ]; then echo "CARGO_TARGET_DIR=$ROOT/target"; fi; }
 MACHETE_VERSION=0.9.2
 failed=()
 
@@ -24,7 +27,7 @@ run_in() { # DIR CMD...
     local dir="$1"
     shift
     echo "-- $dir: $*"
-    (cd "$ROOT/$dir" && "$@") || failed+=("$dir")
+    (cd "$ROOT/$dir" && env $(fuzz_env "$dir") "$@") || failed+=("$dir")
 }
 
 case "${1:-}" in
@@ -34,6 +37,10 @@ case "${1:-}" in
     clippy)
         for w in "${WORKSPACES[@]}"; do
             if [ "$w" = freestanding ]; then
+                run_in "$w" cargo clippy --locked --bins -- -D warnings
+            elif [ "$w" = fuzz ]; then
+                # The targets; the library is rttf-ffi's source, linted
+                # (tests included) in ffi/.
                 run_in "$w" cargo clippy --locked --bins -- -D warnings
             else
                 run_in "$w" cargo clippy --locked --workspace --all-targets -- -D warnings

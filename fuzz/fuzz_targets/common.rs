@@ -11,7 +11,11 @@ use rttf_sim::pulse::RecordedPulse;
 /// A pulse a reader accepted: at least two samples, no more than the
 /// limit, every one finite, a finite positive period and a finite start.
 pub fn check_pulse(p: &RecordedPulse) {
-    assert!(p.samples_mps2.len() >= 2, "{} samples", p.samples_mps2.len());
+    assert!(
+        p.samples_mps2.len() >= 2,
+        "{} samples",
+        p.samples_mps2.len()
+    );
     assert!(p.samples_mps2.len() as u64 <= MAX_SAMPLES);
     assert!(
         p.samples_mps2.iter().all(|x| x.is_finite()),
@@ -41,12 +45,17 @@ pub fn check_error(e: &InputError, root: &Path) {
     );
 }
 
-/// An empty scratch folder of this process (reused input after input).
+/// The scratch folder of this process, made once (each input overwrites
+/// the files it needs).
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rttf-fuzz-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch folder");
-    dir
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("rttf-fuzz-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("scratch folder");
+        dir
+    })
+    .clone()
 }
 
 /// Splits `data` into `n` parts at the separator line `\n--8<--\n`

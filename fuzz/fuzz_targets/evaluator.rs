@@ -150,10 +150,17 @@ fuzz_target!(|data: &[u8]| {
             }
         }
         assert_eq!(a, b, "step and step_block outcomes differ");
-        assert_eq!(state(&one), state(&block), "step and step_block states differ");
+        assert_eq!(
+            state(&one),
+            state(&block),
+            "step and step_block states differ"
+        );
         assert!(one.travel().is_finite() && one.delta_v().is_finite());
         if !reset {
-            assert!(counters_not_lower(one.faults(), &before), "a counter went down");
+            assert!(
+                counters_not_lower(one.faults(), &before),
+                "a counter went down"
+            );
             assert!(one.events() >= events_before, "the event counter went down");
         }
     }

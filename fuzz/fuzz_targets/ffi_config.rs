@@ -16,8 +16,8 @@ use rttf_ffi::api::{
     rttf_config_default, rttf_config_validate, rttf_get_status, rttf_init, rttf_step,
 };
 use rttf_ffi::{
-    RTTF_EVALUATOR_SIZE, RTTF_EVALUATOR_WORDS, rttf_config, rttf_evaluator,
-    rttf_evaluator_status, rttf_evaluator_storage, rttf_outcome, rttf_status,
+    RTTF_EVALUATOR_SIZE, RTTF_EVALUATOR_WORDS, rttf_config, rttf_evaluator, rttf_evaluator_status,
+    rttf_evaluator_storage, rttf_outcome, rttf_status,
 };
 
 struct Input<'a>(&'a [u8]);
@@ -150,12 +150,33 @@ fuzz_target!(|data: &[u8]| {
     // its alignment before writing anything.
     let odd = unsafe { base.cast::<u8>().add(1) }.cast::<c_void>();
     // SAFETY: `odd` points into owned storage (refused before any write).
-    let r = unsafe { rttf_init(odd, RTTF_EVALUATOR_SIZE, &raw const cfg, core::ptr::null_mut()) };
+    let r = unsafe {
+        rttf_init(
+            odd,
+            RTTF_EVALUATOR_SIZE,
+            &raw const cfg,
+            core::ptr::null_mut(),
+        )
+    };
     assert_eq!(r, rttf_status::RTTF_E_ALIGNMENT);
     // SAFETY: NULL storage is refused.
-    let r = unsafe { rttf_init(core::ptr::null_mut(), 1024, &raw const cfg, core::ptr::null_mut()) };
+    let r = unsafe {
+        rttf_init(
+            core::ptr::null_mut(),
+            1024,
+            &raw const cfg,
+            core::ptr::null_mut(),
+        )
+    };
     assert_eq!(r, rttf_status::RTTF_E_NULL);
     // SAFETY: a short size is refused before any write.
-    let r = unsafe { rttf_init(base, RTTF_EVALUATOR_SIZE - 1, &raw const cfg, core::ptr::null_mut()) };
+    let r = unsafe {
+        rttf_init(
+            base,
+            RTTF_EVALUATOR_SIZE - 1,
+            &raw const cfg,
+            core::ptr::null_mut(),
+        )
+    };
     assert_eq!(r, rttf_status::RTTF_E_STORAGE_SIZE);
 });

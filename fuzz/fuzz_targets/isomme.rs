@@ -24,7 +24,11 @@ fuzz_target!(|data: &[u8]| {
                 .iter()
                 .find(|h| h.key.eq_ignore_ascii_case("Number of samples"))
                 .and_then(|h| h.value.parse::<u64>().ok());
-            assert_eq!(n, Some(cf.values.len() as u64), "values vs Number of samples");
+            assert_eq!(
+                n,
+                Some(cf.values.len() as u64),
+                "values vs Number of samples"
+            );
             assert!(cf.sample_period_s.is_finite() && cf.sample_period_s > 0.0);
         }
         Err(e) => common::check_error(&e, ch_path),

@@ -1,8 +1,8 @@
 //! The host end of the link (`HostSession`) reading arbitrary bytes as the
 //! device's replies, while it configures, sends samples, fires and resets.
 //! Checked: a reply the session accepts was sent intact (it is, bit for
-//! bit, the message of some `0x00`-delimited chunk of the input, decoded on
-//! its own), acknowledges the request it answers, and a status is of this
+//! bit, the message of some `0x00`-delimited chunk of the bytes delivered
+//! so far, decoded on its own), acknowledges the request it answers, and a status is of this
 //! session; the session never hangs (a silent device is a timeout) and
 //! never panics.
 #![no_main]
@@ -12,13 +12,15 @@ use std::collections::VecDeque;
 use libfuzzer_sys::fuzz_target;
 use rttf_core::Config;
 use rttf_link::{
-    HostSession, LinkConfig, MAX_WIRE_LEN, Message, SessionError, SessionPolicy, Status,
-    Transport, decode_wire,
+    HostSession, LinkConfig, MAX_WIRE_LEN, Message, SessionError, SessionPolicy, Status, Transport,
+    decode_wire,
 };
 
 /// Replies from the input, in reads of the sizes the input chooses.
 struct Replay {
     bytes: VecDeque<u8>,
+    /// What the session was given, in order.
+    delivered: Vec<u8>,
     reads: u32,
 }
 
@@ -36,6 +38,7 @@ impl Transport for Replay {
         let n = usize::from(n).min(buf.len()).min(self.bytes.len());
         for b in buf.iter_mut().take(n) {
             *b = self.bytes.pop_front().unwrap_or(0);
+            self.delivered.push(*b);
         }
         Ok(n)
     }
@@ -49,19 +52,24 @@ fn encode(seq: u16, msg: &Message) -> Vec<u8> {
 
 const SESSION: u32 = 0x5eed;
 
-fuzz_target!(|data: &[u8]| {
-    // Every intact device message in the input, as its own re-encoding.
-    let mut sent: Vec<(u16, Vec<u8>)> = Vec::new();
-    for chunk in data.split(|&b| b == 0) {
+/// Every intact device message in `delivered`, as its own re-encoding.
+fn sent(delivered: &[u8]) -> Vec<Vec<u8>> {
+    let mut sent = Vec::new();
+    for chunk in delivered.split(|&b| b == 0) {
         let mut wire = chunk.to_vec();
         wire.push(0);
-        if let Ok((seq, msg)) = decode_wire(&wire) {
-            sent.push((seq, encode(0, &msg)));
+        if let Ok((_, msg)) = decode_wire(&wire) {
+            sent.push(encode(0, &msg));
         }
     }
+    sent
+}
+
+fuzz_target!(|data: &[u8]| {
     let config = LinkConfig::from_config(&Config::<4>::from_rate_hz(10_000.0)).expect("default");
     let transport = Replay {
         bytes: data.iter().copied().collect(),
+        delivered: Vec::new(),
         reads: 0,
     };
     let policy = SessionPolicy {
@@ -87,14 +95,17 @@ fuzz_target!(|data: &[u8]| {
                 assert_eq!(status.ack_seq, request, "a reply to another request");
                 let bits = encode(0, &Message::Status(status));
                 assert!(
-                    sent.iter().any(|(_, b)| *b == bits),
+                    sent(&host.transport().delivered).contains(&bits),
                     "an accepted status that was never sent intact"
                 );
             }
             Err(SessionError::Refused(e)) => {
                 assert_eq!(e.ack_seq, request, "a refusal of another request");
                 let bits = encode(0, &Message::Error(e));
-                assert!(sent.iter().any(|(_, b)| *b == bits));
+                assert!(
+                    sent(&host.transport().delivered).contains(&bits),
+                    "an accepted refusal that was never sent intact"
+                );
             }
             Err(SessionError::Timeout { .. }) => {
                 if host.transport().bytes.is_empty() {

@@ -14,6 +14,9 @@
 //!   through one evaluator, events spread through it, every result and
 //!   counter checked (`tests/src/bin/soak.rs`); the test command runs a
 //!   shorter soak that still passes 2^32 samples without a reset.
+//! * `cargo xtask fuzz [SECONDS]`: every fuzz target of `fuzz/` for SECONDS
+//!   (default 60) each (`scripts/fuzz.sh`); the test command builds them,
+//!   replays the committed seeds and fuzzes each for 8 s.
 
 #![forbid(unsafe_code)]
 use std::path::{Path, PathBuf};
@@ -105,6 +108,10 @@ fn host_steps(root: &Path) -> Vec<Step> {
 fn target_steps(root: &Path) -> Vec<Step> {
     vec![
         Step {
+            name: "fuzz: build every target, replay the seeds, 8 s of fuzzing each",
+            command: script(root, "scripts/fuzz.sh", &["test"]),
+        },
+        Step {
             name: TOOLCHAIN_STEP,
             command: script(root, "scripts/firmware-toolchain.sh", &["check"]),
         },
@@ -183,6 +190,17 @@ fn main() -> ExitCode {
             name: "benchmarks",
             command: script(&root, "scripts/bench.sh", &[]),
         }]),
+        Some("fuzz") => {
+            let secs = args.get(1).map_or("60", String::as_str);
+            if args.len() > 2 || secs.parse::<u32>().is_err() {
+                eprintln!("usage: cargo xtask fuzz [SECONDS]");
+                return ExitCode::from(2);
+            }
+            run(vec![Step {
+                name: "fuzz: every target of fuzz/",
+                command: script(&root, "scripts/fuzz.sh", &["run", secs]),
+            }])
+        }
         Some("soak") => {
             let samples = match args.get(1).map(String::as_str) {
                 None => "1e10",
