@@ -14,8 +14,8 @@ use libfuzzer_sys::fuzz_target;
 use rttf_core::{Config, Evaluator, FaultCounters, SignConvention, StepOutcome, TimeOrigin};
 
 fn state(ev: &Evaluator<3>) -> Vec<u64> {
-    let f = |x: Option<f32>| x.map_or(u64::MAX, |v| u64::from(v.to_bits()));
-    let u = |x: Option<u32>| x.map_or(u64::MAX, u64::from);
+    let opt_f = |x: Option<f32>| x.map_or(u64::MAX, |v| u64::from(v.to_bits()));
+    let opt_u = |x: Option<u32>| x.map_or(u64::MAX, u64::from);
     let c = ev.faults();
     let mut v = vec![
         ev.phase() as u64,
@@ -23,7 +23,7 @@ fn state(ev: &Evaluator<3>) -> Vec<u64> {
         u64::from(ev.delta_v().to_bits()),
         u64::from(ev.travel().to_bits()),
         u64::from(ev.kinematics().decel.to_bits()),
-        u(ev.fire_step()),
+        opt_u(ev.fire_step()),
         u64::from(ev.reached_mask()),
         u64::from(ev.fire_required_mask()),
         u64::from(ev.degraded()),
@@ -37,11 +37,11 @@ fn state(ev: &Evaluator<3>) -> Vec<u64> {
     for i in 0..ev.clearance_count() {
         let r = ev.clearance(i).expect("in range");
         v.extend([
-            f(r.t_clearance_s),
-            f(r.rttf_s),
-            u(r.known_step),
-            u(r.fire_required_step),
-            f(r.margin_s),
+            opt_f(r.t_clearance_s),
+            opt_f(r.rttf_s),
+            opt_u(r.known_step),
+            opt_u(r.fire_required_step),
+            opt_f(r.margin_s),
         ]);
     }
     v

@@ -8,6 +8,8 @@
 //!   reports a status without error;
 //! * misaligned, NULL and short storage are refused with their codes.
 #![no_main]
+// It calls the C ABI as C does: every block says why it is sound.
+#![allow(unsafe_code)]
 
 use core::ffi::c_void;
 

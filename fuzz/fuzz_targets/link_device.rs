@@ -90,7 +90,7 @@ fuzz_target!(|data: &[u8]| {
                 (0..n).filter_map(|_| input.byte()).collect()
             }
             1 | 2 => {
-                let delta = i32::from(input.byte().unwrap_or(0) as i8);
+                let delta = i32::from(input.byte().unwrap_or(0).cast_signed());
                 let count = 1 + usize::from(input.byte().unwrap_or(0) % 32);
                 let samples: Vec<f32> = (0..count)
                     .map(|_| f32::from_bits(input.u32().unwrap_or(0)))
