@@ -4,6 +4,8 @@
 #   scripts/bench.sh            all
 #   scripts/bench.sh sim        only the rttf-sim wall-clock figures
 #   scripts/bench.sh stages     only where rttf-sim's evaluation spends its time
+#   scripts/bench.sh memory     batch's peak memory over 200 and 2000 files
+#                               (GNU time's maximum resident set size)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -41,6 +43,19 @@ if [ "$what" = "all" ] || [ "$what" = "sim" ]; then
         printf "batch --cfc 180:    %.3f s, %.0f MB/s\n", e/1e6, b/e;
         printf "evaluation (CFC 180 filter, summary, core) adds %.1f %% to parsing\n", (e-p)/p*100;
     }'
+fi
+
+if [ "$what" = "all" ] || [ "$what" = "memory" ]; then
+    echo "== rttf-sim batch peak memory (maximum resident set size), 2 jobs, CSV and JSON summaries"
+    few="$root/target/bench-data-200"
+    mkdir -p "$few"
+    for k in $(seq 0 199); do ln -sf "$data/$(printf pulse_%04d.csv "$k")" "$few/"; done
+    for dir in "$few" "$data"; do
+        for ext in csv json; do
+            kb=$(/usr/bin/time -f %M "$sim" batch "$dir" --jobs 2 --out "$root/target/bench-summary.$ext" 2>&1 >/dev/null | tail -1)
+            echo "batch $(ls "$dir" | wc -l) files, .$ext summary: max RSS $kb kB"
+        done
+    done
 fi
 
 if [ "$what" = "all" ] || [ "$what" = "stages" ]; then
