@@ -10,6 +10,9 @@ use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
+mod common;
+use common::recorded;
+
 fn sim() -> Command {
     Command::cargo_bin("rttf-sim").unwrap()
 }
@@ -342,25 +345,6 @@ fn synth_impact_models_name_the_bad_parameter_and_its_range() {
 
 const CAMRY: &str = "nhtsa-10146-camry-2018-ncap/v10146.EV5";
 const NEON: &str = "nhtsa-2320-neon-1996-ncap/v02320tsv.078";
-
-/// The shared recorded-data folder, or `None` (after saying why) when it is
-/// absent; panics then if `RTTF_REQUIRE_SHARED_DATA` is set.
-fn recorded(test: &str) -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/recorded");
-    if dir.join(CAMRY).exists() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("RTTF_REQUIRE_SHARED_DATA").is_none(),
-        "{test}: {} is absent, and RTTF_REQUIRE_SHARED_DATA is set",
-        dir.display()
-    );
-    eprintln!(
-        "SKIPPED {test}: {} is absent (the shared data folder is not beside the repository)",
-        dir.display()
-    );
-    None
-}
 
 /// The fit of `model` in a `fit --format json` report.
 fn fit_of<'a>(report: &'a Value, model: &str) -> &'a Value {

@@ -11,7 +11,7 @@
 //! trapezoid integration of the curve file's own columns written here, and
 //! the figures `crashmetrics` (Python) computes for the Neon curve.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use assert_cmd::Command;
 use rttf_core::cfc::CfcClass;
@@ -22,28 +22,12 @@ use rttf_sim::input::{ReadOptions, read_pulse};
 use rttf_sim::pulse::BiasRemoval;
 use serde_json::Value;
 
+mod common;
+use common::recorded;
+
 const IIHS: &str = "iihs_CEP1705_2017_honda_accord_small_overlap_passenger_ACXD.csv";
 const CAMRY: &str = "nhtsa-10146-camry-2018-ncap/v10146.EV5";
 const NEON: &str = "nhtsa-2320-neon-1996-ncap/v02320tsv.078";
-
-/// The shared recorded-data folder, or `None` (after saying why) when it is
-/// absent; panics then if `RTTF_REQUIRE_SHARED_DATA` is set.
-fn recorded(test: &str) -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/recorded");
-    if dir.join(CAMRY).exists() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("RTTF_REQUIRE_SHARED_DATA").is_none(),
-        "{test}: {} is absent, and RTTF_REQUIRE_SHARED_DATA is set",
-        dir.display()
-    );
-    eprintln!(
-        "SKIPPED {test}: {} is absent (the shared data folder is not beside the repository)",
-        dir.display()
-    );
-    None
-}
 
 fn sim() -> Command {
     Command::cargo_bin("rttf-sim").unwrap()

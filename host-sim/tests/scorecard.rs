@@ -402,12 +402,9 @@ fn combined_meets_the_goals_on_the_standard_matrix() {
 
 #[test]
 fn the_default_vehicle_against_the_real_camry_test() {
-    let real = Path::new(CAMRY);
-    if !real.exists() {
-        eprintln!(
-            "SKIPPED the_default_vehicle_against_the_real_camry_test: {} is absent (the shared data folder is not beside the repository)",
-            real.display()
-        );
+    // Skips with a reason where the shared folder is absent (fails instead
+    // under RTTF_REQUIRE_SHARED_DATA).
+    if common::recorded("the_default_vehicle_against_the_real_camry_test").is_none() {
         return;
     }
     // The real test's RTTF, read in place.

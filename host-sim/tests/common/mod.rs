@@ -1,4 +1,5 @@
-//! Helpers shared by the integration tests that build C plug-ins.
+//! Helpers shared by the integration tests: the shared recorded-data
+//! folder, and building C plug-ins.
 #![allow(dead_code)] // each test file uses a part
 
 use std::path::{Path, PathBuf};
@@ -44,4 +45,24 @@ pub fn window_plugin(dir: &Path) -> PathBuf {
         "window_plugin",
         &repo().join("ffi/examples/plugin/window_plugin.c"),
     )
+}
+
+/// The shared recorded-data folder (beside the repository), or `None`
+/// (after saying why) when it is absent; panics then if
+/// `RTTF_REQUIRE_SHARED_DATA` is set (CI sets it).
+pub fn recorded(test: &str) -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/recorded");
+    if dir.join("nhtsa-10146-camry-2018-ncap/v10146.EV5").exists() {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var_os("RTTF_REQUIRE_SHARED_DATA").is_none(),
+        "{test}: {} is absent, and RTTF_REQUIRE_SHARED_DATA is set",
+        dir.display()
+    );
+    eprintln!(
+        "SKIPPED {test}: {} is absent (the shared data folder is not beside the repository)",
+        dir.display()
+    );
+    None
 }
