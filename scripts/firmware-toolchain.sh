@@ -37,7 +37,7 @@ FW="$ROOT/firmware-example"
 BOARD="$FW/board"
 ELF_DIR="$FW/target/thumbv7em-none-eabihf/release"
 QEMU_TIMEOUT="${QEMU_TIMEOUT:-60}"
-# The defmt decoder (crates.io, `cargo install --locked`), the version of the
+# The defmt decoder (`cargo install --locked`), the version of the
 # `defmt` 1.x wire format the firmware's `defmt` 1.2 writes.
 DEFMT_PRINT_VERSION=1.2.0
 QEMU=(qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -semihosting-config enable=on,target=native)
@@ -128,7 +128,7 @@ selftest() {
     timeout "$QEMU_TIMEOUT" "${QEMU[@]}" -nographic -kernel "$ELF_DIR/selftest"
 }
 
-# defmt-print, the host decoder of the defmt frames, from crates.io (with the
+# defmt-print, the host decoder of the defmt frames, by cargo install (with the
 # machine's normal cargo) when missing or of another version.
 defmt_print() {
     local bin="${CARGO_HOME:-$HOME/.cargo}/bin/defmt-print"

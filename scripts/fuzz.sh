@@ -15,7 +15,7 @@
 #
 # A crash stops the run and leaves its input in fuzz/artifacts/T/; the
 # command to reproduce it is printed (cargo fuzz run T ARTIFACT). Installs
-# cargo-fuzz from crates.io when it is missing.
+# cargo-fuzz (cargo install) when it is missing.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 CARGO_FUZZ_VERSION=0.13.2

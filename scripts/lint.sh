@@ -11,7 +11,7 @@
 #   scripts/lint.sh doc      cargo doc, warnings and broken intra-doc links
 #                            denied
 #   scripts/lint.sh deps     unused dependencies (cargo machete, installed
-#                            from crates.io when missing)
+#                            with cargo install when missing)
 #
 # Each prints the workspaces that failed and exits 1 if any did.
 set -uo pipefail
