@@ -85,20 +85,30 @@ pub struct Kelvin {
     x_end: f64,
 }
 
+/// Checks a lumped front's damping ratio `z` (in `[0, `[`MAX_DAMPING_RATIO`]`]`,
+/// else [`ModelError::DampingRatio`]) and natural frequency (Hz, in
+/// [`MIN_FREQUENCY_HZ`]`..=`[`MAX_FREQUENCY_HZ`], else
+/// [`ModelError::Frequency`]), in that order; returns `z` and `wn = 2 pi f`
+/// (rad/s). Kelvin and Maxwell fronts share it.
+pub(super) fn check_structure(z: f64, frequency_hz: f64) -> Result<(f64, f64), ModelError> {
+    let z = check(z, 0.0, MAX_DAMPING_RATIO, ModelError::DampingRatio)?;
+    let f = check(
+        frequency_hz,
+        MIN_FREQUENCY_HZ,
+        MAX_FREQUENCY_HZ,
+        ModelError::Frequency,
+    )?;
+    Ok((z, 2.0 * PI * f))
+}
+
 impl Kelvin {
     /// From the impact speed `v0` (m/s), the damping ratio `z` (in
     /// `[0, `[`MAX_DAMPING_RATIO`]`]`) and the undamped natural frequency `f`
     /// (Hz, `wn = 2 pi f`).
     pub fn new(v0: f64, z: f64, frequency_hz: f64) -> Result<Self, ModelError> {
         let v0 = check_speed(v0)?;
-        let z = check(z, 0.0, MAX_DAMPING_RATIO, ModelError::DampingRatio)?;
-        let f = check(
-            frequency_hz,
-            MIN_FREQUENCY_HZ,
-            MAX_FREQUENCY_HZ,
-            ModelError::Frequency,
-        )?;
-        Self::build(v0, z, 2.0 * PI * f)
+        let (z, wn) = check_structure(z, frequency_hz)?;
+        Self::build(v0, z, wn)
     }
 
     /// Identified from a rigid barrier test: impact speed `v0` (m/s),
@@ -144,19 +154,8 @@ impl Kelvin {
             return Err(ModelError::DampingCoefficient);
         }
         let wn = libm::sqrt(k / m);
-        let z = check(
-            c / (2.0 * libm::sqrt(k * m)),
-            0.0,
-            MAX_DAMPING_RATIO,
-            ModelError::DampingRatio,
-        )?;
-        let f = check(
-            wn / (2.0 * PI),
-            MIN_FREQUENCY_HZ,
-            MAX_FREQUENCY_HZ,
-            ModelError::Frequency,
-        )?;
-        Self::build(v0, z, 2.0 * PI * f)
+        let (z, wn) = check_structure(c / (2.0 * libm::sqrt(k * m)), wn / (2.0 * PI))?;
+        Self::build(v0, z, wn)
     }
 
     fn build(v0: f64, z: f64, wn: f64) -> Result<Self, ModelError> {

@@ -1,6 +1,6 @@
 //! The Maxwell (spring and damper in series) barrier model.
 
-use super::kelvin::{MAX_DAMPING_RATIO, MAX_FREQUENCY_HZ, MIN_FREQUENCY_HZ};
+use super::kelvin::{MAX_DAMPING_RATIO, check_structure};
 use super::state_space::{Contact3, Scan};
 use super::{ModelError, PulseModel, check, check_mass, check_ratio, check_speed};
 use core::f64::consts::PI;
@@ -48,14 +48,8 @@ impl Maxwell {
     /// natural frequency `f = sqrt(k/m) / (2 pi)` (Hz).
     pub fn new(v0: f64, z: f64, frequency_hz: f64) -> Result<Self, ModelError> {
         let v0 = check_speed(v0)?;
-        let z = check(z, 0.0, MAX_DAMPING_RATIO, ModelError::DampingRatio)?;
-        let f = check(
-            frequency_hz,
-            MIN_FREQUENCY_HZ,
-            MAX_FREQUENCY_HZ,
-            ModelError::Frequency,
-        )?;
-        Self::build(v0, z, 2.0 * PI * f)
+        let (z, wn) = check_structure(z, frequency_hz)?;
+        Self::build(v0, z, wn)
     }
 
     /// From the impact speed `v0` (m/s), the mass `m` (kg), the stiffness
@@ -69,19 +63,11 @@ impl Maxwell {
         if !(c.is_finite() && c > 0.0) {
             return Err(ModelError::DampingCoefficient);
         }
-        let z = check(
+        let (z, wn) = check_structure(
             libm::sqrt(k * m) / (2.0 * c),
-            0.0,
-            MAX_DAMPING_RATIO,
-            ModelError::DampingRatio,
-        )?;
-        let f = check(
             libm::sqrt(k / m) / (2.0 * PI),
-            MIN_FREQUENCY_HZ,
-            MAX_FREQUENCY_HZ,
-            ModelError::Frequency,
         )?;
-        Self::build(v0, z, 2.0 * PI * f)
+        Self::build(v0, z, wn)
     }
 
     fn build(v0: f64, z: f64, wn: f64) -> Result<Self, ModelError> {
