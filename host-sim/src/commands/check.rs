@@ -147,8 +147,14 @@ pub fn run(
                 .and_then(|v| v.trim().parse::<f64>().ok())
                 .is_some_and(|n| n > 0.0);
             let period = pulse.sample_period_s;
-            let prepared = crate::evaluate::prepare(pulse.clone(), &options)?;
-            let record = prepared.pulse.samples_mps2[prepared.zero..].to_vec();
+            // The record as the core is fed it, for the closed form of its
+            // own samples (prepared once more only when it is judged so).
+            let record = if closed_form && model.is_none() {
+                let prepared = crate::evaluate::prepare(pulse.clone(), &options)?;
+                prepared.pulse.samples_mps2[prepared.zero..].to_vec()
+            } else {
+                Vec::new()
+            };
             let e = evaluate(pulse, &options)?;
             let clearances: Vec<ClearanceCheck> = match &model {
                 None if closed_form => e
