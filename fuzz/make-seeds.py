@@ -53,7 +53,7 @@ def cobs(data):
 
 
 def frame(kind, seq, payload):
-    body = bytes([2, kind]) + struct.pack("<H", seq) + payload
+    body = bytes([3, kind])  # protocol version 3 + struct.pack("<H", seq) + payload
     return cobs(body + struct.pack("<I", crc32c(body))) + b"\x00"
 
 
@@ -62,7 +62,7 @@ def samples(seq, first, values):
 
 
 def status(seq, ack, session, next_sample):
-    p = struct.pack("<HIII", ack, session, next_sample, 0)
+    p = struct.pack("<HIIII", ack, session, next_sample, 0, 0)  # digest 0, step 0
     p += bytes([2, 0, 0, 0]) + struct.pack("<ff", 0.0, 0.0)
     p += struct.pack("<II", 0xFFFFFFFF, 0xFFFFFFFF) + bytes([0])
     p += struct.pack("<II", 0, 0) + b"\x00" * 20 + b"\x00" * 4 + b"\x00" * 40

@@ -23,9 +23,14 @@
 #                                           with `rttf-sim replay --qemu`
 #   scripts/firmware-toolchain.sh score-qemu  a matrix scored by the firmware in
 #                                           QEMU equals the host's scorecard
+#   scripts/firmware-toolchain.sh soak [SECONDS]  the replay firmware under a link
+#                                           fault campaign (1 in 10^4 bytes flipped,
+#                                           dropped or duplicated each way), every
+#                                           status checked; default 1800 s
+#                                           (`cargo xtask soak --firmware`)
 #   scripts/firmware-toolchain.sh test      check, host tests, build, self-test (plain
-#                                           and defmt), replays, score --qemu and
-#                                           measurements
+#                                           and defmt), replays, score --qemu, a
+#                                           20 s soak and measurements
 #
 # The firmware builds with Debian's Rust (rustc-web/cargo-web, 1.96, with the
 # standard library's source for -Zbuild-std), not the rustup toolchain: it is
@@ -286,6 +291,17 @@ PY
     return $status
 }
 
+# `soak-firmware` (tests/src/bin/soak_firmware.rs): random sessions to the
+# replay firmware in QEMU through a fault-injecting link; exits 1 on the
+# first wrong sample, disagreement or uncounted fault.
+soak() { # SECONDS
+    local secs="${1:-1800}"
+    [ -x "$ELF_DIR/replay" ] || build
+    (cd "$ROOT" && cargo build --release --quiet -p rttf-tests --bin soak-firmware)
+    timeout $((secs + 300)) "$ROOT/target/release/soak-firmware" "$ELF_DIR/replay" \
+        --seconds "$secs" --one-in 10000 --seed "${RTTF_SOAK_SEED:-1}"
+}
+
 measure() {
     [ -x "$ELF_DIR/selftest" ] || build
     echo "== flash and RAM (text = flash, bss + data = static RAM; stack not included)"
@@ -311,9 +327,10 @@ case "${1:-check}" in
     selftest-defmt) selftest_defmt ;;
     all) check && build && selftest && selftest_defmt && replay && measure ;;
     score-qemu) score_qemu ;;
-    test) check && host_tests && build && selftest && selftest_defmt && replay && replay_examples && score_qemu && measure ;;
+    soak) soak "${2:-1800}" ;;
+    test) check && host_tests && build && selftest && selftest_defmt && replay && replay_examples && score_qemu && soak 20 && measure ;;
     *)
-        sed -n '2,28p' "$0"
+        sed -n '2,33p' "$0"
         exit 2
         ;;
 esac

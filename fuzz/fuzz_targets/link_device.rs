@@ -8,15 +8,17 @@
 //!   `Samples` frame of the stream (an oracle that decodes each
 //!   `0x00`-delimited chunk on its own);
 //! * the application's sample index always equals the link's
-//!   `next_sample` (gaps handed over as gaps, never lost or doubled);
+//!   `next_sample` (gaps handed over as gaps, never lost or doubled), and the
+//!   link's sample digest is the digest of exactly the samples the
+//!   application was given in the session;
 //! * every reply is a frame that decodes.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 use rttf_core::Config;
 use rttf_link::{
-    Application, DeviceLink, LinkConfig, MAX_WIRE_LEN, Message, Refusal, SampleBlock, Status,
-    decode_wire,
+    Application, DeviceLink, LinkConfig, MAX_WIRE_LEN, Message, Refusal, SampleBlock, SampleDigest,
+    Status, decode_wire,
 };
 
 /// Records what the link hands over.
@@ -26,17 +28,21 @@ struct Recorder {
     pos: u64,
     /// `(index, bits)` of every sample applied.
     applied: Vec<(u64, u32)>,
+    /// The digest of the samples applied in the session.
+    digest: SampleDigest,
 }
 
 impl Application for Recorder {
     fn configure(&mut self, _: &LinkConfig) -> Result<(), Refusal> {
         self.pos = 0;
+        self.digest = SampleDigest::new();
         Ok(())
     }
     fn samples(&mut self, missing_before: u32, samples: &[f32]) -> Result<(), Refusal> {
         self.pos += u64::from(missing_before);
         for s in samples {
             self.applied.push((self.pos, s.to_bits()));
+            self.digest.push(self.pos as u32, *s);
             self.pos += 1;
         }
         Ok(())
@@ -46,6 +52,7 @@ impl Application for Recorder {
     }
     fn reset(&mut self) -> Result<(), Refusal> {
         self.pos = 0;
+        self.digest = SampleDigest::new();
         Ok(())
     }
     fn status(&self) -> Status {
@@ -162,6 +169,11 @@ fuzz_target!(|data: &[u8]| {
             u64::from(link.next_sample()),
             app.pos,
             "the link's index and the application's differ"
+        );
+        assert_eq!(
+            link.sample_digest(),
+            app.digest,
+            "the link's sample digest is not that of the samples applied"
         );
         for &(i, bits) in &app.applied[checked..] {
             assert!(

@@ -35,8 +35,8 @@ use anyhow::Context as _;
 use rttf_core::sensing::{Algorithm, Param, ParamError, Sensor, Unit};
 use rttf_core::{Evaluator, Phase};
 use rttf_link::{
-    FirePolicy, HostSession, IoTransport, LinkConfig, ReplayOptions, SessionPolicy, Status,
-    Transport,
+    FirePolicy, HostSession, IoTransport, LinkConfig, ReplayOptions, SampleDigest, SessionPolicy,
+    Status, Transport,
 };
 use serde::Serialize;
 
@@ -157,6 +157,7 @@ fn results(s: &Status) -> impl PartialEq + std::fmt::Debug + '_ {
         s.algorithm,
         s.faults,
         s.clearances(),
+        (s.next_sample, s.sample_digest),
     )
 }
 
@@ -207,17 +208,80 @@ impl<T: Transport> Transport for Paced<T> {
     }
 }
 
-/// The host's mirror of the device: the evaluator, the sensor and the
-/// firmware's fire logic.
-struct Mirror {
+/// The host's mirror of a device: the evaluator, the sensor and the
+/// firmware's fire logic over the samples the host sent, and the digest of
+/// those samples ([`SampleDigest`]), which a device's `Status` must equal.
+///
+/// It follows the firmware's fire line as long as a new event does not start
+/// within the line's 2 ms hold of a fire (the mirror does not hold the line).
+pub struct DeviceMirror {
     ev: Evaluator<REPLAY_CLEARANCES>,
     sensor: Option<Sensor<Algorithm>>,
     on_predictor: bool,
+    next_sample: u32,
+    digest: SampleDigest,
 }
 
-impl Mirror {
-    fn step(&mut self, x: f32) {
+impl DeviceMirror {
+    /// The mirror of a device configured with `link` (its clearances, at
+    /// most [`REPLAY_CLEARANCES`], and its fire policy's predictor flag) and
+    /// running `algorithm`.
+    pub fn new(link: &LinkConfig, algorithm: Option<&Algorithm>) -> anyhow::Result<Self> {
+        if usize::from(link.clearance_count) > REPLAY_CLEARANCES {
+            anyhow::bail!(
+                "replay carries at most {REPLAY_CLEARANCES} clearances (what the firmware holds)"
+            );
+        }
+        let core = link.to_config::<REPLAY_CLEARANCES>();
+        Ok(Self {
+            ev: Evaluator::new(&core).map_err(|e| anyhow::anyhow!("{e}"))?,
+            sensor: algorithm.cloned().map(Sensor::new),
+            on_predictor: link.fire_policy.on_predictor,
+            next_sample: 0,
+            digest: SampleDigest::new(),
+        })
+    }
+
+    /// One sample, as the device applies it.
+    pub fn step(&mut self, x: f32) {
         self.ev.step(x);
+        self.digest.push(self.next_sample, x);
+        self.next_sample = self.next_sample.saturating_add(1);
+        self.sense();
+    }
+
+    /// A gap of `missing` samples (a `Samples` frame that skips ahead).
+    pub fn gap(&mut self, missing: u32) {
+        if missing > 0 {
+            self.ev.report_gap(missing);
+            self.next_sample = self.next_sample.saturating_add(missing);
+            self.sense();
+        }
+    }
+
+    /// The `Fire` command.
+    pub fn fire(&mut self) {
+        if self.ev.phase() == Phase::InEvent {
+            self.ev.command_fire();
+        }
+    }
+
+    /// `Reset`: the evaluator and the sensor start over, sample index 0.
+    pub fn reset(&mut self) {
+        self.ev.reset();
+        if let Some(s) = self.sensor.as_mut() {
+            s.reset();
+        }
+        self.next_sample = 0;
+        self.digest = SampleDigest::new();
+    }
+
+    /// The sample index the device should expect next.
+    pub fn next_sample(&self) -> u32 {
+        self.next_sample
+    }
+
+    fn sense(&mut self) {
         let in_event = self.ev.phase() == Phase::InEvent;
         // Fed only inside an event, as the firmware does.
         let sensed = match self.sensor.as_mut() {
@@ -231,13 +295,22 @@ impl Mirror {
         }
     }
 
-    fn status(&self) -> Status {
+    /// What the device's status should say (the link's counters and the
+    /// fire line's state aside).
+    pub fn status(&self) -> Status {
         let mut s = Status::from_evaluator(&self.ev);
-        if let Some(sensor) = &self.sensor {
-            s.sensor_fire_step = sensor.fire_step();
-            s.algorithm = Some(sensor.algorithm().kind());
-        }
+        s.set_sensor(self.sensor.as_ref());
+        s.next_sample = self.next_sample;
+        s.sample_digest = self.digest.value();
         s
+    }
+
+    /// Whether `device` reports the same results as the mirror: the
+    /// evaluator's state to the bit, the clearances, the fault counters, the
+    /// sensor's latched fire step, the sample index and the sample digest.
+    pub fn agrees(&self, device: &Status) -> bool {
+        let want = self.status();
+        results(device) == results(&want)
     }
 }
 
@@ -256,16 +329,16 @@ where
 {
     let samples = prepared.stream();
     let period = prepared.pulse.sample_period_s;
-    if prepared.config.clearances().len() > REPLAY_CLEARANCES {
-        anyhow::bail!(
-            "replay carries at most {REPLAY_CLEARANCES} clearances (what the firmware holds)"
-        );
-    }
     // The firmware drives its fire line on the predictor's flag unless an
     // algorithm or the `--fire-at` command is under test; the software
     // device has no fire line.
     let on_predictor =
         options.fires_on_predictor && prepared.fire_step.is_none() && algorithm.is_none();
+    if prepared.config.clearances().len() > REPLAY_CLEARANCES {
+        anyhow::bail!(
+            "replay carries at most {REPLAY_CLEARANCES} clearances (what the firmware holds)"
+        );
+    }
     let mut link = LinkConfig::from_config(&prepared.config)
         .map_err(|e| anyhow::anyhow!("{}: {e:?}", prepared.file))?
         .with_fire_policy(FirePolicy {
@@ -275,12 +348,8 @@ where
     if let Some(a) = algorithm {
         link = link.with_algorithm(a);
     }
-    let core = link.to_config::<REPLAY_CLEARANCES>();
-    let mut host = Mirror {
-        ev: Evaluator::new(&core).map_err(|e| anyhow::anyhow!("{}: {e}", prepared.file))?,
-        sensor: algorithm.cloned().map(Sensor::new),
-        on_predictor,
-    };
+    let mut host = DeviceMirror::new(&link, algorithm)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", prepared.file))?;
     let block = options.block.clamp(1, rttf_link::MAX_SAMPLES_PER_FRAME);
     let fire_after = prepared.fire_step.map(|n| n as u32);
     let interval = if options.realtime {
@@ -313,23 +382,22 @@ where
                 let upto = (status.next_sample as usize).min(samples.len());
                 // A second status for the same block answers the `Fire` sent
                 // after it: apply the command as the firmware does.
-                if prev_first == Some(first) && host.ev.phase() == Phase::InEvent {
-                    host.ev.command_fire();
+                if prev_first == Some(first) {
+                    host.fire();
                 }
                 prev_first = Some(first);
                 for &x in samples.iter().take(upto).skip(applied) {
                     host.step(x);
                 }
                 applied = applied.max(upto);
-                let want = host.status();
-                if mismatch.is_none() && results(status) != results(&want) {
+                if mismatch.is_none() && !host.agrees(status) {
                     mismatch = Some(frames);
                 }
             },
         )
         .map_err(|e| anyhow::anyhow!("{}: replay failed: {e:?}", prepared.file))?;
     let want = host.status();
-    if mismatch.is_none() && results(&last) != results(&want) {
+    if mismatch.is_none() && !host.agrees(&last) {
         mismatch = Some(frames);
     }
     let rttf = |s: &Status| s.clearances().first().and_then(|c| c.rttf_s).map(f64::from);
@@ -354,7 +422,7 @@ where
 }
 
 /// A running QEMU, killed when dropped.
-pub(crate) struct Qemu(Child);
+pub struct Qemu(Child);
 
 impl Drop for Qemu {
     fn drop(&mut self) {
@@ -370,7 +438,7 @@ fn free_port() -> anyhow::Result<u16> {
 
 /// Boots `elf` in QEMU `mps2-an386` with UART0 on a free loopback TCP
 /// port; returns the process (killed on drop) and the address.
-pub(crate) fn start_qemu(elf: &Path) -> anyhow::Result<(Qemu, String)> {
+pub fn start_qemu(elf: &Path) -> anyhow::Result<(Qemu, String)> {
     if !elf.is_file() {
         anyhow::bail!(
             "{}: no such firmware ELF (build it with scripts/firmware-toolchain.sh build)",
@@ -402,11 +470,8 @@ pub(crate) fn start_qemu(elf: &Path) -> anyhow::Result<(Qemu, String)> {
 }
 
 /// Connects to `addr`, retrying for `patience` (QEMU takes a moment to
-/// listen).
-pub(crate) fn connect_tcp(
-    addr: &str,
-    patience: Duration,
-) -> anyhow::Result<IoTransport<TcpStream>> {
+/// listen); reads time out after 200 ms (an empty poll).
+pub fn connect_tcp(addr: &str, patience: Duration) -> anyhow::Result<IoTransport<TcpStream>> {
     let deadline = Instant::now() + patience;
     loop {
         match IoTransport::connect_tcp(addr, Duration::from_millis(200)) {

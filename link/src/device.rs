@@ -16,6 +16,7 @@
 use rttf_core::sensing::{Algorithm, Sensor};
 use rttf_core::{ConfigError, Evaluator, Phase};
 
+use crate::digest::SampleDigest;
 use crate::frame::{FrameDecoder, MAX_WIRE_LEN};
 use crate::message::{
     ErrorCode, ErrorReport, LinkConfig, LinkPhase, Message, MessageError, Status,
@@ -98,6 +99,7 @@ pub struct DeviceLink {
     tx_seq: u16,
     session: u32,
     next_sample: u32,
+    digest: SampleDigest,
     stats: LinkStats,
     last_reply: LastReply,
 }
@@ -117,6 +119,7 @@ impl DeviceLink {
             tx_seq: 0,
             session: 0,
             next_sample: 0,
+            digest: SampleDigest::new(),
             stats: LinkStats {
                 frames: 0,
                 cobs_errors: 0,
@@ -147,6 +150,11 @@ impl DeviceLink {
     /// The sample index expected next.
     pub fn next_sample(&self) -> u32 {
         self.next_sample
+    }
+
+    /// The digest of the samples applied in this session.
+    pub fn sample_digest(&self) -> SampleDigest {
+        self.digest
     }
 
     /// The current session (0 before the first `Configure`).
@@ -224,6 +232,7 @@ impl DeviceLink {
             self.rx.restart_at(seq);
             self.session = session;
             self.next_sample = 0;
+            self.digest = SampleDigest::new();
             return match app.configure(&config) {
                 Ok(()) => self.send_status(seq, app, reply),
                 Err(r) => self.send_error(seq, r, reply),
@@ -251,6 +260,7 @@ impl DeviceLink {
                         if gap > 0 {
                             self.stats.record_sample_gap();
                         }
+                        self.digest.push_block(block.first_index, block.samples());
                         self.next_sample = block.end_index();
                     }
                     r
@@ -261,6 +271,7 @@ impl DeviceLink {
                 let r = app.reset();
                 if r.is_ok() {
                     self.next_sample = 0;
+                    self.digest = SampleDigest::new();
                 }
                 r
             }
@@ -300,6 +311,7 @@ impl DeviceLink {
         s.ack_seq = seq;
         s.session = self.session;
         s.next_sample = self.next_sample;
+        s.sample_digest = self.digest.value();
         s.link = self.stats;
         self.last_reply = LastReply::Status;
         self.send(&Message::Status(s), reply)

@@ -2,7 +2,7 @@
 //! decoder fed one byte at a time (see the crate docs for the layout).
 
 /// Protocol version carried in byte 0 of every frame.
-pub const VERSION: u8 = 2;
+pub const VERSION: u8 = 3;
 /// Version, kind and sequence number.
 pub const HEADER_LEN: usize = 4;
 /// CRC-32C at the end of the frame.
@@ -14,7 +14,7 @@ pub const MAX_FRAME_LEN: usize = HEADER_LEN + MAX_PAYLOAD_LEN + CRC_LEN;
 /// Longest payload a frame carries, bytes: the longest message, a `Status`
 /// with 8 clearances (the message layer asserts at compile time that its
 /// longest message is exactly this).
-pub const MAX_PAYLOAD_LEN: usize = 236;
+pub const MAX_PAYLOAD_LEN: usize = 240;
 /// Longest frame on the wire: COBS overhead (one byte below 254 bytes) and
 /// the `0x00` delimiter.
 pub const MAX_WIRE_LEN: usize = cobs::max_encoding_length(MAX_FRAME_LEN) + 1;
@@ -27,6 +27,17 @@ const CRC32C: crc::Crc<u32> = crc::Crc::<u32>::new(&crc::CRC_32_ISCSI);
 /// CRC-32C (Castagnoli) of `bytes`.
 pub fn crc32c(bytes: &[u8]) -> u32 {
     CRC32C.checksum(bytes)
+}
+
+/// CRC-32C of `prefix` followed by `bytes`, from `crc`, the CRC-32C of
+/// `prefix` (0 for an empty one): a CRC kept running across calls.
+pub fn crc32c_extend(crc: u32, bytes: &[u8]) -> u32 {
+    // CRC_32_ISCSI reflects its input and output and inverts the register
+    // at both ends: after `prefix` the register is `!crc`, which the
+    // catalogue's initial value takes bit-reversed.
+    let mut d = CRC32C.digest_with_initial((!crc).reverse_bits());
+    d.update(bytes);
+    d.finalize()
 }
 
 /// Why a received frame was dropped.

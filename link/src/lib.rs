@@ -18,7 +18,7 @@
 //!
 //! | offset    | bytes | field                                                        |
 //! |-----------|-------|--------------------------------------------------------------|
-//! | 0         | 1     | protocol version, [`frame::VERSION`] (= 2)                   |
+//! | 0         | 1     | protocol version, [`frame::VERSION`] (= 3)                   |
 //! | 1         | 1     | message kind ([`message::Kind`]; bit 7 set: device to host)  |
 //! | 2         | 2     | sequence number, `u16` little-endian, the sender's frame counter (wraps) |
 //! | 4         | n     | payload, kind-specific, `n` fixed or fixed by a count in it   |
@@ -46,7 +46,7 @@
 //!
 //! | kind | message  | payload |
 //! |------|----------|---------|
-//! | 0x81 | `Status` | [`Status`]: ack seq `u16`, session `u32`, next sample index `u32`, step `u32`, phase, flags (bit 0 degraded, bit 1 fire line driven, bit 2 fired in this event), reached mask, fire-required mask, travel `f32`, delta-v `f32`, fire step `u32`, the algorithm's latched fire step `u32` (`Sensor::fire_step`), the algorithm's code `u8` (0 none), fire pulses `u32`, events `u32`, 5 core fault counters (NaN, infinite, saturated, gaps, missing samples), fire commands ignored, 10 link counters ([`LinkStats`], `u32` each), clearance count `k`, then per clearance t_clearance `f32`, RTTF `f32`, known step `u32`, fire-required step `u32`: `108 + 16k` bytes |
+//! | 0x81 | `Status` | [`Status`]: ack seq `u16`, session `u32`, next sample index `u32`, sample digest `u32` ([`SampleDigest`]), step `u32`, phase, flags (bit 0 degraded, bit 1 fire line driven, bit 2 fired in this event), reached mask, fire-required mask, travel `f32`, delta-v `f32`, fire step `u32`, the algorithm's latched fire step `u32` (`Sensor::fire_step`), the algorithm's code `u8` (0 none), fire pulses `u32`, events `u32`, 5 core fault counters (NaN, infinite, saturated, gaps, missing samples), fire commands ignored, 10 link counters ([`LinkStats`], `u32` each), clearance count `k`, then per clearance t_clearance `f32`, RTTF `f32`, known step `u32`, fire-required step `u32`: `112 + 16k` bytes |
 //! | 0x82 | `Error`  | [`ErrorReport`]: ack seq `u16`, code, detail: 4 bytes |
 //!
 //! A fire algorithm in the `Configure` runs on the device beside the
@@ -61,7 +61,7 @@
 //! detail the parameter's index).
 //!
 //! Versions: 1, the first; 2 adds the fire algorithm to `Configure` and its
-//! fire step and code to `Status`. A frame of another version is refused
+//! fire step and code to `Status`; 3 adds the sample digest to `Status`. A frame of another version is refused
 //! ([`ErrorCode::UnsupportedVersion`]).
 //!
 //! ## Faults
@@ -82,13 +82,18 @@
 //!   reached are never applied.
 //!
 //! So a fault either loses samples, which are then reported as missing, or is
-//! recovered by a retransmission; it never turns into a wrong sample.
+//! recovered by a retransmission; it never turns into a wrong sample. Every
+//! `Status` carries the [`SampleDigest`] of the samples applied, with which
+//! the host proves it: the digest of what it sent must equal the device's.
 //!
 //! ## Modules
 //!
 //! * [`frame`]: COBS + CRC framing, streaming decoder.
 //! * [`message`]: the messages and their payload encoding.
 //! * [`stats`]: counters and sequence tracking.
+//! * [`digest`]: the running digest of the samples a device applied.
+//! * `inject` (feature `inject`): a fault-injecting [`host::Transport`]
+//!   for fault campaigns.
 //! * [`device`]: the device end ([`device::DeviceLink`]) over an
 //!   [`device::Application`].
 //! * [`host`]: the lockstep host session over a byte [`host::Transport`].
@@ -112,13 +117,17 @@
 extern crate std;
 
 pub mod device;
+pub mod digest;
 pub mod frame;
 pub mod host;
+#[cfg(feature = "inject")]
+pub mod inject;
 pub mod message;
 pub mod stats;
 mod wire;
 
 pub use device::{Application, DeviceLink, EvaluatorApp, Refusal};
+pub use digest::SampleDigest;
 pub use frame::{FrameDecoder, FrameError, MAX_FRAME_LEN, MAX_WIRE_LEN, RawFrame};
 #[cfg(feature = "std")]
 pub use host::IoTransport;

@@ -25,7 +25,7 @@ const SAMPLES_FIXED_LEN: usize = 4 + 1;
 /// The `Status`'s fixed part (the sensor's fire step and algorithm code
 /// included).
 const STATUS_FIXED_LEN: usize =
-    2 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 1 + 5 * 4 + 4 + LinkStats::WIRE_LEN + 1;
+    2 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 1 + 5 * 4 + 4 + LinkStats::WIRE_LEN + 1;
 const CLEARANCE_STATUS_LEN: usize = 16;
 const ERROR_LEN: usize = 4;
 
@@ -711,6 +711,9 @@ pub struct Status {
     pub session: u32,
     /// Sample index the device expects next (samples applied plus gaps).
     pub next_sample: u32,
+    /// [`crate::SampleDigest`] of the samples the device applied in this
+    /// session (since `Configure` or the last `Reset`).
+    pub sample_digest: u32,
     /// Evaluator step index (from time zero).
     pub step_index: u32,
     /// Evaluator phase.
@@ -807,6 +810,7 @@ impl Status {
         w.u16(self.ack_seq);
         w.u32(self.session);
         w.u32(self.next_sample);
+        w.u32(self.sample_digest);
         w.u32(self.step_index);
         w.u8(self.phase as u8);
         w.u8(u8::from(self.degraded)
@@ -843,6 +847,7 @@ impl Status {
         let ack_seq = r.u16()?;
         let session = r.u32()?;
         let next_sample = r.u32()?;
+        let sample_digest = r.u32()?;
         let step_index = r.u32()?;
         let phase = LinkPhase::from_u8(r.u8()?).ok_or(MessageError::InvalidField)?;
         let flags = r.u8()?;
@@ -888,6 +893,7 @@ impl Status {
             ack_seq,
             session,
             next_sample,
+            sample_digest,
             step_index,
             phase,
             degraded: flags & 1 != 0,

@@ -103,14 +103,15 @@ prop_compose! {
         fire_step in prop::option::of(0u32..u32::MAX),
         sensor_fire_step in prop::option::of(0u32..u32::MAX),
         algorithm in prop::option::of(any_kind()),
-        counts in prop::collection::vec(any::<u32>(), 8),
+        counts in prop::collection::vec(any::<u32>(), 9),
         link in prop::collection::vec(any::<u32>(), 10),
         cl in prop::collection::vec(any_clearance(), 0..=MAX_CLEARANCES),
     ) -> Status {
         let mut clearances = [ClearanceStatus::default(); MAX_CLEARANCES];
         clearances[..cl.len()].copy_from_slice(&cl);
         Status {
-            ack_seq: head.0, session: head.1, next_sample: head.2, step_index: head.3, phase,
+            ack_seq: head.0, session: head.1, next_sample: head.2, sample_digest: counts[8],
+            step_index: head.3, phase,
             degraded: flags.0, fire_line_active: flags.1, fired: flags.2,
             reached_mask: masks.0, fire_required_mask: masks.1,
             travel_m: kin.0, delta_v_mps: kin.1, fire_step, sensor_fire_step, algorithm,

@@ -14,6 +14,10 @@
 //!   through one evaluator, events spread through it, every result and
 //!   counter checked (`tests/src/bin/soak.rs`); the test command runs a
 //!   shorter soak that still passes 2^32 samples without a reset.
+//! * `cargo xtask soak --firmware [--seconds N]`: the replay firmware in
+//!   QEMU for N s (default 1800) under link faults at 1 in 10^4 bytes each
+//!   way, every status checked (`tests/src/bin/soak_firmware.rs`, through
+//!   `scripts/firmware-toolchain.sh soak`); the test command runs 20 s.
 //! * `cargo xtask fuzz [SECONDS]`: every fuzz target of `fuzz/` for SECONDS
 //!   (default 60) each (`scripts/fuzz.sh`); the test command builds them,
 //!   replays the committed seeds and fuzzes each for 8 s.
@@ -205,12 +209,28 @@ fn main() -> ExitCode {
                 command: script(&root, "scripts/fuzz.sh", &["run", secs]),
             }])
         }
+        Some("soak") if args.get(1).map(String::as_str) == Some("--firmware") => {
+            let secs = match args.get(2).map(String::as_str) {
+                None => "1800",
+                Some("--seconds") if args.len() == 4 && args[3].parse::<u32>().is_ok() => {
+                    args[3].as_str()
+                }
+                Some(_) => {
+                    eprintln!("usage: cargo xtask soak --firmware [--seconds N]");
+                    return ExitCode::from(2);
+                }
+            };
+            run(vec![Step {
+                name: "soak: the replay firmware in QEMU under link faults, every status checked",
+                command: script(&root, "scripts/firmware-toolchain.sh", &["soak", secs]),
+            }])
+        }
         Some("soak") => {
             let samples = match args.get(1).map(String::as_str) {
                 None => "1e10",
                 Some("--samples") if args.len() == 3 => args[2].as_str(),
                 Some(_) => {
-                    eprintln!("usage: cargo xtask soak [--samples N]");
+                    eprintln!("usage: cargo xtask soak [--samples N] | --firmware [--seconds N]");
                     return ExitCode::from(2);
                 }
             };
@@ -221,7 +241,7 @@ fn main() -> ExitCode {
         }
         _ => {
             eprintln!(
-                "usage: cargo xtask test [--host-only]   build and test everything\n       cargo xtask bench                 run the benchmarks the README quotes\n       cargo xtask soak [--samples N]    the soak (default 1e10 samples)\n       cargo xtask fuzz [SECONDS]        every fuzz target for SECONDS each (default 60)"
+                "usage: cargo xtask test [--host-only]   build and test everything\n       cargo xtask bench                 run the benchmarks the README quotes\n       cargo xtask soak [--samples N]    the soak (default 1e10 samples)\n       cargo xtask soak --firmware [--seconds N]  the firmware in QEMU under link faults (default 1800 s)\n       cargo xtask fuzz [SECONDS]        every fuzz target for SECONDS each (default 60)"
             );
             ExitCode::from(2)
         }
