@@ -22,7 +22,8 @@
 //! Blocks are 1 to 32 samples.
 //!
 //! Checked after every status the host accepts, exiting 1 on the first
-//! failure with both sides printed:
+//! failure with both sides printed (a first canary session proves the
+//! digest check fails when the host's record of one sample is one bit off):
 //! * **no wrong sample accepted**: the status's sample digest and index
 //!   equal those of the samples the host sent ([`rttf_link::SampleDigest`]);
 //! * **device and host agree**: the evaluator's state to the bit, the
@@ -32,6 +33,10 @@
 //!   reference [`DeviceLink`] reported for the same request when fed the
 //!   very bytes the device was given (after injection); a lost UART byte
 //!   (an overrun) would show here.
+//!
+//! And at the end: the device counted exactly the gaps sent, and no lost or
+//! out-of-order frame and no overrun (a lockstep host never skips a
+//! request).
 //!
 //! At the end: the tallies of what was injected and what each end counted.
 
@@ -278,6 +283,34 @@ impl Soak {
         self.check("Configure", &s)
     }
 
+    /// Proves that the checks can fail: a session in which the mirror is
+    /// told a sample one bit away from the one sent must fail the digest
+    /// check. Returns the link for the soak's first real session.
+    fn canary(&mut self, link: Link) -> Result<Link, Failure> {
+        self.configure(link)?;
+        let sent = [-1.0_f32, -2.0, -3.0];
+        let s = self.session().samples(0, &sent)?;
+        for (i, &x) in sent.iter().enumerate() {
+            let told = if i == 1 {
+                f32::from_bits(x.to_bits() ^ 1)
+            } else {
+                x
+            };
+            self.mirror().step(told);
+        }
+        let caught = matches!(self.check("the canary", &s), Err(Failure(e)) if e.starts_with("WRONG SAMPLES"));
+        if !caught {
+            return Err(Failure(
+                "the canary: a sample one bit off was not caught by the digest check".into(),
+            ));
+        }
+        println!("  canary: a sample one bit off (the host's side) is caught by the digest check");
+        self.last = None;
+        self.totals.samples += sent.len() as u64;
+        self.close()
+            .ok_or_else(|| Failure("the canary: no session".into()))
+    }
+
     /// Streams `xs` in random blocks, then sends `Fire` after sample
     /// `fire_after` when given.
     fn send(&mut self, xs: &[f32], fire_after: Option<usize>) -> Result<(), Failure> {
@@ -522,6 +555,7 @@ fn main() -> ExitCode {
     let mut next_report = start + Duration::from_mins(1);
     let mut link = Some(injector);
     let result = (|| -> Result<(), Failure> {
+        link = Some(soak.canary(link.take().expect("the link"))?);
         while Instant::now() < deadline {
             if let Some(l) = link.take() {
                 soak.configure(l)?;
@@ -580,6 +614,18 @@ fn main() -> ExitCode {
         "  host retransmissions {}, stale replies {}",
         t.retransmits, t.stale_replies
     );
+    // The tallies that must come out exactly: the link is lockstep, so no
+    // request is ever skipped, and every gap sent is a gap counted.
+    let result = result.and_then(|()| {
+        let d = &t.device;
+        if d.gaps != t.gaps_sent || d.lost != 0 || d.out_of_order != 0 || d.overruns != 0 {
+            return Err(Failure(format!(
+                "the device counted {} sample gaps of the {} sent, {} lost frames, {} out of order, {} overruns (all but the gaps must be 0)",
+                d.gaps, t.gaps_sent, d.lost, d.out_of_order, d.overruns
+            )));
+        }
+        Ok(())
+    });
     match result {
         Ok(()) => {
             println!(
