@@ -1,7 +1,7 @@
 //! The streaming evaluator: samples in, travel, RTTF and fire flags out.
 
 use crate::config::{Config, ConfigError, TimeOrigin};
-use crate::faults::FaultCounters;
+use crate::faults::{FaultCounters, SampleFault};
 use crate::kinematics::{Kinematics, Segment};
 use crate::predictor::Projection;
 
@@ -264,21 +264,58 @@ impl<const N: usize> Evaluator<N> {
         self.fire_step = NO_STEP;
     }
 
-    /// Converts a raw sample to deceleration (m/s^2), counting faults. A
-    /// non-finite sample is replaced by the last deceleration (a hold); a
-    /// sample at or beyond full scale is clipped to it.
+    /// How [`Evaluator::step`] (and [`Evaluator::step_block`]) treats
+    /// `sample`: [`SampleFault::NonFinite`] for NaN or infinite (held as the
+    /// last deceleration), else [`SampleFault::Saturated`] for a magnitude
+    /// at or beyond the full scale the evaluator applies (the configured
+    /// one, or less where [`MAX_DECEL_MPS2`] comes first; clipped to it),
+    /// else `None`. The step applies this very test, and counts the fault
+    /// it finds in [`FaultCounters`].
+    ///
+    /// It depends on the configuration alone, not on the state nor on the
+    /// counters. A caller that reports every faulty sample (the C
+    /// interface's warnings) asks here: a counter changing tells only while
+    /// it is below `u32::MAX`, where it stops (see
+    /// [`FaultCounters::saturated`]).
+    ///
+    /// ```
+    /// use rttf_core::{Config, Evaluator, SampleFault};
+    /// // 100 g full scale, samples in g.
+    /// let ev = Evaluator::new(&Config::<1>::new(1.0e-4).with_full_scale(100.0)).unwrap();
+    /// assert_eq!(ev.sample_fault(f32::NAN), Some(SampleFault::NonFinite));
+    /// assert_eq!(ev.sample_fault(-100.0), Some(SampleFault::Saturated));
+    /// assert_eq!(ev.sample_fault(-99.9), None);
+    /// ```
+    #[inline(always)]
+    pub fn sample_fault(&self, sample: f32) -> Option<SampleFault> {
+        if !sample.is_finite() {
+            Some(SampleFault::NonFinite)
+        } else if libm::fabsf(sample) >= self.full_scale {
+            Some(SampleFault::Saturated)
+        } else {
+            None
+        }
+    }
+
+    /// Converts a raw sample to deceleration (m/s^2), counting faults
+    /// ([`Evaluator::sample_fault`]). A non-finite sample is replaced by the
+    /// last deceleration (a hold); a sample at or beyond full scale is
+    /// clipped to it.
     #[inline(always)]
     fn condition(&mut self, sample: f32) -> f32 {
-        if !sample.is_finite() {
-            self.faults.record_non_finite(sample);
-            self.degraded = true;
-            return self.kin.decel;
-        }
         let mut x = sample;
-        if x.abs() >= self.full_scale {
-            self.faults.saturated = self.faults.saturated.saturating_add(1);
-            self.degraded = true;
-            x = self.full_scale.copysign(x);
+        match self.sample_fault(sample) {
+            None => {}
+            Some(SampleFault::NonFinite) => {
+                self.faults.record_non_finite(sample);
+                self.degraded = true;
+                return self.kin.decel;
+            }
+            Some(SampleFault::Saturated) => {
+                self.faults.saturated = self.faults.saturated.saturating_add(1);
+                self.degraded = true;
+                x = self.full_scale.copysign(x);
+            }
         }
         x * self.to_decel
     }
@@ -379,6 +416,8 @@ impl<const N: usize> Evaluator<N> {
         let mut consumed = samples.len();
         for (i, &x) in samples.iter().enumerate() {
             // Not NaN, not infinite, below full scale: else the general path.
+            // In one comparison, exactly `self.sample_fault(x).is_some()`
+            // (NaN compares false, and `full_scale` is never NaN).
             if !(x.abs() < full_scale) {
                 consumed = i;
                 break;
@@ -778,5 +817,118 @@ impl<const N: usize> Evaluator<N> {
     /// `u32::MAX`: see [`Evaluator::events_saturated`]).
     pub fn events(&self) -> u32 {
         self.events
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{AccelUnit, SignConvention};
+    use SampleFault::{NonFinite, Saturated};
+    use proptest::prelude::*;
+
+    /// The counters of sample faults saturated.
+    fn full() -> FaultCounters {
+        FaultCounters {
+            nan: u32::MAX,
+            infinite: u32::MAX,
+            saturated: u32::MAX,
+            ..FaultCounters::default()
+        }
+    }
+
+    /// At saturated counters a fault no longer moves its counter (so no
+    /// caller can tell it from a change), while the step still holds or
+    /// clips the sample as `sample_fault` classifies it.
+    #[test]
+    fn saturated_counters_stop_but_the_classification_does_not() {
+        let config = Config::<1>::new(1.0e-4).with_full_scale(100.0);
+        let mut ev = Evaluator::new(&config).unwrap();
+        ev.step(-20.0);
+        ev.faults = full();
+        let held = ev.kin.decel;
+        for (x, fault) in [
+            (f32::NAN, Some(NonFinite)),
+            (f32::NEG_INFINITY, Some(NonFinite)),
+            (-100.0, Some(Saturated)),
+            (-1.0e30, Some(Saturated)),
+            (-20.0, None),
+        ] {
+            assert_eq!(ev.sample_fault(x), fault, "{x}");
+            let d = ev.condition(x);
+            match fault {
+                Some(NonFinite) => assert_eq!(d, held),
+                Some(Saturated) => assert_eq!(d, -100.0 * config.deceleration_factor()),
+                None => assert_eq!(d, -20.0 * config.deceleration_factor()),
+            }
+            assert_eq!(ev.faults, full(), "{x}: no counter moves");
+        }
+    }
+
+    fn counter() -> impl Strategy<Value = u32> {
+        prop_oneof![Just(0), Just(u32::MAX - 1), Just(u32::MAX), any::<u32>()]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        /// Whatever the counters hold and wherever the event is, the step
+        /// (one sample, or a block of one) counts exactly the fault
+        /// `sample_fault` gives for the sample, saturating, and nothing
+        /// else; and `sample_fault` gives the same on a fresh evaluator of
+        /// the same configuration.
+        #[test]
+        fn the_step_counts_what_sample_fault_says(
+            bits in any::<u32>(),
+            pick in 0u8..12,
+            full_scale in prop_oneof![Just(f32::INFINITY), 0.5f32..2.0e5],
+            mps2 in any::<bool>(),
+            j211 in any::<bool>(),
+            counters in [counter(), counter(), counter(), counter(), counter()],
+            warm in 0usize..40,
+        ) {
+            let mut config = Config::<1>::new(1.0e-4)
+                .with_full_scale(full_scale)
+                .with_sign(if j211 {
+                    SignConvention::SaeJ211
+                } else {
+                    SignConvention::DecelerationPositive
+                });
+            if mps2 {
+                config = config.with_unit(AccelUnit::MetrePerSecondSquared);
+            }
+            let mut ev = Evaluator::new(&config).unwrap();
+            for k in 0..warm {
+                ev.step(-20.0 * (k % 3) as f32);
+            }
+            let fs = ev.full_scale;
+            let x = match pick {
+                0 => fs,
+                1 => -fs,
+                2 => fs.next_down(),
+                3 => -fs.next_down(),
+                4 => fs.next_up(),
+                5 => f32::NAN,
+                6 => f32::NEG_INFINITY,
+                7 => f32::INFINITY,
+                _ => f32::from_bits(bits),
+            };
+            let fault = ev.sample_fault(x);
+            prop_assert_eq!(fault, Evaluator::new(&config).unwrap().sample_fault(x));
+            let [nan, infinite, saturated, gaps, missing_samples] = counters;
+            ev.faults = FaultCounters { nan, infinite, saturated, gaps, missing_samples };
+            let mut want = ev.faults;
+            match fault {
+                Some(NonFinite) if x.is_nan() => want.nan = want.nan.saturating_add(1),
+                Some(NonFinite) => want.infinite = want.infinite.saturating_add(1),
+                Some(Saturated) => want.saturated = want.saturated.saturating_add(1),
+                None => {}
+            }
+            let mut block = ev.clone();
+            ev.step(x);
+            block.step_block(&[x]);
+            prop_assert_eq!(ev.faults, want, "{:e}", x);
+            prop_assert_eq!(block.faults, want, "{:e}", x);
+        }
     }
 }

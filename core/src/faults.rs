@@ -5,6 +5,19 @@
 //! from the counters, so counting costs nothing more), and the soak
 //! (`cargo xtask soak`) drives `missing_samples` there and checks it.
 
+/// A fault of one raw sample, as the evaluator's step classifies it
+/// ([`Evaluator::sample_fault`](crate::Evaluator::sample_fault), the one
+/// definition `step` and `step_block` apply).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SampleFault {
+    /// NaN or infinite: replaced by the last deceleration, counted in
+    /// [`FaultCounters::nan`] or [`FaultCounters::infinite`].
+    NonFinite,
+    /// Finite, with a magnitude at or beyond the full scale the evaluator
+    /// applies: clipped to it, counted in [`FaultCounters::saturated`].
+    Saturated,
+}
+
 /// Input faults seen by the evaluator since construction or reset.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]

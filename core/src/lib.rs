@@ -64,5 +64,5 @@ pub mod units;
 
 pub use config::{AccelUnit, Config, ConfigError, SignConvention, TimeOrigin};
 pub use evaluator::{ClearanceResult, Evaluator, Phase, StepOutcome};
-pub use faults::FaultCounters;
+pub use faults::{FaultCounters, SampleFault};
 pub use kinematics::Kinematics;
