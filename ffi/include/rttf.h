@@ -95,7 +95,8 @@
 /**
  * Result of every fallible call. `RTTF_OK` (0) is success; negative values
  * are errors (the call did nothing, outputs untouched); positive values are
- * warnings (the call did its work, and a sample fault was counted).
+ * warnings (the call did its work, and a sample fault was found and
+ * counted, the counter saturating at `UINT32_MAX`).
  */
 enum rttf_status
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -109,13 +110,16 @@ enum rttf_status
   /**
    * Warning: a sample was NaN or infinite. The evaluator held the last
    * deceleration in its place, counted it (`faults.nan` or
-   * `faults.infinite`) and marked the event degraded.
+   * `faults.infinite`) and marked the event degraded. Given for every
+   * such sample, also once the counter has saturated.
    */
   RTTF_W_NON_FINITE = 1,
   /**
-   * Warning: a sample was at or beyond the configured full scale. The
-   * evaluator clipped it to full scale, counted it (`faults.saturated`)
-   * and marked the event degraded.
+   * Warning: a sample was at or beyond the full scale (the configured
+   * one, or 10^6 m/s^2 where that comes first). The evaluator clipped it
+   * to full scale, counted it (`faults.saturated`) and marked the event
+   * degraded. Given for every such sample, also once the counter has
+   * saturated.
    */
   RTTF_W_SATURATED = 2,
   /**
@@ -907,8 +911,12 @@ rttf_status rttf_reset(struct rttf_evaluator *ev);
  * Returns `RTTF_OK`, or a warning: `RTTF_W_NON_FINITE` for a NaN or
  * infinite sample (held as the last deceleration, counted, event
  * degraded), `RTTF_W_SATURATED` for a sample at or beyond the full scale
- * (clipped, counted, event degraded); or `RTTF_E_NULL`, `RTTF_E_ALIGNMENT`,
- * `RTTF_E_NOT_INITIALISED` for a bad handle (nothing done).
+ * (the configured one, or 10^6 m/s^2 where that comes first; clipped,
+ * counted, event degraded); or `RTTF_E_NULL`, `RTTF_E_ALIGNMENT`,
+ * `RTTF_E_NOT_INITIALISED` for a bad handle (nothing done). The warning
+ * is decided from the sample itself, by the test the evaluator applies,
+ * not from a counter changing: it is given for every faulty sample, also
+ * once its counter in `rttf_faults` has saturated at `UINT32_MAX`.
  *
  * # Safety
  *

@@ -231,8 +231,12 @@ pub unsafe extern "C" fn rttf_reset(ev: *mut rttf_evaluator) -> rttf_status {
 /// Returns `RTTF_OK`, or a warning: `RTTF_W_NON_FINITE` for a NaN or
 /// infinite sample (held as the last deceleration, counted, event
 /// degraded), `RTTF_W_SATURATED` for a sample at or beyond the full scale
-/// (clipped, counted, event degraded); or `RTTF_E_NULL`, `RTTF_E_ALIGNMENT`,
-/// `RTTF_E_NOT_INITIALISED` for a bad handle (nothing done).
+/// (the configured one, or 10^6 m/s^2 where that comes first; clipped,
+/// counted, event degraded); or `RTTF_E_NULL`, `RTTF_E_ALIGNMENT`,
+/// `RTTF_E_NOT_INITIALISED` for a bad handle (nothing done). The warning
+/// is decided from the sample itself, by the test the evaluator applies,
+/// not from a counter changing: it is given for every faulty sample, also
+/// once its counter in `rttf_faults` has saturated at `UINT32_MAX`.
 ///
 /// # Safety
 ///
@@ -246,7 +250,6 @@ pub unsafe extern "C" fn rttf_step(
     let out = tri!(check_optional_out(out));
     // SAFETY: the contract of `evaluator_mut` is this function's.
     let ev = tri!(unsafe { evaluator_mut(ev) });
-    let before = *ev.faults();
     let o = ev.step(sample);
     #[cfg(feature = "panic-probe")]
     {
@@ -256,7 +259,7 @@ pub unsafe extern "C" fn rttf_step(
     }
     // SAFETY: `out` checked, writable (the contract).
     unsafe { write_optional(out, convert::outcome(o)) };
-    convert::sample_warning(&before, ev.faults())
+    convert::sample_warning(ev, sample)
 }
 
 /// Feeds `count` consecutive samples from `samples` (the same as `count`
@@ -298,7 +301,7 @@ pub unsafe extern "C" fn rttf_step_block(
     let o = ev.step_block(samples);
     // SAFETY: `out` checked, writable (the contract).
     unsafe { write_optional(out, convert::outcome(o)) };
-    convert::sample_warning(&before, ev.faults())
+    convert::block_warning(ev, &before, samples)
 }
 
 /// Reports `missing` samples lost before the next one (an overrun or a

@@ -10,8 +10,8 @@ use crate::types::{
 use crate::{CoreConfig, Evaluator, RTTF_MAX_CLEARANCES, RTTF_NO_STEP};
 use rttf_core::models::{Model, ModelError, ModelKind};
 use rttf_core::{
-    AccelUnit, ClearanceResult, ConfigError, FaultCounters, Phase, SignConvention, StepOutcome,
-    TimeOrigin,
+    AccelUnit, ClearanceResult, ConfigError, FaultCounters, Phase, SampleFault, SignConvention,
+    StepOutcome, TimeOrigin,
 };
 
 impl From<ConfigError> for rttf_status {
@@ -140,9 +140,49 @@ pub(crate) fn outcome(o: StepOutcome) -> rttf_outcome {
     }
 }
 
-/// The warning for the sample faults counted between `before` and `after`:
-/// non-finite first, then saturated.
-pub(crate) fn sample_warning(before: &FaultCounters, after: &FaultCounters) -> rttf_status {
+/// The warning for one sample, as the evaluator's step classifies it
+/// (`Evaluator::sample_fault`, which depends on the configuration alone):
+/// `RTTF_W_NON_FINITE` for NaN or infinite, `RTTF_W_SATURATED` at or beyond
+/// the full scale, else `RTTF_OK`. Not read from a fault counter changing:
+/// a counter saturated at `u32::MAX` no longer moves.
+pub(crate) fn sample_warning(ev: &Evaluator, sample: f32) -> rttf_status {
+    match ev.sample_fault(sample) {
+        None => rttf_status::RTTF_OK,
+        Some(SampleFault::NonFinite) => rttf_status::RTTF_W_NON_FINITE,
+        Some(SampleFault::Saturated) => rttf_status::RTTF_W_SATURATED,
+    }
+}
+
+/// `FaultCounters::saturated_mask` bits of the counters of sample faults:
+/// `nan`, `infinite`, `saturated`.
+const SAMPLE_FAULT_COUNTERS: u8 = 0b111;
+
+/// The warning for a block of samples: `RTTF_W_NON_FINITE` when
+/// [`sample_warning`] gives it for any sample, else `RTTF_W_SATURATED` when
+/// it gives that for any, else `RTTF_OK`.
+///
+/// Read from the counters (`before` the block and now) while they can
+/// count, which spares a pass over the block: the step counts exactly the
+/// faults `sample_fault` finds, and a counter below `u32::MAX` moves with
+/// every fault it counts. Once one of them is at `u32::MAX` it no longer
+/// moves, and the samples are classified one by one instead.
+pub(crate) fn block_warning(
+    ev: &Evaluator,
+    before: &FaultCounters,
+    samples: &[f32],
+) -> rttf_status {
+    if before.saturated_mask() & SAMPLE_FAULT_COUNTERS != 0 {
+        let mut warning = rttf_status::RTTF_OK;
+        for &x in samples {
+            match sample_warning(ev, x) {
+                rttf_status::RTTF_W_NON_FINITE => return rttf_status::RTTF_W_NON_FINITE,
+                rttf_status::RTTF_W_SATURATED => warning = rttf_status::RTTF_W_SATURATED,
+                _ => {}
+            }
+        }
+        return warning;
+    }
+    let after = ev.faults();
     if after.nan != before.nan || after.infinite != before.infinite {
         rttf_status::RTTF_W_NON_FINITE
     } else if after.saturated != before.saturated {

@@ -13,7 +13,8 @@
 //!   or too small storage, storage never initialised, out-of-range
 //!   arguments, and one code per configuration error of `rttf-core`.
 //!   Positive codes are warnings: the call did its work, and a sample fault
-//!   was counted.
+//!   was found (from the sample itself, so also once its counter has
+//!   saturated) and counted.
 //! * The closed-form models the firmware needs (spring-mass, ESW, TESW), in
 //!   `double`, through `rttf_model_*`.
 //! * Never unwinds into C: `panic = "abort"`, and in a release build the

@@ -185,12 +185,13 @@ fn pointer_errors() {
     }
 }
 
-#[test]
-fn warnings_for_sample_faults() {
-    let mut c = rttf_config_default(10_000.0);
-    c.full_scale = 100.0;
-    let mut st = storage();
-    let ev = init(&mut st, &c);
+/// One clean sample, a NaN, an infinite, a saturated (full scale 100) and
+/// two blocks (a NaN and a saturated sample; a saturated one), each with
+/// its warning: 2 NaN, 1 infinite, 3 saturated samples.
+fn step_each_fault(ev: *mut rttf_evaluator) {
+    let block = [-1.0, -150.0, f32::NAN, -1.0];
+    // SAFETY: `ev` is initialised in storage the caller owns; `block`
+    // holds 4 floats.
     unsafe {
         assert_eq!(rttf_step(ev, -1.0, null_mut()), S::RTTF_OK);
         assert_eq!(rttf_step(ev, f32::NAN, null_mut()), S::RTTF_W_NON_FINITE);
@@ -199,7 +200,6 @@ fn warnings_for_sample_faults() {
             S::RTTF_W_NON_FINITE
         );
         assert_eq!(rttf_step(ev, -100.0, null_mut()), S::RTTF_W_SATURATED);
-        let block = [-1.0, -150.0, f32::NAN, -1.0];
         assert_eq!(
             rttf_step_block(ev, block.as_ptr(), 4, null_mut()),
             S::RTTF_W_NON_FINITE
@@ -208,6 +208,17 @@ fn warnings_for_sample_faults() {
             rttf_step_block(ev, block.as_ptr(), 2, null_mut()),
             S::RTTF_W_SATURATED
         );
+    }
+}
+
+#[test]
+fn warnings_for_sample_faults() {
+    let mut c = rttf_config_default(10_000.0);
+    c.full_scale = 100.0;
+    let mut st = storage();
+    let ev = init(&mut st, &c);
+    step_each_fault(ev);
+    unsafe {
         assert_eq!(rttf_report_gap(ev, 3, null_mut()), S::RTTF_OK);
     }
     let s = status(ev);
@@ -222,6 +233,217 @@ fn warnings_for_sample_faults() {
         }
     );
     assert!(s.degraded);
+}
+
+/// Sets the fault counters of the evaluator behind `ev` to `f`, as if that
+/// many faults had been counted: the `u32::MAX` of a long-running ECU
+/// without 4.3e9 steps. The counters are where `Evaluator::faults` points.
+fn set_faults(ev: *mut rttf_evaluator, f: rttf_core::FaultCounters) {
+    // SAFETY: `ev` is an initialised handle from `init`, whose storage the
+    // test owns and no one else accesses. `inner` is derived from it;
+    // `faults()` returns a reference to a field of that same evaluator, so
+    // `offset` lands on the field, aligned, inside the storage; a
+    // `FaultCounters` is plain `u32`s, valid for any values.
+    unsafe {
+        let inner = &raw mut (*ev).inner;
+        let offset = core::ptr::from_ref((*inner).faults()).byte_offset_from(inner);
+        inner
+            .byte_offset(offset)
+            .cast::<rttf_core::FaultCounters>()
+            .write(f);
+    }
+}
+
+/// Every fault counter at `u32::MAX`: stopped counting.
+const ALL_SATURATED: rttf_core::FaultCounters = rttf_core::FaultCounters {
+    nan: u32::MAX,
+    infinite: u32::MAX,
+    saturated: u32::MAX,
+    gaps: u32::MAX,
+    missing_samples: u32::MAX,
+};
+
+/// The warnings go on once the counters have saturated at `u32::MAX` and
+/// stopped counting (the old warnings, read from a counter changing,
+/// stopped there: `RTTF_OK` for a NaN).
+#[test]
+fn warnings_go_on_after_the_counters_saturate() {
+    let mut c = rttf_config_default(10_000.0);
+    c.full_scale = 100.0;
+    let all_max = |f: rttf_faults| {
+        [f.nan, f.infinite, f.saturated, f.gaps, f.missing_samples] == [u32::MAX; 5]
+    };
+    let mut st = storage();
+    let ev = init(&mut st, &c);
+    set_faults(ev, ALL_SATURATED);
+    assert!(all_max(status(ev).faults));
+    step_each_fault(ev);
+    let clean = [-1.0_f32; 3];
+    // SAFETY: `ev` is initialised in storage this test owns; `clean` holds
+    // 3 floats.
+    unsafe {
+        assert_eq!(
+            rttf_step(ev, f32::INFINITY, null_mut()),
+            S::RTTF_W_NON_FINITE
+        );
+        assert_eq!(rttf_step(ev, 1.0e30, null_mut()), S::RTTF_W_SATURATED);
+        assert_eq!(
+            rttf_step_block(ev, clean.as_ptr(), 3, null_mut()),
+            S::RTTF_OK
+        );
+    }
+    // The faults were counted as far as a counter can: not at all.
+    assert!(all_max(status(ev).faults));
+    // One counter saturated, the others counting: a NaN with `nan` full
+    // (the infinite counter does not move either).
+    let mut st = storage();
+    let ev = init(&mut st, &c);
+    set_faults(
+        ev,
+        rttf_core::FaultCounters {
+            nan: u32::MAX,
+            ..Default::default()
+        },
+    );
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(rttf_step(ev, f32::NAN, null_mut()), S::RTTF_W_NON_FINITE);
+        let nan = [f32::NAN; 3];
+        assert_eq!(
+            rttf_step_block(ev, nan.as_ptr(), 3, null_mut()),
+            S::RTTF_W_NON_FINITE
+        );
+    }
+    assert_eq!(status(ev).faults.nan, u32::MAX);
+    assert_eq!(status(ev).faults.infinite, 0);
+}
+
+/// Counter states: none counted, one short of saturating, each sample
+/// counter saturated alone, all saturated.
+fn counter_states() -> [rttf_core::FaultCounters; 6] {
+    use rttf_core::FaultCounters;
+    let max = u32::MAX;
+    [
+        FaultCounters::default(),
+        FaultCounters {
+            nan: max - 1,
+            infinite: max - 1,
+            saturated: max - 1,
+            ..Default::default()
+        },
+        FaultCounters {
+            nan: max,
+            ..Default::default()
+        },
+        FaultCounters {
+            infinite: max,
+            ..Default::default()
+        },
+        FaultCounters {
+            saturated: max,
+            ..Default::default()
+        },
+        ALL_SATURATED,
+    ]
+}
+
+/// Samples on both sides of a full scale `fs` and of every fault.
+fn edge_samples(fs: f32) -> [f32; 18] {
+    let below = f32::from_bits(fs.to_bits() - 1);
+    [
+        0.0,
+        -0.0,
+        -1.0,
+        f32::MIN_POSITIVE,
+        below,
+        -below,
+        fs,
+        -fs,
+        f32::from_bits(fs.to_bits() + 1),
+        1.0e6,
+        -1.0e6,
+        f32::MAX,
+        f32::MIN,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+        -f32::NAN,
+        f32::from_bits(0x7FC0_1234),
+    ]
+}
+
+/// The warning `samples` should give: the evaluator's classification of
+/// each (`Evaluator::sample_fault`), non-finite before saturated.
+fn classified(ev: *const rttf_evaluator, samples: &[f32]) -> rttf_status {
+    use rttf_core::SampleFault;
+    // SAFETY: an initialised handle from `init`, not in use by a call.
+    let ev = unsafe { &(*ev).inner };
+    let faults: Vec<_> = samples.iter().map(|&x| ev.sample_fault(x)).collect();
+    if faults.contains(&Some(SampleFault::NonFinite)) {
+        S::RTTF_W_NON_FINITE
+    } else if faults.contains(&Some(SampleFault::Saturated)) {
+        S::RTTF_W_SATURATED
+    } else {
+        S::RTTF_OK
+    }
+}
+
+/// Whatever the counters hold, the warning of a step is the evaluator's
+/// classification of its sample, and the warning of a block is its
+/// samples' (non-finite before saturated): over the edge values of three
+/// full scales, six counter states and blocks drawn from those values.
+#[test]
+fn warning_is_the_classification_whatever_the_counters() {
+    // In g: 100 g; none (the evaluator's 10^6 m/s^2, 101 972 g); in m/s^2:
+    // 500 m/s^2.
+    let mut configs = [rttf_config_default(10_000.0); 3];
+    configs[0].full_scale = 100.0;
+    configs[1].full_scale = f32::INFINITY;
+    configs[2].unit = RTTF_UNIT_MPS2;
+    configs[2].full_scale = 500.0;
+    let mut seen = [0_u32; 3];
+    let mut rng = 0x2545_F491_4F6C_DD1D_u64;
+    for c in &configs {
+        let fs = if c.full_scale.is_finite() {
+            c.full_scale
+        } else {
+            1.0e6 / 9.806_65
+        };
+        let values = edge_samples(fs);
+        for state in counter_states() {
+            let mut st = storage();
+            let ev = init(&mut st, c);
+            for &x in &values {
+                set_faults(ev, state);
+                let want = classified(ev, &[x]);
+                // SAFETY: `ev` is initialised in storage this test owns.
+                assert_eq!(unsafe { rttf_step(ev, x, null_mut()) }, want, "{x:e}");
+                seen[want as usize] += 1;
+            }
+            for _ in 0..64 {
+                let mut block = [0.0_f32; 6];
+                for x in &mut block {
+                    rng ^= rng << 13;
+                    rng ^= rng >> 7;
+                    rng ^= rng << 17;
+                    // Mostly clean samples, so that many blocks are clean.
+                    *x = if rng.is_multiple_of(3) {
+                        values[(rng >> 8) as usize % values.len()]
+                    } else {
+                        -1.0
+                    };
+                }
+                set_faults(ev, state);
+                let want = classified(ev, &block);
+                // SAFETY: as above; `block` holds `block.len()` floats.
+                let got = unsafe { rttf_step_block(ev, block.as_ptr(), block.len(), null_mut()) };
+                assert_eq!(got, want, "{block:?} at {state:?}");
+                seen[want as usize] += 1;
+            }
+        }
+    }
+    // Every outcome was met, many times.
+    assert!(seen.iter().all(|&n| n > 50), "{seen:?}");
 }
 
 /// A 20 g square wave: the FFI gives exactly what the core gives.

@@ -11,7 +11,8 @@ use crate::RTTF_MAX_CLEARANCES;
 
 /// Result of every fallible call. `RTTF_OK` (0) is success; negative values
 /// are errors (the call did nothing, outputs untouched); positive values are
-/// warnings (the call did its work, and a sample fault was counted).
+/// warnings (the call did its work, and a sample fault was found and
+/// counted, the counter saturating at `UINT32_MAX`).
 #[repr(i32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum rttf_status {
@@ -19,11 +20,14 @@ pub enum rttf_status {
     RTTF_OK = 0,
     /// Warning: a sample was NaN or infinite. The evaluator held the last
     /// deceleration in its place, counted it (`faults.nan` or
-    /// `faults.infinite`) and marked the event degraded.
+    /// `faults.infinite`) and marked the event degraded. Given for every
+    /// such sample, also once the counter has saturated.
     RTTF_W_NON_FINITE = 1,
-    /// Warning: a sample was at or beyond the configured full scale. The
-    /// evaluator clipped it to full scale, counted it (`faults.saturated`)
-    /// and marked the event degraded.
+    /// Warning: a sample was at or beyond the full scale (the configured
+    /// one, or 10^6 m/s^2 where that comes first). The evaluator clipped it
+    /// to full scale, counted it (`faults.saturated`) and marked the event
+    /// degraded. Given for every such sample, also once the counter has
+    /// saturated.
     RTTF_W_SATURATED = 2,
     /// A required pointer was NULL.
     RTTF_E_NULL = -1,
