@@ -139,6 +139,9 @@ pub struct Evaluator<const N: usize> {
     phase: Phase,
     active: bool,
     degraded: bool,
+    /// The sample being conditioned is faulty and begins an event (or its
+    /// debounce): `begin` keeps the event degraded.
+    begins_degraded: bool,
     reached: u8,
     flagged: u8,
     step: u32,
@@ -219,6 +222,7 @@ impl<const N: usize> Evaluator<N> {
             phase: Phase::Armed,
             active: false,
             degraded: false,
+            begins_degraded: false,
             reached: 0,
             flagged: 0,
             step: 0,
@@ -309,15 +313,31 @@ impl<const N: usize> Evaluator<N> {
             Some(SampleFault::NonFinite) => {
                 self.faults.record_non_finite(sample);
                 self.degraded = true;
+                self.note_begin(self.kin.decel);
                 return self.kin.decel;
             }
             Some(SampleFault::Saturated) => {
                 self.faults.saturated = self.faults.saturated.saturating_add(1);
                 self.degraded = true;
                 x = self.full_scale.copysign(x);
+                self.note_begin(x * self.to_decel);
             }
         }
         x * self.to_decel
+    }
+
+    /// Notes whether a faulty sample, conditioned to `d`, is the one that
+    /// begins an event (the first sample, or the first over the threshold
+    /// while armed: what `advance` does with `d`), so that `begin` keeps
+    /// the event it begins degraded.
+    #[cold]
+    #[inline(never)]
+    fn note_begin(&mut self, d: f32) {
+        self.begins_degraded = match self.phase {
+            Phase::AwaitingFirstSample => true,
+            Phase::Armed => d >= self.threshold,
+            _ => false,
+        };
     }
 
     /// Feeds one acceleration sample (input unit and sign as configured).
@@ -547,7 +567,9 @@ impl<const N: usize> Evaluator<N> {
 
     #[cold]
     fn begin(&mut self, d: f32, phase: Phase) {
+        let degraded = core::mem::take(&mut self.begins_degraded);
         self.clear_event();
+        self.degraded = degraded;
         self.phase = phase;
         self.kin = Kinematics::at_rest(d);
     }

@@ -206,6 +206,51 @@ fn saturated_samples_are_clipped_and_counted() {
     assert!((t - expected).abs() < 1e-6);
 }
 
+/// A faulty sample that begins the event degrades it, even when it is the
+/// only fault; a fault while armed, before an event, does not.
+#[test]
+fn the_sample_that_begins_an_event_can_degrade_it() {
+    // Time zero at the first sample, which is NaN (held at rest) or saturated.
+    for first in [f32::NAN, f32::NEG_INFINITY, -500.0] {
+        let mut ev = Evaluator::new(&Config::<1>::new(T).with_full_scale(100.0)).unwrap();
+        ev.step(first);
+        assert_eq!(ev.phase(), Phase::InEvent, "{first}");
+        for _ in 0..100 {
+            ev.step(-20.0);
+        }
+        assert!(ev.degraded(), "first sample {first}");
+    }
+    // Threshold origin (3 g, 1 ms debounce): a saturated sample is the first
+    // over the threshold, the rest of the event is clean.
+    let c = Config::<1>::new(T)
+        .with_full_scale(100.0)
+        .with_origin(TimeOrigin::Threshold);
+    let mut ev = Evaluator::new(&c).unwrap();
+    for _ in 0..50 {
+        ev.step(-0.5);
+    }
+    ev.step(-150.0);
+    for _ in 0..200 {
+        ev.step(-20.0);
+    }
+    assert_eq!(ev.phase(), Phase::InEvent);
+    assert_eq!(ev.faults().saturated, 1);
+    assert!(ev.degraded());
+    // A NaN and a saturated knock while armed that do not begin the event
+    // (the knock's debounce fails), then a clean event: not degraded.
+    let mut ev = Evaluator::new(&c).unwrap();
+    for x in [-0.5, f32::NAN, -0.5, -150.0, -0.5, -0.5] {
+        ev.step(x);
+    }
+    assert_eq!(ev.phase(), Phase::Armed);
+    for _ in 0..200 {
+        ev.step(-20.0);
+    }
+    assert_eq!(ev.phase(), Phase::InEvent);
+    assert_eq!((ev.faults().nan, ev.faults().saturated), (1, 1));
+    assert!(!ev.degraded());
+}
+
 #[test]
 fn reported_gap_holds_the_last_sample_and_keeps_time() {
     let clean = run(&Config::<1>::new(T), square(20.0, 1000));
