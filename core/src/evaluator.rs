@@ -117,6 +117,9 @@ pub struct ClearanceResult {
 /// stream is cut). O(1) time and fixed memory per sample, no allocation and
 /// no panic on any input: non-finite and saturated samples and reported gaps
 /// are counted in [`FaultCounters`] and mark the event degraded.
+// Independent flags of the event cycle, each a byte: a bit field would add
+// masking to the step.
+#[allow(clippy::struct_excessive_bools)]
 #[derive(Clone, Debug)]
 pub struct Evaluator<const N: usize> {
     // Parameters derived once from the configuration.
