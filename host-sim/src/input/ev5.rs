@@ -220,7 +220,11 @@ fn open(path: &Path) -> Result<(Bundle, String), InputError> {
     if !(path.is_dir() || super::is_zip(path)) {
         return Bundle::dir_of(path, 1);
     }
-    let b = Bundle::open(path)?;
+    with_header(Bundle::open(path)?)
+}
+
+/// A whole test (folder, zip, in memory) and its shallowest `.EV5` file.
+fn with_header(b: Bundle) -> Result<(Bundle, String), InputError> {
     let mut found: Vec<&String> = b.files().iter().filter(|f| has_ext(f, "ev5")).collect();
     found.sort_by_key(|f| f.matches('/').count());
     match found.first() {
@@ -229,7 +233,7 @@ fn open(path: &Path) -> Result<(Bundle, String), InputError> {
             Ok((b, first))
         }
         None => Err(InputError::file(
-            path,
+            b.root(),
             InputErrorKind::Structure("no .EV5 header file".into()),
         )),
     }
@@ -542,7 +546,12 @@ struct Opened {
 }
 
 fn open_header(path: &Path) -> Result<Opened, InputError> {
-    let (mut bundle, ev5) = open(path)?;
+    let (bundle, ev5) = open(path)?;
+    decode_header(bundle, ev5)
+}
+
+/// Reads and decodes the header file `ev5` of `bundle`.
+fn decode_header(mut bundle: Bundle, ev5: String) -> Result<Opened, InputError> {
     let shown = bundle.display(&ev5);
     let bytes = bundle.read(&ev5)?;
     let text = decode_text(&shown, &bytes, true)?;
@@ -666,12 +675,27 @@ pub fn read_ev5(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, Inp
         options.channel.get_or_insert_with(|| curno.to_string());
         return read_ev5(&header, &options);
     }
+    read_opened(open_header(path)?, options)
+}
+
+/// Reads one channel of a whole test held in `bundle` (see
+/// [`super::read_pulse_from_memory`]).
+pub(crate) fn read_bundle(
+    bundle: Bundle,
+    options: &ReadOptions,
+) -> Result<RecordedPulse, InputError> {
+    let (bundle, ev5) = with_header(bundle)?;
+    read_opened(decode_header(bundle, ev5)?, options)
+}
+
+/// Reads one channel of a test whose header is decoded.
+fn read_opened(opened: Opened, options: &ReadOptions) -> Result<RecordedPulse, InputError> {
     let Opened {
         mut bundle,
         ev5,
         shown,
         header,
-    } = open_header(path)?;
+    } = opened;
     let (chosen, place) =
         choose(&header.channels, options).map_err(|k| InputError::file(&shown, k))?;
     let ch = &header.channels[chosen];

@@ -350,6 +350,18 @@ struct Opened {
     chn: Option<String>,
 }
 
+impl Opened {
+    /// A whole test (folder, zip, in memory): its shallowest `.mme` file.
+    fn whole(bundle: Bundle) -> Result<Self, InputError> {
+        let mme = shallowest(bundle.root(), &bundle, "mme")?;
+        Ok(Opened {
+            bundle,
+            mme,
+            chn: None,
+        })
+    }
+}
+
 /// Opens the test folder for `path` (a folder, `.zip`, `.mme` or `.chn`);
 /// `None` for any other file, which is read as a single channel file.
 fn open_test(path: &Path) -> Result<Option<Opened>, InputError> {
@@ -364,13 +376,7 @@ fn open_test(path: &Path) -> Result<Option<Opened>, InputError> {
             .unwrap_or_default()
     };
     if path.is_dir() || super::is_zip(path) {
-        let bundle = Bundle::open(path)?;
-        let mme = shallowest(path, &bundle, "mme")?;
-        Ok(Some(Opened {
-            bundle,
-            mme,
-            chn: None,
-        }))
+        Opened::whole(Bundle::open(path)?).map(Some)
     } else if ext == "mme" {
         // The .mme's folder and its Channel folder.
         let (bundle, name) = Bundle::dir_of(path, 2)?;
@@ -508,14 +514,34 @@ fn chn_of(
 /// Reads one channel of an ISO-MME test: `path` is the test folder, its
 /// `.mme` or `.chn` file, a `.zip` of the folder, or a single channel file.
 pub fn read_isomme(path: &Path, options: &ReadOptions) -> Result<RecordedPulse, InputError> {
-    let Some(Opened {
+    match open_test(path)? {
+        Some(opened) => read_opened(path, opened, options),
+        None => read_single_channel(path),
+    }
+}
+
+/// Reads one channel of a whole test held in `bundle` (see
+/// [`super::read_pulse_from_memory`]).
+pub(crate) fn read_bundle(
+    bundle: Bundle,
+    options: &ReadOptions,
+) -> Result<RecordedPulse, InputError> {
+    let root = bundle.root().to_path_buf();
+    read_opened(&root, Opened::whole(bundle)?, options)
+}
+
+/// Reads one channel of an opened test; `path` names the test in errors
+/// about it as a whole.
+fn read_opened(
+    path: &Path,
+    opened: Opened,
+    options: &ReadOptions,
+) -> Result<RecordedPulse, InputError> {
+    let Opened {
         mut bundle,
         mme,
         chn,
-    }) = open_test(path)?
-    else {
-        return read_single_channel(path);
-    };
+    } = opened;
 
     // The .mme file (test metadata), optional only when given a .chn.
     let chn_rel = chn_of(&bundle, mme.as_deref(), chn, path)?;

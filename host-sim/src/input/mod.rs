@@ -50,7 +50,7 @@ mod fields;
 mod limits;
 mod text;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 pub use error::{InputError, InputErrorKind};
 pub(crate) use fields::{
@@ -132,6 +132,37 @@ pub fn read_pulse(
     }
 }
 
+/// Reads one channel of a test held in memory (received over a network,
+/// taken from an archive the caller opened, ...) exactly as [`read_pulse`]
+/// reads the same files in a folder `root`: an ISO-MME test (`.mme`,
+/// `Channel/*.chn`, channel files) or an EV5 test (`.EV5` header, curves).
+///
+/// `files` are `(name, bytes)`, `name` relative to the test's folder and
+/// `/`-separated (`"Channel/T01.001"`); every file is seen whatever its
+/// depth (a folder on disk is listed 3 levels deep). `root` is never
+/// opened: it names the files in messages and in [`RecordedPulse::source`]
+/// (`root/name`). The pulse (m/s^2, SAE J211-1 signs, [`ReadOptions`]) and
+/// every error (file, line, kind; [`MAX_FILE_BYTES`] a file) are those of
+/// the folder. Files that are neither test are
+/// [`InputErrorKind::UnknownFormat`] at `root` (a lone CSV is read with
+/// [`csv::parse_csv`]); a bad or repeated name is
+/// [`InputErrorKind::Structure`] at `root`, naming it.
+pub fn read_pulse_from_memory<N: Into<String>, B: Into<Vec<u8>>>(
+    root: impl Into<PathBuf>,
+    files: impl IntoIterator<Item = (N, B)>,
+    options: &ReadOptions,
+) -> Result<RecordedPulse, InputError> {
+    let files = files
+        .into_iter()
+        .map(|(n, b)| (n.into(), b.into()))
+        .collect();
+    let b = bundle::Bundle::in_memory(root.into(), files)?;
+    match format_of_bundle(&b, false)? {
+        Format::IsoMme => isomme::read_bundle(b, options),
+        _ => ev5::read_bundle(b, options),
+    }
+}
+
 /// The vehicles of the test at `path`, for `--vehicle all`: EV5 `VEHNO`s
 /// (`Some(n)` each), ISO-MME test objects with channels; `[None]` for a
 /// format with one vehicle (CSV, a per-curve file).
@@ -148,6 +179,21 @@ pub fn vehicles(path: &Path) -> Result<Vec<Option<u32>>, InputError> {
     })
 }
 
+/// The format of a folder, zip (`csv`: a `.csv` inside counts) or
+/// in-memory test, by its files.
+fn format_of_bundle(b: &bundle::Bundle, csv: bool) -> Result<Format, InputError> {
+    let files = b.files();
+    if files.iter().any(|f| has_ext(f, "mme")) {
+        Ok(Format::IsoMme)
+    } else if files.iter().any(|f| has_ext(f, "ev5")) {
+        Ok(Format::Ev5)
+    } else if csv && files.iter().any(|f| has_ext(f, "csv")) {
+        Ok(Format::Csv)
+    } else {
+        Err(InputError::file(b.root(), InputErrorKind::UnknownFormat))
+    }
+}
+
 /// Tells the format of `path`: by extension (`.csv`/`.tsv`/`.txt`,
 /// `.mme`/`.chn`, `.ev5`), by folder or `.zip` contents (a `.mme` file, an
 /// `.ev5` file, or a `.csv`), and otherwise by the name and first bytes
@@ -156,17 +202,7 @@ pub fn vehicles(path: &Path) -> Result<Vec<Option<u32>>, InputError> {
 /// file `NAME.CCC` with its header `NAME.EV5` beside it; else CSV).
 pub fn detect_format(path: &Path) -> Result<Format, InputError> {
     if path.is_dir() || is_zip(path) {
-        let b = bundle::Bundle::open(path)?;
-        let files = b.files();
-        return if files.iter().any(|f| has_ext(f, "mme")) {
-            Ok(Format::IsoMme)
-        } else if files.iter().any(|f| has_ext(f, "ev5")) {
-            Ok(Format::Ev5)
-        } else if is_zip(path) && files.iter().any(|f| has_ext(f, "csv")) {
-            Ok(Format::Csv)
-        } else {
-            Err(InputError::file(path, InputErrorKind::UnknownFormat))
-        };
+        return format_of_bundle(&bundle::Bundle::open(path)?, is_zip(path));
     }
     let ext = path
         .extension()
