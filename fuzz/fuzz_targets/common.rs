@@ -1,5 +1,6 @@
 //! Shared by the reader targets: what every pulse a reader returns must
-//! satisfy, what every error must say, and a scratch folder per process.
+//! satisfy, what every error must say, a scratch folder per process, and
+//! which inputs are also read from disk.
 
 #![allow(dead_code)]
 
@@ -56,6 +57,38 @@ pub fn scratch(name: &str) -> PathBuf {
         dir
     })
     .clone()
+}
+
+/// Whether this input is also written to a folder and read from disk: one
+/// input in `n`, chosen by a hash of its bytes (FNV-1a), so an input always
+/// takes the same path and a crash reproduces.
+pub fn one_in(data: &[u8], n: u64) -> bool {
+    let h = data.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    });
+    h % n == 0
+}
+
+/// Writes `files` (`(relative name, bytes)`) under `root`, making folders.
+pub fn write_files(root: &Path, files: &[(&str, &[u8])]) {
+    for (name, bytes) in files {
+        let p = root.join(name);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(p, bytes).unwrap();
+    }
+}
+
+/// The same test read from disk and from memory: the same pulse (every
+/// field, as `Debug` shows it) or the same error message.
+pub fn same_read(
+    disk: &Result<RecordedPulse, InputError>,
+    mem: &Result<RecordedPulse, InputError>,
+) {
+    match (disk, mem) {
+        (Ok(d), Ok(m)) => assert_eq!(format!("{d:?}"), format!("{m:?}"), "disk vs memory"),
+        (Err(d), Err(m)) => assert_eq!(d.to_string(), m.to_string(), "disk vs memory"),
+        (d, m) => panic!("disk read {d:?}, memory read {m:?}"),
+    }
 }
 
 /// Splits `data` into `n` parts at the separator line `\n--8<--\n`
