@@ -12,9 +12,11 @@
 //! compared, since a curve named alone is first told apart from other
 //! formats by its bytes). Memory and folder share everything after the
 //! listing; the disk adds the listing, the bounded read and the curve's
-//! format sniffing. Writing and reading a folder costs some ms an input
-//! here, ten times a memory read: with one in 32 on disk the target ran a
-//! third slower than with none, with one in 128 the cost is a few percent.
+//! format sniffing (about 300 edges). Writing and reading a folder costs
+//! some ms an input, ten times a memory read: one in 32 on disk cost a
+//! third of the executions; one in 128 costs a tenth to a quarter (45 s
+//! runs from the campaign's corpus: 1 610 and 2 098 exec/s, 2 223 and
+//! 2 314 with none).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

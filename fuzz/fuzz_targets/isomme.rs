@@ -10,9 +10,9 @@
 //! or the same error as from memory. Memory and folder share everything
 //! after the listing; the disk adds the listing, `open_regular` and the
 //! bounded read (about 200 edges). Writing and reading a folder costs some
-//! ms an input here, ten times a memory read: with one in 32 on disk the
-//! target ran a quarter slower than with none, with one in 128 the cost is
-//! a few percent.
+//! ms an input, ten times a memory read: one in 32 on disk cost a quarter
+//! of the executions; one in 128 is within the noise (45 s runs from the
+//! campaign's corpus: 2 502 and 2 740 exec/s, 2 086 and 3 130 with none).
 #![no_main]
 
 use std::path::Path;
