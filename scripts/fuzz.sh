@@ -27,6 +27,11 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
     cargo install --locked --version "$CARGO_FUZZ_VERSION" cargo-fuzz
 fi
 cd "$ROOT/fuzz"
+# The targets that read folders make one scratch folder per process in the
+# temp directory; keep them in the build folder, emptied on every run.
+export TMPDIR="$ROOT/fuzz/target/scratch"
+rm -rf "$TMPDIR"
+mkdir -p "$TMPDIR"
 
 build() {
     cargo fuzz build
