@@ -10,12 +10,11 @@ use rttf_core::models::{ModelKind, PulseModel, SpringMass};
 use rttf_core::units::{G0, INCH, MPH};
 use serde_json::Value;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+mod common;
+use common::repo;
 
 fn example(name: &str) -> PathBuf {
-    root().join("examples/pulses").join(name)
+    repo().join("examples/pulses").join(name)
 }
 
 fn sim() -> Command {
@@ -576,21 +575,10 @@ fn copy_dir(from: &Path, to: &Path) {
 
 #[test]
 fn the_recorded_iihs_pulse_evaluates_when_it_is_present() {
-    let file = root().join(
-        "../shared/data/recorded/iihs_CEP1705_2017_honda_accord_small_overlap_passenger_ACXD.csv",
-    );
-    if !file.exists() {
-        assert!(
-            std::env::var_os("RTTF_REQUIRE_SHARED_DATA").is_none(),
-            "{} is absent, and RTTF_REQUIRE_SHARED_DATA is set",
-            file.display()
-        );
-        eprintln!(
-            "SKIPPED: {} is absent (the recorded pulse is not shipped)",
-            file.display()
-        );
+    let Some(dir) = common::recorded("the_recorded_iihs_pulse_evaluates_when_it_is_present") else {
         return;
-    }
+    };
+    let file = dir.join("iihs_CEP1705_2017_honda_accord_small_overlap_passenger_ACXD.csv");
     // 64 km/h nominal; CFC 60 already applied (the D suffix).
     let e = &json(&[
         "evaluate",
@@ -708,7 +696,7 @@ fn replay_without_a_device_is_a_usage_error() {
 #[test]
 fn shipped_examples_are_exactly_what_synth_writes() {
     let dir = tempfile::tempdir().unwrap();
-    let script = root().join("scripts/make-examples.sh");
+    let script = repo().join("scripts/make-examples.sh");
     let sim_path = assert_cmd::cargo::cargo_bin("rttf-sim");
     let status = std::process::Command::new("bash")
         .arg(&script)
@@ -727,7 +715,7 @@ fn shipped_examples_are_exactly_what_synth_writes() {
                 continue;
             }
             let rel = p.strip_prefix(dir.path()).unwrap();
-            let shipped = root().join("examples/pulses").join(rel);
+            let shipped = repo().join("examples/pulses").join(rel);
             assert_eq!(
                 std::fs::read(&p).unwrap(),
                 std::fs::read(&shipped).unwrap_or_default(),
