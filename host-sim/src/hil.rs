@@ -334,11 +334,6 @@ where
     // device has no fire line.
     let on_predictor =
         options.fires_on_predictor && prepared.fire_step.is_none() && algorithm.is_none();
-    if prepared.config.clearances().len() > REPLAY_CLEARANCES {
-        anyhow::bail!(
-            "replay carries at most {REPLAY_CLEARANCES} clearances (what the firmware holds)"
-        );
-    }
     let mut link = LinkConfig::from_config(&prepared.config)
         .map_err(|e| anyhow::anyhow!("{}: {e:?}", prepared.file))?
         .with_fire_policy(FirePolicy {
