@@ -9,19 +9,18 @@ use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+mod common;
+use common::repo;
 
 /// README.md, then every `docs/*.md` by name: (path from the root, text).
 fn documents() -> Vec<(String, String)> {
-    let mut pages: Vec<PathBuf> = std::fs::read_dir(root().join("docs"))
+    let mut pages: Vec<PathBuf> = std::fs::read_dir(repo().join("docs"))
         .unwrap()
         .map(|entry| entry.unwrap().path())
         .filter(|path| path.extension().is_some_and(|ext| ext == "md"))
         .collect();
     pages.sort();
-    let mut docs = vec![("README.md".to_string(), read(&root().join("README.md")))];
+    let mut docs = vec![("README.md".to_string(), read(&repo().join("README.md")))];
     for page in pages {
         let name = format!("docs/{}", page.file_name().unwrap().to_string_lossy());
         docs.push((name, read(&page)));
@@ -57,7 +56,7 @@ fn the_first_command_prints_what_the_readme_shows() {
     let shown = block_after("The first command prints (this is its real output):");
     let out = Command::cargo_bin("rttf-sim")
         .unwrap()
-        .current_dir(root())
+        .current_dir(repo())
         .args([
             "evaluate",
             "examples/pulses/barrier_14mph_c10in_sine.csv",
@@ -105,7 +104,7 @@ fn the_v2v_worked_case_prints_what_the_readme_shows() {
 #[test]
 fn the_quoted_scorecard_is_the_generated_one() {
     let shown = block_after("On the default vehicle's standard matrix the best is");
-    let generated = std::fs::read_to_string(root().join("docs/scorecard.txt")).unwrap();
+    let generated = std::fs::read_to_string(repo().join("docs/scorecard.txt")).unwrap();
     assert!(
         generated.contains(shown.trim_end()),
         "the quoted calibrated scorecard is not in docs/scorecard.txt:\n{shown}"
@@ -120,10 +119,44 @@ struct Example {
     shown: String,
 }
 
-/// Every `$ rttf-sim ...` example of README.md and docs/*.md whose files
-/// ship with the repository and that writes no files (so it can be run
-/// here from the root).
-fn shipped_examples() -> Vec<Example> {
+impl Example {
+    /// The arguments after `rttf-sim`.
+    fn args(&self) -> Vec<&str> {
+        self.command.split_whitespace().skip(1).collect()
+    }
+
+    /// The arguments that name files (a path, or a name with an extension;
+    /// not an option, not a number with a unit).
+    fn files(&self) -> Vec<&str> {
+        self.args()
+            .into_iter()
+            .filter(|a| a.contains('/') || a.contains('.') && !a.starts_with("--"))
+            .filter(|a| !a.chars().next().unwrap().is_ascii_digit())
+            .collect()
+    }
+
+    /// Runs the example in `dir` and checks that it prints (standard error
+    /// first, as on a terminal) what its document shows.
+    fn check_in(&self, dir: &Path) {
+        let out = Command::cargo_bin("rttf-sim")
+            .unwrap()
+            .current_dir(dir)
+            .args(self.args())
+            .output()
+            .unwrap();
+        let got = String::from_utf8(out.stderr).unwrap() + &String::from_utf8(out.stdout).unwrap();
+        assert_eq!(
+            got, self.shown,
+            "{}: example `{}`",
+            self.document, self.command
+        );
+        println!("{}: `{}` prints what it shows", self.document, self.command);
+    }
+}
+
+/// Every `$ rttf-sim ...` example of README.md and docs/*.md that writes no
+/// files and is quoted whole (a `#` comment marks a condensed output).
+fn command_examples() -> Vec<Example> {
     let mut examples = Vec::new();
     for (document, text) in documents() {
         for block in text.split("```text\n").skip(1) {
@@ -150,13 +183,7 @@ fn shipped_examples() -> Vec<Example> {
                 }
             }
             for (command, shown) in runs {
-                let files_ship = command
-                    .split_whitespace()
-                    .skip(1)
-                    .filter(|a| a.contains('/') || a.contains('.') && !a.starts_with("--"))
-                    .filter(|a| !a.chars().next().unwrap().is_ascii_digit())
-                    .all(|a| root().join(a).exists());
-                if command.contains(" -o ") || command.contains('#') || !files_ship {
+                if command.contains(" -o ") || command.contains('#') {
                     continue;
                 }
                 examples.push(Example {
@@ -170,31 +197,60 @@ fn shipped_examples() -> Vec<Example> {
     examples
 }
 
+/// The examples whose files ship with the repository (run from the root).
+fn shipped_examples() -> Vec<Example> {
+    command_examples()
+        .into_iter()
+        .filter(|e| e.files().iter().all(|f| repo().join(f).exists()))
+        .collect()
+}
+
+/// The examples on a real test of the shared recorded-data folder, each
+/// with the test's folder (its files are named as the user gives them
+/// there: `rttf-sim fit v10146.EV5`).
+fn recorded_examples(recorded: &Path) -> Vec<(Example, PathBuf)> {
+    let tests: Vec<PathBuf> = std::fs::read_dir(recorded)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.is_dir())
+        .collect();
+    command_examples()
+        .into_iter()
+        .filter(|e| !e.files().is_empty() && !e.files().iter().all(|f| repo().join(f).exists()))
+        .filter_map(|e| {
+            let folder = tests
+                .iter()
+                .find(|dir| e.files().iter().all(|f| dir.join(f).exists()))?
+                .clone();
+            Some((e, folder))
+        })
+        .collect()
+}
+
 /// Every shipped `$ rttf-sim ...` example prints what its document shows.
 #[test]
 fn every_shipped_command_example_prints_what_the_docs_show() {
     let examples = shipped_examples();
     for example in &examples {
-        let args: Vec<&str> = example.command.split_whitespace().skip(1).collect();
-        let out = Command::cargo_bin("rttf-sim")
-            .unwrap()
-            .current_dir(root())
-            .args(&args)
-            .output()
-            .unwrap();
-        let got = String::from_utf8(out.stderr).unwrap() + &String::from_utf8(out.stdout).unwrap();
-        assert_eq!(
-            got, example.shown,
-            "{}: example `{}`",
-            example.document, example.command
-        );
-        println!(
-            "{}: `{}` prints what it shows",
-            example.document, example.command
-        );
+        example.check_in(&repo());
     }
     // The fit on the shipped Kelvin example and the sensitivity case.
     assert!(examples.len() >= 2, "{} examples checked", examples.len());
+}
+
+/// Every example quoted whole on a real test of the shared recorded-data
+/// folder prints what its document shows (run in the test's folder).
+#[test]
+fn every_recorded_command_example_prints_what_the_docs_show() {
+    let Some(recorded) = common::recorded("every_recorded_command_example") else {
+        return;
+    };
+    let examples = recorded_examples(&recorded);
+    for (example, folder) in &examples {
+        example.check_in(folder);
+    }
+    // `fit v10146.EV5`, every model on the real Camry.
+    assert!(!examples.is_empty(), "no example on a recorded test found");
 }
 
 /// Quoted outputs found by their marker (each held by a test above).
@@ -228,6 +284,12 @@ fn no_quoted_output_is_lost() {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    if let Some(recorded) = common::recorded("no_quoted_output_is_lost") {
+        println!(
+            "and {} examples on recorded tests, held when the shared data is present",
+            recorded_examples(&recorded).len()
+        );
+    }
     assert!(
         held >= HELD_BEFORE_THE_SPLIT,
         "{held} quoted outputs held, fewer than the {HELD_BEFORE_THE_SPLIT} before the split"
