@@ -352,7 +352,7 @@ fn batch_reports_every_unreadable_file_and_loses_no_other() {
     std::fs::copy(&example, &doomed).unwrap();
 
     let paths = vec![root.clone()];
-    let found = rttf_sim::commands::batch::collect(&paths);
+    let found = rttf_sim::input::walk::collect(&paths);
     assert!(found.files.contains(&doomed));
     std::fs::remove_file(&doomed).unwrap();
     assert_eq!(found.failed.len(), 1, "the loop: {:?}", found.failed);

@@ -1,11 +1,8 @@
 //! `rttf-sim batch`: every pulse file under the paths, in parallel.
 //!
-//! Files named on the command line are always read. Folders are searched
-//! recursively for pulse files by extension: `.csv`, `.tsv`, `.mme` (an
-//! ISO-MME test; its `Channel/` files are read through it), `.ev5` (an
-//! NHTSA test; its curve files, and per-curve TSV files beside it, are read
-//! through it) and `.zip`, and by name NHTSA's per-curve TSV files
-//! (`vNNNNNtsv.CCC`); other files there are counted and named on standard
+//! The files are found by [`crate::input::walk`]: files named on the
+//! command line are always read, folders are searched recursively for
+//! pulse files; other files there are counted and named on standard
 //! error, never dropped without a word. With `--vehicle all` each vehicle
 //! of a test is its own row. A file that fails is listed with its error in the
 //! summary, and the exit status is 1.
@@ -18,7 +15,6 @@
 //! written chunk by chunk as they are made, so memory stays flat however
 //! many files there are.
 
-use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::fs;
 use std::io::Write;
@@ -32,11 +28,10 @@ use serde::Serialize;
 
 use crate::evaluate::EvalPlan;
 use crate::evaluate::{EvalOptions, Evaluation, evaluate_with_traces};
-use crate::input::{InputError, InputErrorKind, ReadOptions};
+use crate::input::walk::{Collected, collect};
+use crate::input::{InputError, ReadOptions};
 use crate::plot;
 use crate::report;
-
-const PULSE_EXTENSIONS: [&str; 5] = ["csv", "tsv", "mme", "ev5", "zip"];
 
 /// The outcome for one file.
 #[derive(Debug, Serialize)]
@@ -58,94 +53,6 @@ pub enum BatchItem {
         /// What went wrong (names the file, and the line where there is one).
         error: String,
     },
-}
-
-/// What [`collect`] found under the paths.
-#[derive(Debug, Default)]
-pub struct Collected {
-    /// The pulse files, sorted.
-    pub files: Vec<PathBuf>,
-    /// The files passed over (not pulse files by extension).
-    pub skipped: Vec<PathBuf>,
-    /// Paths that could not be walked, each with its error: a path given
-    /// that does not exist, a folder that cannot be listed, a folder
-    /// reached a second time (a symlink loop). Each is a failed row of the
-    /// batch; the walk goes on past it.
-    pub failed: Vec<InputError>,
-}
-
-/// Finds the pulse files under `paths`. Nothing stops the walk: a path
-/// that cannot be read or walked is recorded in [`Collected::failed`] and
-/// the rest is walked. Folders are entered once each, by their canonical
-/// path, so a symlink loop ends (and is reported) at its first turn.
-pub fn collect(paths: &[PathBuf]) -> Collected {
-    let mut found = Collected::default();
-    let mut walked = HashMap::new();
-    for p in paths {
-        match fs::metadata(p) {
-            Ok(meta) if meta.is_dir() => walk(p, &mut walked, &mut found),
-            Ok(_) => found.files.push(p.clone()),
-            Err(e) => found.failed.push(InputError::file(p, e.into())),
-        }
-    }
-    found.files.sort();
-    found.files.dedup();
-    found
-}
-
-fn walk(dir: &Path, walked: &mut HashMap<PathBuf, PathBuf>, found: &mut Collected) {
-    match fs::canonicalize(dir) {
-        Ok(real) => {
-            if let Some(first) = walked.get(&real) {
-                let kind = InputErrorKind::FolderLoop(first.clone());
-                found.failed.push(InputError::file(dir, kind));
-                return;
-            }
-            walked.insert(real, dir.to_path_buf());
-        }
-        Err(e) => {
-            found.failed.push(InputError::file(dir, e.into()));
-            return;
-        }
-    }
-    let listed: std::io::Result<Vec<PathBuf>> =
-        fs::read_dir(dir).and_then(|entries| entries.map(|e| e.map(|e| e.path())).collect());
-    let mut entries = match listed {
-        Ok(entries) => entries,
-        Err(e) => {
-            found.failed.push(InputError::file(dir, e.into()));
-            return;
-        }
-    };
-    entries.sort();
-    // An ISO-MME test folder is read through its .mme file; an EV5 test
-    // through its .ev5 header: their channel and curve files are not pulses.
-    let is_test_folder = entries.iter().any(|p| has_ext(p, &["mme", "ev5"]));
-    for p in entries {
-        // Follows symlinks; a dangling link or one that loops on itself is
-        // not a folder, and is read (and its error reported) if its name is
-        // a pulse file's.
-        if fs::metadata(&p).is_ok_and(|m| m.is_dir()) {
-            if is_test_folder
-                && p.file_name()
-                    .is_some_and(|n| n.eq_ignore_ascii_case("channel"))
-            {
-                continue;
-            }
-            walk(&p, walked, found);
-        } else if has_ext(&p, &PULSE_EXTENSIONS)
-            || (!is_test_folder && crate::input::nhtsa_tsv::name_pattern(&p).is_some())
-        {
-            found.files.push(p);
-        } else if !is_test_folder {
-            found.skipped.push(p);
-        }
-    }
-}
-
-fn has_ext(p: &Path, exts: &[&str]) -> bool {
-    p.to_str()
-        .is_some_and(|name| exts.iter().any(|x| crate::input::has_ext(name, x)))
 }
 
 fn one(
@@ -214,7 +121,7 @@ pub fn run(
     run_collected(collect(paths), paths, plan, output)
 }
 
-/// Runs the batch on what [`collect`] found under `paths` (a file that
+/// Runs the batch on what [`collect`](crate::input::walk::collect) found under `paths` (a file that
 /// has gone since, or cannot be read, is a failed row like any other).
 pub fn run_collected(
     found: Collected,

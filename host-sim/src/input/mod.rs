@@ -43,6 +43,7 @@ pub mod ev5;
 pub mod isomme;
 pub mod nhtsa_tsv;
 pub mod padding;
+pub mod walk;
 
 mod bundle;
 mod error;
