@@ -706,7 +706,7 @@ fn front_from_record(
         ..EvalOptions::default()
     };
     let (record, _) =
-        crate::commands::fit::read_record(file, &crate::input::ReadOptions::default(), &options)
+        crate::fit::read_record(file, &crate::input::ReadOptions::default(), &options)
             .map_err(|e| anyhow::anyhow!("--vehicle{n}-from: {e}"))?;
     let (k, method) = crate::fit::kelvin_front(&record)
         .map_err(|e| anyhow::anyhow!("--vehicle{n}-from {}: {e}", file.display()))?;
@@ -829,8 +829,8 @@ impl SynthImpactArgs {
         delta_v: Option<Speed>,
         duration: Option<Duration>,
         crush: Option<Length>,
-    ) -> crate::commands::synth::ModelSpec {
-        crate::commands::synth::ModelSpec {
+    ) -> crate::output::ModelSpec {
+        crate::output::ModelSpec {
             delta_v_mps: delta_v.map(Speed::si),
             v0_mps: self.v0.map(Speed::si),
             duration_s: duration.map(Duration::si),
@@ -843,7 +843,7 @@ impl SynthImpactArgs {
             k1_n_per_m: self.k1.map(Stiffness::si),
             k2_n_per_m: self.k2.map(Stiffness::si),
             damper_n_s_per_m: self.damper.map(DampingCoefficient::si),
-            ..crate::commands::synth::ModelSpec::new(kind)
+            ..crate::output::ModelSpec::new(kind)
         }
     }
 }

@@ -487,6 +487,45 @@ pub fn normalized_spread(curves: &[Vec<NormalizedPoint>]) -> Option<f64> {
     Some(spread)
 }
 
+/// Each clearance (m) with the record's RTTF (s).
+pub type RecordedRttf = Vec<(f64, Option<f64>)>;
+
+/// Reads `file` and reduces it to a [`Record`], with the record's RTTF per
+/// clearance.
+pub fn read_record(
+    file: &std::path::Path,
+    read: &crate::input::ReadOptions,
+    options: &crate::evaluate::EvalOptions,
+) -> anyhow::Result<(Record, RecordedRttf)> {
+    let pulse = crate::evaluate::load(file, read)?;
+    let prepared = crate::evaluate::prepare(pulse.clone(), options)?;
+    let e = crate::evaluate::evaluate(pulse, options)?;
+    let accel = &prepared.pulse.samples_mps2[prepared.zero..];
+    let summary = &prepared.summary;
+    let h = prepared.pulse.sample_period_s;
+    // A pulse whose dv reaches v0 only to within the sampling error (a
+    // sampled shape with dv = v0 exactly loses ~1e-6 of it on the hold) has
+    // no tm in the summary: within 1e-4 of v0, take its largest dv's.
+    let (crush, tm) = match (summary.dynamic_crush_m, summary.t_dynamic_crush_s) {
+        (Some(c), Some(tm)) => (Some(c), Some(tm)),
+        _ if summary.max_delta_v_mps >= prepared.v0 * (1.0 - 1e-4) => {
+            let tm = summary.t_max_delta_v_s;
+            let (_, sled) = integrate(accel, h);
+            let k = ((tm / h).round() as usize).min(sled.len().saturating_sub(1));
+            (Some(prepared.v0 * tm - sled[k]), Some(tm))
+        }
+        _ => (None, None),
+    };
+    let record = Record::new(accel, h, prepared.v0, crush, tm)
+        .map_err(|err| anyhow::anyhow!("{}: {err}", file.display()))?;
+    let recorded = e
+        .clearances
+        .iter()
+        .map(|c| (c.clearance_m, c.rttf_s))
+        .collect();
+    Ok((record, recorded))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

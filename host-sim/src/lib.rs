@@ -27,6 +27,7 @@ pub mod filter;
 pub mod fit;
 pub mod hil;
 pub mod input;
+pub mod output;
 pub mod plot;
 pub mod plugin;
 pub mod pulse;

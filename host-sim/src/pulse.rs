@@ -78,10 +78,10 @@ pub struct RecordedPulse {
     /// ISO-MME `Name of the channel`); empty where the file says nothing
     /// more than [`RecordedPulse::channel`].
     pub channel_description: String,
-    /// How the channel was chosen: `Some` when the vehicle-pulse rule of
-    /// [`crate::input::channel_rule`] picked it among many, `None` when it
-    /// was asked for or is the file's only acceleration.
-    pub channel_place: Option<crate::input::channel_rule::Place>,
+    /// How the channel was chosen: `Some` when the vehicle-pulse rule
+    /// (`input::channel_rule`) picked it among many, `None` when it was
+    /// asked for or is the file's only acceleration.
+    pub channel_place: Option<Place>,
     /// The vehicle the channel is on (EV5 `VEHNO`), where the file says.
     pub vehicle: Option<u32>,
     /// Static (residual) crush, m, where the file states it (EV5
@@ -217,6 +217,36 @@ impl RecordedPulse {
             .iter()
             .find(|(k, _)| k.eq_ignore_ascii_case(key))
             .map(|(_, v)| v.as_str())
+    }
+}
+
+/// Where on the vehicle a record's channel is, in the order of the channel
+/// rule (`input::channel_rule`, which picks the vehicle pulse).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Place {
+    /// The vehicle's centre of gravity.
+    VehicleCg,
+    /// The rear-seat crossmember.
+    RearSeatCrossmember,
+    /// Other occupant-compartment structure (sill, pillar, floor, seat).
+    OccupantCompartment,
+}
+
+impl Place {
+    /// How reports name it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Place::VehicleCg => "vehicle CG",
+            Place::RearSeatCrossmember => "rear-seat crossmember",
+            Place::OccupantCompartment => "occupant-compartment structure",
+        }
+    }
+}
+
+impl std::fmt::Display for Place {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

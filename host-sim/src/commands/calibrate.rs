@@ -53,7 +53,7 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<ExitCode> {
         ),
         OutputFormat::Csv => eprintln!("rttf-sim: calibrated --algorithm {spec}"),
     }
-    crate::commands::score::print(
+    super::score::print(
         &args.matrix,
         &c.scores,
         &summary,

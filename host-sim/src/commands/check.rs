@@ -25,9 +25,9 @@ use std::process::ExitCode;
 use rttf_core::models::{Model, PulseModel, streaming_tolerance_s};
 use serde::Serialize;
 
-use crate::commands::synth::ModelSpec;
 use crate::evaluate::EvalPlan;
 use crate::evaluate::evaluate;
+use crate::output::ModelSpec;
 use crate::pulse::RecordedPulse;
 use crate::report::{self, OutputFormat};
 

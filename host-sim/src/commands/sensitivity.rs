@@ -148,7 +148,7 @@ pub fn table(kind: ModelKind, p: Params, delta: f64, tf: f64) -> anyhow::Result<
                 .map(|(k, v)| format!("{k} {v}"))
                 .collect::<Vec<_>>()
                 .join(", "),
-            crate::commands::synth::flag_of(kind, e)
+            crate::output::flag_of(kind, e)
         )
     })?;
     let rttf = |m: &Model, d: f64, i: f64| m.required_time_to_fire(d, i);
@@ -215,7 +215,7 @@ pub fn run(args: &SensitivityArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> 
     let options = plan.options.clone();
     let (kind, params, file) = match (&args.file, args.params) {
         (Some(file), None) => {
-            let (r, _) = crate::commands::fit::read_record(file, &plan.read, &options)?;
+            let (r, _) = crate::fit::read_record(file, &plan.read, &options)?;
             let p = Params::SpeedCrushTm(r.v0, r.crush, r.tm);
             let kind = args.model.unwrap_or_else(|| {
                 if Kelvin::from_barrier_test(r.v0, r.crush, r.tm).is_ok() {

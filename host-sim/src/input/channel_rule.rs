@@ -27,36 +27,7 @@
 //! channels on the vehicle structure, one per line with their descriptions,
 //! for `--channel`.
 
-use std::fmt;
-
-/// Where on the vehicle a qualifying channel is, in the rule's order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Place {
-    /// The vehicle's centre of gravity.
-    VehicleCg,
-    /// The rear-seat crossmember.
-    RearSeatCrossmember,
-    /// Other occupant-compartment structure (sill, pillar, floor, seat).
-    OccupantCompartment,
-}
-
-impl Place {
-    /// How reports name it.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Place::VehicleCg => "vehicle CG",
-            Place::RearSeatCrossmember => "rear-seat crossmember",
-            Place::OccupantCompartment => "occupant-compartment structure",
-        }
-    }
-}
-
-impl fmt::Display for Place {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
+pub use crate::pulse::Place;
 
 /// The rule in one line, for messages.
 pub const RULE: &str = "vehicle CG X, else rear-seat crossmember X, else sill, B-pillar, floor or seat X; \

@@ -475,12 +475,7 @@ pub fn write(
             .decel_mps2
             .iter()
             .enumerate()
-            .map(|(i, d)| {
-                (
-                    crate::commands::synth::time_text(i as i64, period_s),
-                    -d / G0 + 0.0,
-                )
-            })
+            .map(|(i, d)| (crate::output::time_text(i as i64, period_s), -d / G0 + 0.0))
             .collect();
         let params = vec![
             ("event", e.note.clone()),
@@ -494,7 +489,7 @@ pub fn write(
             .into_iter()
             .filter(|(k, _)| !(*k == "v0_mps" && e.impact_speed_mps == 0.0))
             .collect();
-        crate::commands::synth::write_csv(&ev_dir.join(&e.name), &params, &samples)?;
+        crate::output::write_csv(&ev_dir.join(&e.name), &params, &samples)?;
         w.write_record([
             format!("events/{}", e.name),
             e.mode.to_string(),
