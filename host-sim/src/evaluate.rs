@@ -208,7 +208,7 @@ pub struct Evaluation {
     /// Where the vehicle-pulse rule found the channel (`vehicle-cg`,
     /// `rear-seat-crossmember`, `occupant-compartment`); `null` when it was
     /// asked for or the file has one.
-    pub channel_place: Option<crate::input::channel_rule::Place>,
+    pub channel_place: Option<crate::pulse::Place>,
     /// The vehicle (EV5 `VEHNO`, ISO-MME test object), where the file says.
     pub vehicle: Option<u32>,
     /// Samples in the record (pre-trigger included).
@@ -445,24 +445,6 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     })
 }
 
-/// The velocity change `dv(t)` of SAE J211 accelerations `accel` (m/s^2,
-/// time zero at index 0, period `h`) at time `t` (s), on the first-order
-/// hold the core integrates: `None` outside the record.
-fn delta_v_at(accel: &[f64], h: f64, t: f64) -> Option<f64> {
-    let k = (t / h).floor();
-    if !(t >= 0.0 && k < accel.len() as f64) {
-        return None;
-    }
-    let k = k as usize;
-    let full: f64 = accel[..=k]
-        .windows(2)
-        .map(|w| -0.5 * h * (w[0] + w[1]))
-        .sum();
-    let tau = t - k as f64 * h;
-    let (d_a, d_b) = (-accel[k], -accel.get(k + 1).copied().unwrap_or(accel[k]));
-    Some(full + tau * (d_a + 0.5 * tau * (d_b - d_a) / h))
-}
-
 /// Evaluates `pulse`, and returns the traces too when `traces` is set.
 pub fn evaluate_with_traces(
     pulse: RecordedPulse,
@@ -549,7 +531,9 @@ pub fn evaluate_with_traces(
                 ),
                 None => (estimate(None), estimate(None)),
             };
-            let v_contact = t.and_then(|t| delta_v_at(stream, period, t));
+            let v_contact = t.and_then(|t| {
+                rttf_core::summary::delta_v_at(stream, SignConvention::SaeJ211, period, t)
+            });
             ClearanceReport {
                 v_contact_mps: v_contact,
                 v_contact_ratio: v_contact.map(|v| v / v0),

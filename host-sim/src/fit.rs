@@ -162,24 +162,13 @@ impl Record {
     }
 }
 
-/// `dv` and `s` of SAE J211 accelerations on the first-order hold, exact:
-/// `dv_b = dv_a + h (d_a + d_b)/2`, `s_b = s_a + h dv_a + h^2 (2 d_a + d_b)/6`.
+/// `dv` and `s` of SAE J211 accelerations (m/s^2, period `h` s) at each
+/// sample on the first-order hold: the core's
+/// [`hold_states`](rttf_core::summary::hold_states).
 pub fn integrate(accel: &[f64], h: f64) -> (Vec<f64>, Vec<f64>) {
-    let mut dv = Vec::with_capacity(accel.len());
-    let mut s = Vec::with_capacity(accel.len());
-    let (mut v, mut x) = (0.0_f64, 0.0_f64);
-    if !accel.is_empty() {
-        dv.push(0.0);
-        s.push(0.0);
-    }
-    for w in accel.windows(2) {
-        let (da, db) = (-w[0], -w[1]);
-        x += h * v + h * h * (2.0 * da + db) / 6.0;
-        v += 0.5 * h * (da + db);
-        dv.push(v);
-        s.push(x);
-    }
-    (dv, s)
+    rttf_core::summary::hold_states(accel, rttf_core::SignConvention::SaeJ211, h)
+        .map(|st| (st.delta_v_mps, st.travel_m))
+        .unzip()
 }
 
 /// One fitted model.

@@ -55,9 +55,12 @@
 //! dv(t2) / (t2 - t1)`, in m/s^2 ([`Olc::olc_g`] in g); it does not need `v0`.
 //! For a constant deceleration `A` up to `t2` it is `A 300/235 = (60/47) A`.
 
+mod hold;
 mod olc;
 mod scan;
 mod segment;
+
+pub use hold::{HoldState, HoldStates, delta_v_at, hold_states};
 
 use scan::summarize_with;
 
