@@ -357,15 +357,6 @@ impl Prepared {
 pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepared, EvalError> {
     let file = pulse.source.display().to_string();
     let mut warnings = std::mem::take(&mut pulse.warnings);
-    if options.clearances_m.is_empty() || options.clearances_m.len() > MAX_CLEARANCES {
-        return Err(config_error(
-            &file,
-            format!(
-                "1 to {MAX_CLEARANCES} clearances, not {}",
-                options.clearances_m.len()
-            ),
-        ));
-    }
     if options.remove_bias {
         match pulse.remove_bias_pre_trigger() {
             BiasRemoval::Removed { bias_mps2, samples } => warnings.push(format!(
@@ -377,7 +368,16 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
             }
         }
     }
-    filter_pulse(&mut pulse, options.cfc).map_err(|e| config_error(&file, e.to_string()))?;
+    if let Some(w) = options.cfc.and_then(|f| f.class_warning()) {
+        warnings.push(w);
+    }
+    let period = pulse.sample_period_s;
+    filter_pulse(&mut pulse, options.cfc).map_err(|e| {
+        let text = options
+            .cfc
+            .map_or_else(|| e.to_string(), |f| f.error_text(period, e));
+        config_error(&file, text)
+    })?;
     let pulse_v0 = pulse.v0_mps;
     let zero = pulse
         .index_of_time_zero()
@@ -426,9 +426,18 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     if v0 > 0.0 {
         config = config.with_impact_speed(v0 as f32);
     }
-    config
-        .validate()
-        .map_err(|e| config_error(&file, e.to_string()))?;
+    // The core's check is the one check of the clearances (their count
+    // included); the message adds what was asked.
+    config.validate().map_err(|e| {
+        let text = match e {
+            rttf_core::ConfigError::TooManyClearances => format!(
+                "{e}: at most {MAX_CLEARANCES}, not {}",
+                options.clearances_m.len()
+            ),
+            e => e.to_string(),
+        };
+        config_error(&file, text)
+    })?;
     let fire_step = options
         .fire_at_s
         .map(|t| (t / period - 1e-9).ceil().max(0.0) as usize);
@@ -504,7 +513,10 @@ pub fn evaluate_with_traces(
     if let Some(t) = options.fire_at_s
         && fire_step.is_some_and(|n| n >= stream.len())
     {
-        warnings.push(format!("--fire-at {t} s is after the end of the record"));
+        warnings.push(format!(
+            "--fire-at {} s is after the end of the record",
+            crate::quantity::readable(t)
+        ));
     }
 
     let models = summary

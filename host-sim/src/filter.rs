@@ -61,6 +61,60 @@ impl CfcFilter {
     }
 }
 
+/// The channel frequency classes SAE J211-1 defines, Hz.
+pub const J211_CLASSES_HZ: [f64; 4] = [60.0, 180.0, 600.0, 1000.0];
+
+impl CfcFilter {
+    /// A warning when the class is not one SAE J211-1 defines (the filter is
+    /// still applied at the frequency asked), `None` for 60, 180, 600, 1000.
+    pub fn class_warning(&self) -> Option<String> {
+        let hz = self.class.hz();
+        (!J211_CLASSES_HZ.contains(&hz)).then(|| {
+            format!(
+                "CFC {} is not a class SAE J211-1 defines (60, 180, 600, 1000): filtered at it as asked",
+                crate::quantity::readable(hz)
+            )
+        })
+    }
+
+    /// The highest class this filter's design allows at a sample period
+    /// (s): the design frequency must stay below
+    /// [`MAX_DESIGN_TO_NYQUIST`](rttf_core::cfc::MAX_DESIGN_TO_NYQUIST) of
+    /// the Nyquist frequency.
+    pub fn highest_class_hz(&self, sample_period_s: f64) -> f64 {
+        rttf_core::cfc::MAX_DESIGN_TO_NYQUIST * 0.5 / sample_period_s / self.variant.factor()
+    }
+
+    /// Why this filter cannot be applied at a sample period (s), for
+    /// people: the class, the rate, the highest class the rate allows, and
+    /// the classes J211 defines.
+    pub fn error_text(&self, sample_period_s: f64, e: CfcError) -> String {
+        match e {
+            CfcError::NearNyquist => {
+                let highest = self.highest_class_hz(sample_period_s);
+                let fitting: Vec<String> = J211_CLASSES_HZ
+                    .iter()
+                    .filter(|&&c| c <= highest)
+                    .map(|c| c.to_string())
+                    .collect();
+                format!(
+                    "CFC {} cannot be realised at {} Hz: its design frequency ({} Hz) must be below 90 % of the Nyquist frequency, so the highest class at this rate is CFC {}; SAE J211-1 defines 60, 180, 600, 1000{}",
+                    crate::quantity::readable(self.class.hz()),
+                    crate::quantity::readable(1.0 / sample_period_s),
+                    crate::quantity::readable(self.class.hz() * self.variant.factor()),
+                    highest.floor(),
+                    if fitting.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({} at this rate)", fitting.join(", "))
+                    }
+                )
+            }
+            e => e.to_string(),
+        }
+    }
+}
+
 /// Parses a `--cfc` value: `none` (no filter), a class `60`, `180`, `600`,
 /// `1000` or any positive frequency in Hz, optionally written `cfc180`, and
 /// optionally prefixed `iso:` / `j211:` for the design factor (default J211).

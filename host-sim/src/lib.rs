@@ -17,9 +17,14 @@
 //!   algorithm (QEMU, serial, TCP, loopback), device against host.
 //! * [`plugin`]: fire algorithms from C shared libraries
 //!   (`ffi/include/rttf_algorithm.h`), as [`rttf_core::sensing::FireAlgorithm`].
-//! * [`cli`], [`commands`]: the `rttf-sim` command line, one module per
-//!   subcommand; [`quantity`]: values with units (`127mm`, `14mph`).
+//! * [`output`]: the pulse files the host writes (CSV, ISO-MME, EV5) and
+//!   the model parameters recorded in them.
+//! * [`cli`], [`commands`], [`args`]: the `rttf-sim` command line: the
+//!   `Command` enum, one module per subcommand with its arguments, and the
+//!   argument groups they share; [`quantity`]: values with units (`127mm`,
+//!   `14mph`) and numbers for people ([`quantity::readable`]).
 
+pub mod args;
 pub mod cli;
 pub mod commands;
 pub mod evaluate;

@@ -218,9 +218,49 @@ quantity!(
     DampingCoefficient, "damping coefficient", "Ns/m, N*s/m, kNs/m, kN*s/m", "20kNs/m", DAMPING
 );
 
+/// A number as text output shows it to people: at most 6 significant
+/// digits, no trailing zeros, no exponent, no `-0` (`12500`, not
+/// `12500.000000000002`; `0.0002`, not `0.0001999999999999988`). The one
+/// formatting rule for numbers the text reports print without a fixed
+/// precision.
+pub fn readable(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    const DIGITS: i32 = 6;
+    let magnitude = x.abs().log10().floor() as i32;
+    let decimals = usize::try_from(DIGITS - 1 - magnitude).unwrap_or(0);
+    let s = format!("{x:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s.as_str()
+    };
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
 impl fmt::Display for Length {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{:.1} mm", self.0 * 1e3)
+        write!(f, "{}mm", readable(self.0 * 1e3))
+    }
+}
+
+impl fmt::Display for Duration {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}ms", readable(self.0 * 1e3))
+    }
+}
+
+impl fmt::Display for Speed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}m/s", readable(self.0))
     }
 }
 
@@ -251,6 +291,24 @@ mod tests {
             "300 N*s/m".parse::<DampingCoefficient>().unwrap().si(),
             300.0
         );
+    }
+
+    /// Rounding noise is gone and the value reads back (independent values
+    /// written out by hand).
+    #[test]
+    fn readable_numbers_and_displays_that_parse_back() {
+        assert_eq!(readable(1.0 / 8.0e-5), "12500");
+        assert_eq!(readable(0.0001999999999999988), "0.0002");
+        assert_eq!(readable(-0.0), "0");
+        assert_eq!(readable(-1.0e-12), "-0.000000000001");
+        assert_eq!(readable(18.2391234), "18.2391");
+        assert_eq!(readable(1234567.0), "1234567");
+        let c = Length(f64::from(0.127_f32));
+        assert_eq!(c.to_string(), "127mm");
+        assert_eq!(c.to_string().parse::<Length>().unwrap().si(), 0.127);
+        assert_eq!(Duration(f64::from(0.030_f32)).to_string(), "30ms");
+        assert_eq!(Speed(f64::from(3.7_f32)).to_string(), "3.7m/s");
+        assert_eq!("3.7m/s".parse::<Speed>().unwrap().si(), 3.7);
     }
 
     #[test]

@@ -140,7 +140,7 @@ fn csv_unknown_channel_lists_the_columns() {
         Some("accel_z"),
         "halfsine_2khz.csv",
         Some(7),
-        "no channel matches \"accel_z\"; available: time_s, accel_x_g, accel_y_g",
+        "no channel matches \"accel_z\"; the channels here:\n  time_s\n  accel_x_g\n  accel_y_g",
     );
     assert!(matches!(e.kind, InputErrorKind::UnknownChannel { .. }));
 }
@@ -289,7 +289,7 @@ fn isomme_bad_inputs() {
         Some("10VEHCCG0000ACZ?"),
         "Channel/T001.chn",
         None,
-        "available: 001 10VEHCCG0000ACXP  Vehicle CG acceleration X, 002 10VEHCCG0000ACYP  Vehicle CG acceleration Y, 003 11HEAD0000H3ACXA  Driver head acceleration X",
+        "the channels here:\n  001 10VEHCCG0000ACXP  Vehicle CG acceleration X\n  002 10VEHCCG0000ACYP  Vehicle CG acceleration Y\n  003 11HEAD0000H3ACXA  Driver head acceleration X",
     );
     assert!(matches!(e.kind, InputErrorKind::UnknownChannel { .. }));
 
@@ -379,7 +379,7 @@ fn ev5_bad_inputs() {
         Some("AC HEAD"),
         "01234.EV5",
         None,
-        "available: 001 AC CG VEHICLE CG XG  FIXTURE, 002 AC LRS LEFT REAR SILL XG  FIXTURE, 003 VE CG VEHICLE CG XG  FIXTURE",
+        "the channels here:\n  001 AC CG VEHICLE CG XG  FIXTURE\n  002 AC LRS LEFT REAR SILL XG  FIXTURE\n  003 VE CG VEHICLE CG XG  FIXTURE",
     );
 
     // A short INSTRUMENTATION record.

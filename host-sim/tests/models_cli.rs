@@ -6,16 +6,11 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
 mod common;
-use common::recorded;
-
-fn sim() -> Command {
-    Command::cargo_bin("rttf-sim").unwrap()
-}
+use common::{json, recorded, sim};
 
 fn f(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
@@ -23,20 +18,6 @@ fn f(v: &Value) -> f64 {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-/// `rttf-sim ARGS --format json`, one value per line.
-fn json(args: &[&str]) -> Vec<Value> {
-    let out = sim()
-        .args(args)
-        .args(["--format", "json"])
-        .assert()
-        .success();
-    String::from_utf8(out.get_output().stdout.clone())
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
 }
 
 /// `rttf-sim synth ARGS -o DIR/NAME`, the path written.
@@ -719,7 +700,7 @@ fn sensitivity_names_missing_or_bad_parameters() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains(
-            "kelvin from v0_mps 15.6464, crush_m 0.9, tm_s 0.075 (--crush/--tm): tc/tm = C/(v0 tm) must lie in (0.368, 0.637]",
+            "kelvin from --v0 15.6464 m/s, --crush 900 mm, --tm 75 ms (--crush/--tm): tc/tm = C/(v0 tm) must lie in (0.368, 0.637]",
         ));
 }
 

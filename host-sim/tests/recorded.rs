@@ -13,7 +13,6 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
 use rttf_core::cfc::CfcClass;
 use rttf_core::units::G0;
 use rttf_sim::filter::{CfcFilter, filter_pulse};
@@ -23,29 +22,11 @@ use rttf_sim::pulse::BiasRemoval;
 use serde_json::Value;
 
 mod common;
-use common::recorded;
+use common::{json, recorded, sim};
 
 const IIHS: &str = "iihs_CEP1705_2017_honda_accord_small_overlap_passenger_ACXD.csv";
 const CAMRY: &str = "nhtsa-10146-camry-2018-ncap/v10146.EV5";
 const NEON: &str = "nhtsa-2320-neon-1996-ncap/v02320tsv.078";
-
-fn sim() -> Command {
-    Command::cargo_bin("rttf-sim").unwrap()
-}
-
-/// `rttf-sim ARGS --format json`, one value per line.
-fn json(args: &[&str]) -> Vec<Value> {
-    let out = sim()
-        .args(args)
-        .args(["--format", "json"])
-        .assert()
-        .success();
-    String::from_utf8(out.get_output().stdout.clone())
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
-}
 
 fn f(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
@@ -456,7 +437,7 @@ fn batch_and_check_take_the_whole_folder() {
         text.lines()
             .next()
             .unwrap()
-            .ends_with("v_contact_mps,v_contact_ratio,clearance_crush_ratio,error")
+            .ends_with("v_contact_mps,v_contact_ratio,clearance_crush_ratio,error,warnings")
     );
     assert_eq!(text.lines().count(), 4);
 

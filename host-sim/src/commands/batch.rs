@@ -26,6 +26,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::args::EvalArgs;
 use crate::evaluate::EvalPlan;
 use crate::evaluate::{EvalOptions, Evaluation, evaluate_with_traces};
 use crate::input::walk::{Collected, collect};
@@ -76,6 +77,46 @@ fn one(
             file: file.display().to_string(),
             error: format!("{err:#}"),
         },
+    }
+}
+
+/// `rttf-sim batch`: every pulse file under the paths, in parallel.
+#[derive(Debug, clap::Args)]
+pub struct BatchCli {
+    /// Files or folders (searched recursively).
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    /// Evaluation options.
+    #[command(flatten)]
+    pub eval: EvalArgs,
+    /// Worker threads (default: all cores).
+    #[arg(long, short = 'j')]
+    pub jobs: Option<usize>,
+    /// Summary file: `.csv` or `.json` (default: CSV on standard output).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Write one SVG plot per file into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Only read and validate the files (no filter, no evaluation): the
+    /// baseline the benchmark compares evaluation against.
+    #[arg(long, conflicts_with = "plot")]
+    pub parse_only: bool,
+}
+
+impl BatchCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(
+            &self.paths,
+            &self.eval.plan(),
+            &BatchOutput {
+                jobs: self.jobs,
+                out: self.out.as_deref(),
+                plot: self.plot.as_deref(),
+                parse_only: self.parse_only,
+            },
+        )
     }
 }
 
@@ -139,19 +180,29 @@ pub fn run_collected(
     let Collected {
         files,
         skipped,
+        metadata,
+        repeated,
         failed: unwalked,
     } = found;
-    if !skipped.is_empty() {
-        let names: Vec<String> = skipped
-            .iter()
-            .take(5)
-            .map(|p| p.display().to_string())
-            .collect();
+    if !repeated.is_empty() {
         eprintln!(
-            "rttf-sim: passed over {} files that are not pulse files by extension ({}{})",
+            "rttf-sim: {} given more than once, taken once: {}",
+            repeated.len(),
+            shown(&repeated)
+        );
+    }
+    if !metadata.is_empty() {
+        eprintln!(
+            "rttf-sim: passed over {} NHTSA metadata archives (vNNNNNjson.zip: the test's description, no pulse): {}",
+            metadata.len(),
+            shown(&metadata)
+        );
+    }
+    if !skipped.is_empty() {
+        eprintln!(
+            "rttf-sim: passed over {} files that are not pulse files by extension ({})",
             skipped.len(),
-            names.join(", "),
-            if skipped.len() > 5 { ", ..." } else { "" }
+            shown(&skipped)
         );
     }
     if files.is_empty() && unwalked.is_empty() {
@@ -208,7 +259,7 @@ pub fn run_collected(
         w.write_all(b"\n")?;
         done
     } else {
-        writeln!(w, "{},error", report::CSV_HEADER)?;
+        writeln!(w, "{},error,warnings", report::CSV_HEADER)?;
         evaluate_all(&work, &pool, &bar, &context, &mut |_, rows| {
             Ok(w.write_all(rows.as_bytes())?)
         })?
@@ -231,6 +282,20 @@ pub fn run_collected(
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// The first five paths, and `...` after them.
+fn shown(paths: &[PathBuf]) -> String {
+    let names: Vec<String> = paths
+        .iter()
+        .take(5)
+        .map(|p| p.display().to_string())
+        .collect();
+    format!(
+        "{}{}",
+        names.join(", "),
+        if paths.len() > 5 { ", ..." } else { "" }
+    )
 }
 
 /// What every file of a batch is read and evaluated with.
@@ -332,23 +397,24 @@ fn parse(file: &Path, read: &ReadOptions) -> BatchItem {
     }
 }
 
-/// One file's rows of the CSV summary (under `CSV_HEADER,error`): the
-/// `evaluate --format csv` rows, or a row with its error in the `error`
+/// One file's rows of the CSV summary (under `CSV_HEADER,error,warnings`):
+/// the `evaluate --format csv` rows with the file's warnings (joined by
+/// `; `) in the `warnings` column, or a row with its error in the `error`
 /// column.
 fn summary_rows(item: &BatchItem) -> String {
     let columns = report::CSV_HEADER.split(',').count();
     let mut s = String::new();
     match item {
         BatchItem::Ok(e) => {
+            let warnings = report::quote(&e.warnings.join("; "));
             for row in report::csv_rows(e).lines() {
-                s.push_str(row);
-                s.push_str(",\n");
+                let _ = writeln!(s, "{row},,{warnings}");
             }
         }
         BatchItem::Parsed { file, samples } => {
             let _ = writeln!(
                 s,
-                "{},,{samples}{},",
+                "{},,{samples}{},,",
                 report::quote(file),
                 ",".repeat(columns - 3)
             );
@@ -357,7 +423,7 @@ fn summary_rows(item: &BatchItem) -> String {
             s.push_str(&report::quote(file));
             s.push_str(&",".repeat(columns));
             s.push_str(&report::quote(error));
-            s.push('\n');
+            s.push_str(",\n");
         }
     }
     s

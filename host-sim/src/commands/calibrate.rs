@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use rttf_core::sensing::Algorithm;
 
+use crate::args::{ScorecardArgs, parse_algorithm_arg};
 use crate::report::OutputFormat;
 use crate::scorecard::ScoreOptions;
 use crate::scorecard::report::Summary;
@@ -23,6 +24,32 @@ pub struct CalibrateArgs {
     pub format: OutputFormat,
     /// Folder for the SVG scatter.
     pub plot: Option<PathBuf>,
+}
+
+/// `rttf-sim calibrate`: a built-in algorithm's thresholds chosen over a
+/// matrix.
+#[derive(Debug, clap::Args)]
+pub struct CalibrateCli {
+    /// The matrix and scoring options.
+    #[command(flatten)]
+    pub card: ScorecardArgs,
+    /// The algorithm: `NAME[:k=v,...]`; given parameters that are not
+    /// calibrated keep their values.
+    #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg)]
+    pub algorithm: Algorithm,
+}
+
+impl CalibrateCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(&CalibrateArgs {
+            options: self.card.options()?,
+            matrix: self.card.matrix,
+            algorithm: self.algorithm,
+            format: self.card.format.into(),
+            plot: self.card.plot,
+        })
+    }
 }
 
 /// Runs `calibrate`: prints the parameters, then their scorecard (exit 1

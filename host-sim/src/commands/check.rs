@@ -25,6 +25,7 @@ use std::process::ExitCode;
 use rttf_core::models::{Model, PulseModel, streaming_tolerance_s};
 use serde::Serialize;
 
+use crate::args::{EvalArgs, TextOrJson};
 use crate::evaluate::EvalPlan;
 use crate::evaluate::evaluate;
 use crate::output::ModelSpec;
@@ -124,6 +125,37 @@ enum Reference {
     Model,
     /// The closed form of the record's own samples (`--closed-form`).
     Record,
+}
+
+/// `rttf-sim check`: the streamed result against the closed form.
+#[derive(Debug, clap::Args)]
+pub struct CheckCli {
+    /// Pulse files.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Evaluation options.
+    #[command(flatten)]
+    pub eval: EvalArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = TextOrJson::Text)]
+    pub format: TextOrJson,
+    /// Judge every file: one without a synth model against the closed
+    /// form of its own samples (the exact double integral of the
+    /// first-order hold, in f64).
+    #[arg(long)]
+    pub closed_form: bool,
+}
+
+impl CheckCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(
+            &self.files,
+            &self.eval.plan(),
+            self.format.into(),
+            self.closed_form,
+        )
+    }
 }
 
 /// Checks each file; exit 1 when a check fails, 2 when a file cannot be

@@ -3,10 +3,42 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use crate::args::{EvalArgs, FormatArg};
 use crate::evaluate::EvalPlan;
 use crate::evaluate::evaluate_with_traces;
 use crate::plot;
 use crate::report::{self, OutputFormat};
+
+/// `rttf-sim evaluate`: pulse files, their RTTF per clearance, pulse
+/// summary and closed-form estimates.
+#[derive(Debug, clap::Args)]
+pub struct EvaluateCli {
+    /// Pulse files: CSV, ISO-MME test folders or .mme files (or .zip),
+    /// NHTSA EV5 headers.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Evaluation options.
+    #[command(flatten)]
+    pub eval: EvalArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = FormatArg::Text)]
+    pub format: FormatArg,
+    /// Write one SVG plot per file into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+}
+
+impl EvaluateCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(
+            &self.files,
+            &self.eval.plan(),
+            self.format.into(),
+            self.plot.as_deref(),
+        )
+    }
+}
 
 /// Evaluates each file and prints its report; a file that cannot be read
 /// or evaluated is reported on standard error and the exit status is 2.

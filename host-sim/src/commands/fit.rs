@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use rttf_core::models::{ModelKind, PulseModel};
 use serde::Serialize;
 
+use crate::args::{CriterionArgs, RecordArgs, TextOrJson, parse_model};
 use crate::evaluate::EvalOptions;
 use crate::evaluate::EvalPlan;
 use crate::fit::{
@@ -154,6 +155,52 @@ pub fn fit_file(
     })
 }
 
+/// `rttf-sim fit` options.
+#[derive(Debug, clap::Args)]
+pub struct FitCli {
+    /// Recorded pulse files (several tests of one vehicle for
+    /// `--normalized`).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Model to fit; repeat for several (default: sine, esw, tesw, kelvin,
+    /// maxwell, halfsine, haversine, front-triangle, rear-triangle).
+    #[arg(long, value_name = "MODEL", value_parser = parse_model)]
+    pub model: Vec<ModelKind>,
+    /// The chapter's normalized view: x/c against p = t/tc per file, and
+    /// the largest spread between the files' curves.
+    #[arg(long)]
+    pub normalized: bool,
+    /// Write `<stem>_fit.svg` per file (and `normalized.svg`) here.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Clearances and inflation time.
+    #[command(flatten)]
+    pub criterion: CriterionArgs,
+    /// How each record is read (v0, channel, filter, ...).
+    #[command(flatten)]
+    pub record: RecordArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = TextOrJson::Text)]
+    pub format: TextOrJson,
+}
+
+impl FitCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        let plan = self.record.plan(Some(&self.criterion), None);
+        run(
+            &FitArgs {
+                files: self.files,
+                models: self.model,
+                normalized: self.normalized,
+                plot: self.plot,
+                format: self.format.into(),
+            },
+            &plan,
+        )
+    }
+}
+
 /// Runs `fit`; exit 2 when a file cannot be read or fitted.
 pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     let options = plan.options.clone();
@@ -282,7 +329,7 @@ fn print_text(r: &FileFit) {
                     "ratio" => format!("r {v:.3}"),
                     "delta_v_mps" => format!("dv {v:.2} m/s"),
                     "duration_s" => format!("T {:.2} ms", v * 1e3),
-                    _ => format!("{k} {v}"),
+                    _ => format!("{k} {}", crate::quantity::readable(v)),
                 }
             })
             .collect();

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use crate::quantity::{Duration, Frequency, Length, Speed};
 use crate::scorecard::standard::{self, BarrierSource, Vehicle};
 
 /// The vehicle of a matrix.
@@ -50,6 +51,77 @@ pub struct MatrixArgs {
     pub duration_s: f64,
 }
 
+/// `rttf-sim matrix`: a synthetic test matrix of one vehicle.
+#[derive(Debug, clap::Args)]
+pub struct MatrixCli {
+    /// Output folder: DIR/matrix.csv and DIR/events/*.csv.
+    #[arg(short, long, value_name = "DIR")]
+    pub output: PathBuf,
+    /// The vehicle's barrier test: impact speed (with --crush and --tm).
+    #[arg(long, value_name = "SPEED", requires_all = ["crush", "tm"], conflicts_with = "frequency")]
+    pub v0: Option<Speed>,
+    /// The barrier test's dynamic crush.
+    #[arg(long, value_name = "LEN", requires = "v0")]
+    pub crush: Option<Length>,
+    /// The barrier test's time of dynamic crush.
+    #[arg(long, value_name = "DUR", requires = "v0")]
+    pub tm: Option<Duration>,
+    /// Structure: natural frequency of the front structure (with --damping).
+    #[arg(long, value_name = "FREQ", requires = "damping")]
+    pub frequency: Option<Frequency>,
+    /// Structure: damping factor, 0 to 1.
+    #[arg(long, value_name = "Z", requires = "frequency")]
+    pub damping: Option<f64>,
+    /// Restitution at 35 mph (default: the NHTSA 10146 test's 0.158, or
+    /// the --from file's).
+    #[arg(long, value_name = "E")]
+    pub restitution: Option<f64>,
+    /// Restitution at 8 mph (an assumption: low-speed tests rebound more).
+    #[arg(long, value_name = "E", default_value_t = standard::LOW_SPEED_RESTITUTION)]
+    pub low_speed_restitution: f64,
+    /// Scale this recorded barrier pulse by speed (linear structure,
+    /// a' = (v'/v) a) for the barrier events, instead of the model.
+    #[arg(long, value_name = "FILE")]
+    pub from: Option<PathBuf>,
+    /// The --from file's impact speed (default: the file's).
+    #[arg(long, value_name = "SPEED", requires = "from")]
+    pub from_v0: Option<Speed>,
+    /// Sample rate.
+    #[arg(long, value_name = "FREQ", default_value = "10kHz")]
+    pub rate: Frequency,
+    /// Record length of each event.
+    #[arg(long, value_name = "DUR", default_value = "300ms")]
+    pub duration: Duration,
+}
+
+impl MatrixCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        let vehicle = match (self.v0, self.crush, self.tm, self.frequency, self.damping) {
+            (Some(v), Some(c), Some(t), _, _) => VehicleSpec::Barrier {
+                v0_mps: v.si(),
+                crush_m: c.si(),
+                tm_s: t.si(),
+            },
+            (_, _, _, Some(f), Some(z)) => VehicleSpec::Structure {
+                frequency_hz: f.si(),
+                damping: z,
+            },
+            _ => VehicleSpec::Default,
+        };
+        run(&MatrixArgs {
+            output: self.output,
+            vehicle,
+            from: self.from,
+            from_v0_mps: self.from_v0.map(Speed::si),
+            restitution: self.restitution,
+            low_speed_restitution: self.low_speed_restitution,
+            rate_hz: self.rate.si(),
+            duration_s: self.duration.si(),
+        })
+    }
+}
+
 /// Runs `matrix`.
 pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
     if !(args.rate_hz.is_finite() && (1_000.0..=100_000.0).contains(&args.rate_hz)) {
@@ -83,7 +155,11 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
             damping,
         } => (
             Vehicle::from_structure(frequency_hz, damping, e)?,
-            format!("structure: f {frequency_hz} Hz, z {damping}"),
+            format!(
+                "structure: f {} Hz, z {}",
+                crate::quantity::readable(frequency_hz),
+                crate::quantity::readable(damping)
+            ),
         ),
     };
     let barriers = match &args.from {
@@ -139,7 +215,7 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
         path.display(),
         events.len(),
         samples,
-        args.rate_hz
+        crate::quantity::readable(args.rate_hz)
     );
     Ok(ExitCode::SUCCESS)
 }

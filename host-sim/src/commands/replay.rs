@@ -26,6 +26,7 @@ use anyhow::Context as _;
 use rttf_core::sensing::Algorithm;
 use rttf_link::{EvaluatorApp, IoTransport, Loopback, Transport};
 
+use crate::args::{EvalArgs, TextOrJson};
 use crate::evaluate::{EvalPlan, prepare};
 use crate::hil::{HilOptions, connect_tcp, replay_prepared, start_qemu};
 pub use crate::hil::{REPLAY_CLEARANCES, ReplayReport};
@@ -134,6 +135,90 @@ fn print(r: &ReplayReport, format: OutputFormat) -> anyhow::Result<()> {
         }
     );
     Ok(())
+}
+
+/// `rttf-sim replay` options.
+#[derive(Debug, clap::Args)]
+pub struct ReplayCli {
+    /// Pulse files.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Boot this firmware ELF in QEMU (mps2-an386) and replay over its UART.
+    #[arg(long, value_name = "FIRMWARE_ELF", group = "device")]
+    pub qemu: Option<PathBuf>,
+    /// Replay over this serial port.
+    #[arg(long, value_name = "PORT", group = "device")]
+    pub serial: Option<String>,
+    /// Serial baud rate.
+    #[arg(long, default_value_t = 115_200)]
+    pub baud: u32,
+    /// Replay to a device listening on this TCP address.
+    #[arg(long, value_name = "ADDR", group = "device")]
+    pub tcp: Option<String>,
+    /// Replay to an in-process software device (the core behind the link).
+    #[arg(long, group = "device")]
+    pub loopback: bool,
+    /// Send a frame, wait for its status (deterministic; the default).
+    #[arg(long, conflicts_with = "realtime")]
+    pub lockstep: bool,
+    /// Pace the frames at the file's sample rate.
+    #[arg(long)]
+    pub realtime: bool,
+    /// Samples per frame (1 to 32).
+    #[arg(long, default_value_t = 16)]
+    pub block: usize,
+    /// Evaluation options.
+    #[command(flatten)]
+    pub eval: EvalArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = TextOrJson::Text)]
+    pub format: TextOrJson,
+    /// The fire algorithm the device runs (and the host beside it):
+    /// `NAME[:k=v,...]`, NAME one of dv-gate, window, predicted, immunity,
+    /// vt-boundary, combined, values with units
+    /// (`window:window=10ms,threshold=1.5m/s`). Its
+    /// latched decision drives the device's fire line.
+    #[arg(long, value_name = "NAME[:k=v,...]")]
+    pub algorithm: Option<String>,
+}
+
+impl ReplayCli {
+    /// The plain options of [`run`].
+    pub fn to_args(&self) -> anyhow::Result<ReplayArgs> {
+        let device = match (&self.qemu, &self.serial, &self.tcp, self.loopback) {
+            (Some(elf), _, _, _) => Device::Qemu(elf.clone()),
+            (_, Some(port), _, _) => Device::Serial {
+                port: port.clone(),
+                baud: self.baud,
+            },
+            (_, _, Some(addr), _) => Device::Tcp(addr.clone()),
+            (_, _, _, true) => Device::Loopback,
+            _ => anyhow::bail!(
+                "replay needs a device: --qemu ELF, --serial PORT, --tcp ADDR or --loopback"
+            ),
+        };
+        let algorithm = match &self.algorithm {
+            Some(spec) => Some(
+                crate::hil::parse_algorithm(spec)
+                    .map_err(|e| anyhow::anyhow!("--algorithm: {e}"))?,
+            ),
+            None => None,
+        };
+        Ok(ReplayArgs {
+            files: self.files.clone(),
+            device,
+            realtime: self.realtime,
+            block: self.block,
+            plan: self.eval.plan(),
+            format: self.format.into(),
+            algorithm,
+        })
+    }
+
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(&self.to_args()?)
+    }
 }
 
 /// Runs the replay; exit 1 when a device disagrees with the host.

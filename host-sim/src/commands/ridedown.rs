@@ -40,6 +40,39 @@ pub struct RidedownReport {
     pub ridedown_efficiency: f64,
 }
 
+/// `rttf-sim ridedown`: the restrained occupant under an ESW pulse.
+#[derive(Debug, clap::Args)]
+pub struct RidedownCli {
+    /// Velocity change (the impact speed v0).
+    #[arg(long, value_name = "SPEED")]
+    pub delta_v: crate::quantity::Speed,
+    /// ESW duration tm.
+    #[arg(long, value_name = "DUR")]
+    pub duration: crate::quantity::Duration,
+    /// Restraint slack (free travel before the restraint acts).
+    #[arg(long, value_name = "LEN")]
+    pub slack: crate::quantity::Length,
+    /// Restraint natural frequency.
+    #[arg(long, value_name = "FREQ")]
+    pub frequency: crate::quantity::Frequency,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = crate::args::TextOrJson::Text)]
+    pub format: crate::args::TextOrJson,
+}
+
+impl RidedownCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(
+            self.delta_v.si(),
+            self.duration.si(),
+            self.slack.si(),
+            self.frequency.si(),
+            self.format.into(),
+        )
+    }
+}
+
 /// Computes and prints the ridedown report.
 pub fn run(
     v0: f64,

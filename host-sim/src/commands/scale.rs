@@ -15,7 +15,9 @@ use anyhow::Context as _;
 use rttf_core::models::scaling::{scale_pulse, scaled_pulse_len};
 use rttf_core::units::G0;
 
+use crate::args::RecordArgs;
 use crate::evaluate::EvalPlan;
+use crate::quantity::Speed;
 
 /// The warning `scale` prints and records.
 pub const LINEAR_WARNING: &str = "scaled on the assumption of a linear structure (a' = (v'/v) a(t/sqrt(r)) / sqrt(r)); a real structure is not linear: use it for what-if studies, not in place of a test";
@@ -33,10 +35,47 @@ pub struct ScaleArgs {
     pub output: PathBuf,
 }
 
+/// `rttf-sim scale` options.
+#[derive(Debug, clap::Args)]
+pub struct ScaleCli {
+    /// The recorded pulse.
+    pub file: PathBuf,
+    /// Test weight ratio m'/m.
+    #[arg(long, value_name = "R")]
+    pub mass_ratio: Option<f64>,
+    /// The new impact speed (the record's is its file's, or --v0).
+    #[arg(long, value_name = "SPEED")]
+    pub speed: Option<Speed>,
+    /// Output CSV.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// How to read the record (--v0, --channel, --cfc, ...).
+    #[command(flatten)]
+    pub record: RecordArgs,
+}
+
+impl ScaleCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        let plan = self.record.plan(None, None);
+        run(
+            &ScaleArgs {
+                file: self.file,
+                mass_ratio: self.mass_ratio,
+                speed_mps: self.speed.map(Speed::si),
+                output: self.output,
+            },
+            &plan,
+        )
+    }
+}
+
 /// Writes the scaled pulse.
 pub fn run(args: &ScaleArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     if args.mass_ratio.is_none() && args.speed_mps.is_none() {
-        anyhow::bail!("scale: give --mass-ratio R and/or --speed SPEED");
+        anyhow::bail!(
+            "scale: give --mass-ratio R (test weight ratio m'/m), --speed SPEED (the new impact speed), or both"
+        );
     }
     let options = plan.options.clone();
     let pulse = crate::evaluate::load(&args.file, &plan.read)?;

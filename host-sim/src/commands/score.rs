@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use crate::args::{ScorecardArgs, parse_algorithm_arg};
 use crate::report::OutputFormat;
 use crate::scorecard::report::{self, Summary};
 use crate::scorecard::run::{FireSource, ScoreOptions, score_matrix};
@@ -47,6 +48,56 @@ pub fn print(
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// `rttf-sim score`: fire times judged over a vehicle's test matrix.
+#[derive(Debug, clap::Args)]
+pub struct ScoreCli {
+    /// The matrix and scoring options.
+    #[command(flatten)]
+    pub card: ScorecardArgs,
+    /// Fire times from a built-in algorithm: `NAME[:k=v,...]` (dv-gate,
+    /// window, predicted, immunity, vt-boundary, combined), values with
+    /// units (`window=10ms`);
+    /// with `--qemu`, the algorithm the device runs.
+    #[arg(long, value_name = "NAME[:k=v,...]", value_parser = parse_algorithm_arg,
+          conflicts_with = "algorithm_lib")]
+    pub algorithm: Option<rttf_core::sensing::Algorithm>,
+    /// Fire times from a C plug-in algorithm: a shared library of the
+    /// ABI in `ffi/include/rttf_algorithm.h`, `PATH.so[:v1,v2,...]`
+    /// with its parameters (SI, the plug-in's order).
+    #[arg(long, value_name = "LIB[:v,...]", conflicts_with = "qemu")]
+    pub algorithm_lib: Option<String>,
+    /// Fire times from the firmware in QEMU (the `replay` binary),
+    /// every event replayed; the device runs `--algorithm`.
+    #[arg(long, value_name = "ELF", requires = "algorithm")]
+    pub qemu: Option<PathBuf>,
+}
+
+impl ScoreCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        let source = match (self.algorithm, self.algorithm_lib, self.qemu) {
+            (Some(a), _, Some(elf)) => Some(FireSource::Qemu {
+                elf,
+                algorithm: Box::new(a),
+            }),
+            (Some(a), _, None) => Some(FireSource::Builtin(Box::new(a))),
+            (None, Some(spec), _) => {
+                let (path, params) =
+                    crate::plugin::parse_lib_spec(&spec).map_err(|e| anyhow::anyhow!(e))?;
+                Some(FireSource::Plugin { path, params })
+            }
+            _ => None,
+        };
+        run(&ScoreArgs {
+            options: self.card.options()?,
+            matrix: self.card.matrix,
+            source,
+            format: self.card.format.into(),
+            plot: self.card.plot,
+        })
+    }
 }
 
 /// Runs `score`.

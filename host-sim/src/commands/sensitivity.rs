@@ -22,7 +22,9 @@ use std::process::ExitCode;
 use rttf_core::models::{Kelvin, Maxwell, Model, ModelError, ModelKind, PulseModel};
 use serde::Serialize;
 
+use crate::args::{CriterionArgs, RecordArgs, TextOrJson, parse_model};
 use crate::evaluate::EvalPlan;
+use crate::quantity::{Duration, Frequency, Length, Speed, readable};
 use crate::report::OutputFormat;
 
 /// How the model's parameters are given.
@@ -100,6 +102,50 @@ fn try_build(kind: ModelKind, p: Params) -> Result<Model, ModelError> {
     }
 }
 
+/// The parameters `sensitivity` takes for a model, as flags.
+pub fn forms(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Tesw => "--v0 --crush, or --v0 --crush --tm",
+        ModelKind::Kelvin => "--v0 --crush --tm, or --v0 --damping --frequency",
+        ModelKind::Maxwell => "--v0 --damping --frequency",
+        ModelKind::StandardSolid => {
+            "nothing: its sensitivities are not tabled (use kelvin or maxwell)"
+        }
+        _ => "--v0 --crush",
+    }
+}
+
+/// Why the model could not be built from `p`, with what it takes instead
+/// (and, for a barrier test no Kelvin model has, the model that has one).
+fn build_error(kind: ModelKind, p: Params, e: ModelError) -> anyhow::Error {
+    let given = values(p)
+        .iter()
+        .map(|&(k, v)| match k {
+            "v0_mps" => format!("--v0 {} m/s", readable(v)),
+            "crush_m" => format!("--crush {} mm", readable(v * 1e3)),
+            "tm_s" => format!("--tm {} ms", readable(v * 1e3)),
+            "damping_ratio" => format!("--damping {}", readable(v)),
+            "frequency_hz" => format!("--frequency {} Hz", readable(v)),
+            _ => format!("{k} {}", readable(v)),
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    if e == ModelError::Overdetermined {
+        return anyhow::anyhow!("{kind} is not defined by {given}: it takes {}", forms(kind));
+    }
+    let mut text = format!(
+        "{kind} from {given} ({}): {e}",
+        crate::output::flag_of(kind, e)
+    );
+    if kind == ModelKind::Kelvin
+        && let Params::SpeedCrushTm(..) = p
+        && try_build(ModelKind::Tesw, p).is_ok()
+    {
+        text.push_str("; the TESW model has this barrier test: try --model tesw");
+    }
+    anyhow::anyhow!(text)
+}
+
 fn build(kind: ModelKind, p: Params) -> Option<Model> {
     try_build(kind, p).ok()
 }
@@ -140,17 +186,7 @@ fn derivative(f: &dyn Fn(f64) -> Option<f64>, x: f64, h: f64) -> Option<f64> {
 
 /// The table for one clearance `delta` and inflation `tf`.
 pub fn table(kind: ModelKind, p: Params, delta: f64, tf: f64) -> anyhow::Result<Table> {
-    let model = try_build(kind, p).map_err(|e| {
-        anyhow::anyhow!(
-            "{kind} from {} ({}): {e}",
-            values(p)
-                .iter()
-                .map(|(k, v)| format!("{k} {v}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            crate::output::flag_of(kind, e)
-        )
-    })?;
+    let model = try_build(kind, p).map_err(|e| build_error(kind, p, e))?;
     let rttf = |m: &Model, d: f64, i: f64| m.required_time_to_fire(d, i);
     let t0 = rttf(&model, delta, tf);
     let mut rows = Vec::new();
@@ -207,6 +243,76 @@ fn analytic(kind: ModelKind, p: Params, delta: f64) -> Option<[f64; 2]> {
         }
         ModelKind::Esw if delta <= c => Some([-t / v0, t / (2.0 * c)]),
         _ => None,
+    }
+}
+
+/// `rttf-sim sensitivity` options.
+#[derive(Debug, clap::Args)]
+pub struct SensitivityCli {
+    /// A recorded pulse: the model fitted to its v0, C, tm.
+    pub file: Option<PathBuf>,
+    /// Model (default: sine for --v0 --crush, kelvin for the others; for a
+    /// file, kelvin where it identifies, else tesw).
+    #[arg(long, value_name = "MODEL", value_parser = parse_model)]
+    pub model: Option<ModelKind>,
+    /// Dynamic crush C (with --v0).
+    #[arg(long, value_name = "LEN", conflicts_with_all = ["file", "damping"])]
+    pub crush: Option<Length>,
+    /// Time of dynamic crush tm (with --v0 --crush: tesw, kelvin).
+    #[arg(long, value_name = "DUR", requires = "crush")]
+    pub tm: Option<Duration>,
+    /// Damping ratio z (kelvin, maxwell; with --v0 --frequency).
+    #[arg(
+        long,
+        value_name = "Z",
+        requires = "frequency",
+        conflicts_with = "file"
+    )]
+    pub damping: Option<f64>,
+    /// Natural frequency (with --damping).
+    #[arg(long, value_name = "FREQ", requires = "damping")]
+    pub frequency: Option<Frequency>,
+    /// Clearances and inflation time.
+    #[command(flatten)]
+    pub criterion: CriterionArgs,
+    /// `--v0`, and for a file how to read it.
+    #[command(flatten)]
+    pub record: RecordArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = TextOrJson::Text)]
+    pub format: TextOrJson,
+}
+
+impl SensitivityCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        let plan = self.record.plan(Some(&self.criterion), None);
+        let v0 = self.record.v0.map(Speed::si);
+        let params = match (self.crush, self.tm, self.damping, self.frequency) {
+            (None, None, None, None) => None,
+            (c, tm, z, f) => {
+                let v0 = v0.ok_or_else(|| {
+                    anyhow::anyhow!("sensitivity: give --v0 with the model's parameters")
+                })?;
+                Some(match (c, tm, z, f) {
+                    (Some(c), None, _, _) => Params::SpeedCrush(v0, c.si()),
+                    (Some(c), Some(tm), _, _) => Params::SpeedCrushTm(v0, c.si(), tm.si()),
+                    (None, _, Some(z), Some(f)) => Params::SpeedDampingFrequency(v0, z, f.si()),
+                    _ => {
+                        anyhow::bail!("sensitivity: give --crush [--tm], or --damping --frequency")
+                    }
+                })
+            }
+        };
+        run(
+            &SensitivityArgs {
+                file: self.file,
+                model: self.model,
+                params,
+                format: self.format.into(),
+            },
+            &plan,
+        )
     }
 }
 
@@ -279,7 +385,7 @@ fn value_text(parameter: &str, v: f64) -> String {
         "tm_s" | "inflation_s" => format!("{:.2} ms", v * 1e3),
         "damping_ratio" => format!("{v:.4}"),
         "frequency_hz" => format!("{v:.3} Hz"),
-        _ => format!("{v}"),
+        _ => readable(v),
     }
 }
 

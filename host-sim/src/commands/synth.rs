@@ -18,7 +18,142 @@ use rand_distr::{Distribution as _, Normal};
 use rttf_core::models::{ModelKind, PulseModel};
 use rttf_core::units::G0;
 
+use clap::Args;
+
+use crate::args::parse_model;
 use crate::output::{ModelSpec, time_text, write_pulse};
+use crate::quantity::{
+    Acceleration, DampingCoefficient, Duration, Frequency, Length, Mass, Speed, Stiffness,
+};
+
+/// `rttf-sim synth`: a closed-form pulse written as canonical CSV,
+/// ISO-MME or NHTSA EV5, with its parameters recorded in the file.
+#[derive(Debug, Args)]
+pub struct SynthCli {
+    /// Model: sine, esw, tesw, halfsine, haversine, front-triangle,
+    /// rear-triangle, kelvin, maxwell, standard-solid.
+    #[arg(value_parser = parse_model)]
+    pub model: ModelKind,
+    /// Velocity change (for `sine`, `esw`, `tesw` and the impact models,
+    /// the impact speed v0).
+    #[arg(
+        long,
+        value_name = "SPEED",
+        required_unless_present = "v0",
+        conflicts_with = "v0"
+    )]
+    pub delta_v: Option<Speed>,
+    /// Pulse duration (for `sine`, to leaving the barrier; for `esw` and
+    /// `tesw`, tm).
+    #[arg(long, value_name = "DUR")]
+    pub duration: Option<Duration>,
+    /// Dynamic crush c (instead of, or for `tesw` and `kelvin` with, the
+    /// duration or tm).
+    #[arg(long, value_name = "LEN")]
+    pub crush: Option<Length>,
+    /// Sample rate.
+    #[arg(long, value_name = "FREQ", default_value = "10kHz")]
+    pub rate: Frequency,
+    /// Pre-trigger time (zero samples before time zero).
+    #[arg(long, value_name = "DUR", default_value = "0ms")]
+    pub pre: Duration,
+    /// Time after the pulse.
+    #[arg(long, value_name = "DUR", default_value = "50ms")]
+    pub post: Duration,
+    /// Gaussian noise, standard deviation (e.g. 0.5g); seeded, repeatable.
+    #[arg(long, value_name = "ACCEL")]
+    pub noise: Option<Acceleration>,
+    /// Noise seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output file: `.csv`, `.mme` for an ISO-MME test folder around it,
+    /// or `.ev5` for an NHTSA EV5 header with its curve file beside it.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// The impact models' parameters (and `--v0`, `--tm`).
+    #[command(flatten)]
+    pub impact: SynthImpactArgs,
+}
+
+impl SynthCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(&SynthArgs {
+            spec: self
+                .impact
+                .spec(self.model, self.delta_v, self.duration, self.crush),
+            rate_hz: self.rate.si(),
+            pre_s: self.pre.si(),
+            post_s: self.post.si(),
+            noise_mps2: self.noise.map(Acceleration::si),
+            seed: self.seed,
+            output: self.output,
+        })
+    }
+}
+
+/// `rttf-sim synth`'s impact-model options (kelvin, maxwell,
+/// standard-solid), and `--v0` and `--tm` for every model.
+#[derive(Debug, Clone, Args)]
+pub struct SynthImpactArgs {
+    /// Impact speed v0 (instead of --delta-v; for the shapes, their
+    /// velocity change).
+    #[arg(long, value_name = "SPEED")]
+    pub v0: Option<Speed>,
+    /// Time of dynamic crush tm (kelvin with --crush; for esw and tesw the
+    /// same as --duration).
+    #[arg(long, value_name = "DUR", conflicts_with = "duration")]
+    pub tm: Option<Duration>,
+    /// Damping ratio z (kelvin: c/(2 sqrt(k m)); maxwell: sqrt(k m)/(2 c)),
+    /// 0 <= z < 1.
+    #[arg(long, value_name = "Z", requires = "frequency")]
+    pub damping: Option<f64>,
+    /// Natural frequency sqrt(k/m)/(2 pi) (kelvin, maxwell).
+    #[arg(long, value_name = "FREQ", requires = "damping")]
+    pub frequency: Option<Frequency>,
+    /// Vehicle mass (with the elements).
+    #[arg(long, value_name = "M")]
+    pub mass: Option<Mass>,
+    /// Spring of a kelvin or maxwell element (e.g. 800kN/m).
+    #[arg(long, value_name = "K", requires_all = ["mass", "damper"])]
+    pub stiffness: Option<Stiffness>,
+    /// Standard solid: the spring parallel to the Maxwell element.
+    #[arg(long, value_name = "K", requires_all = ["mass", "k2", "damper"])]
+    pub k1: Option<Stiffness>,
+    /// Standard solid: the Maxwell element's spring.
+    #[arg(long, value_name = "K", requires_all = ["mass", "k1", "damper"])]
+    pub k2: Option<Stiffness>,
+    /// Damper coefficient (e.g. 20kNs/m).
+    #[arg(long, value_name = "C", requires = "mass")]
+    pub damper: Option<DampingCoefficient>,
+}
+
+impl SynthImpactArgs {
+    /// The model spec of `kind` with the shape options beside these.
+    pub fn spec(
+        &self,
+        kind: ModelKind,
+        delta_v: Option<Speed>,
+        duration: Option<Duration>,
+        crush: Option<Length>,
+    ) -> ModelSpec {
+        ModelSpec {
+            delta_v_mps: delta_v.map(Speed::si),
+            v0_mps: self.v0.map(Speed::si),
+            duration_s: duration.map(Duration::si),
+            crush_m: crush.map(Length::si),
+            tm_s: self.tm.map(Duration::si),
+            damping: self.damping,
+            frequency_hz: self.frequency.map(Frequency::si),
+            mass_kg: self.mass.map(Mass::si),
+            stiffness_n_per_m: self.stiffness.map(Stiffness::si),
+            k1_n_per_m: self.k1.map(Stiffness::si),
+            k2_n_per_m: self.k2.map(Stiffness::si),
+            damper_n_s_per_m: self.damper.map(DampingCoefficient::si),
+            ..ModelSpec::new(kind)
+        }
+    }
+}
 
 /// What to synthesise.
 #[derive(Debug, Clone)]
@@ -100,7 +235,7 @@ pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
         written.display(),
         samples.len(),
         args.spec.kind,
-        args.rate_hz
+        crate::quantity::readable(args.rate_hz)
     );
     Ok(ExitCode::SUCCESS)
 }

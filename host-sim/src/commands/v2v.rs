@@ -11,6 +11,9 @@ use rttf_core::models::{Kelvin, PulseModel, V2v, V2vPulse};
 use rttf_core::units::G0;
 use serde::Serialize;
 
+use crate::args::{CriterionArgs, TextOrJson};
+use crate::evaluate::EvalOptions;
+use crate::quantity::{Duration, Frequency, Length, Mass, Speed};
 use crate::report::OutputFormat;
 
 /// How one vehicle's front is given.
@@ -171,6 +174,173 @@ fn write_pulse(
     Ok(path)
 }
 
+/// `rttf-sim v2v` options.
+#[derive(Debug, clap::Args)]
+pub struct V2vCli {
+    /// Mass of vehicle 1 (e.g. 1500kg, 3300lb).
+    #[arg(long, value_name = "M")]
+    pub mass1: Mass,
+    /// Mass of vehicle 2.
+    #[arg(long, value_name = "M")]
+    pub mass2: Mass,
+    /// Closing speed.
+    #[arg(long, value_name = "SPEED")]
+    pub closing_speed: Speed,
+    /// Vehicle 1's barrier test: dynamic crush.
+    #[arg(long, value_name = "LEN", requires_all = ["tm1", "test_speed1"], conflicts_with_all = ["damping1", "frequency1"])]
+    pub crush1: Option<Length>,
+    /// Vehicle 1's barrier test: time of dynamic crush.
+    #[arg(long, value_name = "DUR")]
+    pub tm1: Option<Duration>,
+    /// Vehicle 1's barrier test: speed.
+    #[arg(long, value_name = "SPEED")]
+    pub test_speed1: Option<Speed>,
+    /// Vehicle 1's front: damping ratio z (instead of a barrier test).
+    #[arg(long, value_name = "Z", requires = "frequency1")]
+    pub damping1: Option<f64>,
+    /// Vehicle 1's front: natural frequency.
+    #[arg(long, value_name = "FREQ")]
+    pub frequency1: Option<Frequency>,
+    /// Vehicle 2's barrier test: dynamic crush.
+    #[arg(long, value_name = "LEN", requires_all = ["tm2", "test_speed2"], conflicts_with_all = ["damping2", "frequency2"])]
+    pub crush2: Option<Length>,
+    /// Vehicle 2's barrier test: time of dynamic crush.
+    #[arg(long, value_name = "DUR")]
+    pub tm2: Option<Duration>,
+    /// Vehicle 2's barrier test: speed.
+    #[arg(long, value_name = "SPEED")]
+    pub test_speed2: Option<Speed>,
+    /// Vehicle 2's front: damping ratio z.
+    #[arg(long, value_name = "Z", requires = "frequency2")]
+    pub damping2: Option<f64>,
+    /// Vehicle 2's front: natural frequency.
+    #[arg(long, value_name = "FREQ")]
+    pub frequency2: Option<Frequency>,
+    /// Clearances and inflation time.
+    #[command(flatten)]
+    pub criterion: CriterionArgs,
+    /// Sample rate of the written pulses.
+    #[arg(long, value_name = "FREQ", default_value = "10kHz")]
+    pub rate: Frequency,
+    /// Write each vehicle's pulse (vehicle1.csv, vehicle2.csv) here.
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = TextOrJson::Text)]
+    pub format: TextOrJson,
+    /// Vehicle 1's front from its recorded barrier test: v0, C, tm of the
+    /// pulse summary, Kelvin identification (as `fit --model kelvin`).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["crush1", "damping1"])]
+    pub vehicle1_from: Option<PathBuf>,
+    /// The impact speed of --vehicle1-from's test (default: the file's).
+    #[arg(long, value_name = "SPEED", requires = "vehicle1_from")]
+    pub vehicle1_v0: Option<Speed>,
+    /// Vehicle 2's front from its recorded barrier test.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["crush2", "damping2"])]
+    pub vehicle2_from: Option<PathBuf>,
+    /// The impact speed of --vehicle2-from's test (default: the file's).
+    #[arg(long, value_name = "SPEED", requires = "vehicle2_from")]
+    pub vehicle2_v0: Option<Speed>,
+    /// Write `v2v.svg` (both pulses, dv and occupant travel) here.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+}
+
+/// The Kelvin front of a recorded barrier test (`v2v --vehicleN-from`).
+fn front_from_record(n: usize, file: &std::path::Path, v0: Option<Speed>) -> anyhow::Result<Front> {
+    let options = EvalOptions {
+        v0_mps: v0.map(Speed::si),
+        ..EvalOptions::default()
+    };
+    let (record, _) =
+        crate::fit::read_record(file, &crate::input::ReadOptions::default(), &options)
+            .map_err(|e| anyhow::anyhow!("--vehicle{n}-from: {e}"))?;
+    let (k, method) = crate::fit::kelvin_front(&record)
+        .map_err(|e| anyhow::anyhow!("--vehicle{n}-from {}: {e}", file.display()))?;
+    eprintln!(
+        "rttf-sim: vehicle {n} from {}: v0 {:.3} m/s, C {:.1} mm, tm {:.2} ms -> z {:.4}, f {:.3} Hz ({method})",
+        file.display(),
+        record.v0,
+        record.crush * 1e3,
+        record.tm * 1e3,
+        k.damping_ratio(),
+        k.frequency_hz()
+    );
+    Ok(Front::Kelvin {
+        damping: k.damping_ratio(),
+        frequency_hz: k.frequency_hz(),
+    })
+}
+
+impl V2vCli {
+    /// The plain options of [`run`].
+    pub fn to_args(&self) -> anyhow::Result<V2vArgs> {
+        use {Front, V2vArgs};
+        let front = |n: usize,
+                     test: (Option<Length>, Option<Duration>, Option<Speed>),
+                     kelvin: (Option<f64>, Option<Frequency>)|
+         -> anyhow::Result<Front> {
+            match (test, kelvin) {
+                _ if n == 1 && self.vehicle1_from.is_some() => front_from_record(
+                    1,
+                    self.vehicle1_from
+                        .as_deref()
+                        .unwrap_or(std::path::Path::new("")),
+                    self.vehicle1_v0,
+                ),
+                _ if n == 2 && self.vehicle2_from.is_some() => front_from_record(
+                    2,
+                    self.vehicle2_from
+                        .as_deref()
+                        .unwrap_or(std::path::Path::new("")),
+                    self.vehicle2_v0,
+                ),
+                ((Some(c), Some(tm), Some(v)), _) => Ok(Front::BarrierTest {
+                    speed_mps: v.si(),
+                    crush_m: c.si(),
+                    tm_s: tm.si(),
+                }),
+                (_, (Some(z), Some(f))) => Ok(Front::Kelvin {
+                    damping: z,
+                    frequency_hz: f.si(),
+                }),
+                _ => anyhow::bail!(
+                    "vehicle {n}: give --crush{n} --tm{n} --test-speed{n}, --damping{n} --frequency{n}, or --vehicle{n}-from FILE"
+                ),
+            }
+        };
+        Ok(V2vArgs {
+            masses_kg: [self.mass1.si(), self.mass2.si()],
+            fronts: [
+                front(
+                    1,
+                    (self.crush1, self.tm1, self.test_speed1),
+                    (self.damping1, self.frequency1),
+                )?,
+                front(
+                    2,
+                    (self.crush2, self.tm2, self.test_speed2),
+                    (self.damping2, self.frequency2),
+                )?,
+            ],
+            closing_speed_mps: self.closing_speed.si(),
+            clearances_m: self.criterion.clearances_m(),
+            inflation_s: self.criterion.inflation.si(),
+            rate_hz: self.rate.si(),
+            output: self.output.clone(),
+            format: self.format.into(),
+            plot: self.plot.clone(),
+        })
+    }
+}
+
+impl V2vCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(&self.to_args()?)
+    }
+}
+
 /// Computes and prints the `v2v` report, writing the pulses with `-o`.
 pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
     let [f1, f2] = args.fronts;
@@ -181,8 +351,9 @@ pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
     if !(args.rate_hz.is_finite() && (1_000.0..=100_000.0).contains(&args.rate_hz)) {
         anyhow::bail!("--rate must be 1 kHz to 100 kHz, not {} Hz", args.rate_hz);
     }
+    let default = [f64::from(rttf_core::config::DEFAULT_CLEARANCE_M)];
     let clearances: &[f64] = if args.clearances_m.is_empty() {
-        &[0.127]
+        &default
     } else {
         &args.clearances_m
     };

@@ -158,7 +158,7 @@ pub enum InputErrorKind {
         reason: String,
     },
     /// No channel matches the `--channel` selector.
-    #[error("no channel matches {requested:?}; available: {}", .available.join(", "))]
+    #[error("no channel matches {requested:?}; the channels here:{}", one_a_line(.available))]
     UnknownChannel {
         /// The selector.
         requested: String,
@@ -326,6 +326,14 @@ fn candidate_list(c: &[String]) -> String {
         s.push_str(l);
     }
     s
+}
+
+/// Each item on its own indented line.
+fn one_a_line(items: &[String]) -> String {
+    if items.is_empty() {
+        return " none".into();
+    }
+    items.iter().map(|l| format!("\n  {l}")).collect()
 }
 
 fn list_numbers(v: &[u32]) -> String {

@@ -696,8 +696,9 @@ fn read_opened(opened: Opened, options: &ReadOptions) -> Result<RecordedPulse, I
         shown,
         header,
     } = opened;
+    let present = |c: &Channel| curve_file(&bundle, &ev5, &shown, c).is_ok();
     let (chosen, place) =
-        choose(&header.channels, options).map_err(|k| InputError::file(&shown, k))?;
+        choose(&header.channels, options, &present).map_err(|k| InputError::file(&shown, k))?;
     let ch = &header.channels[chosen];
     let (time_scale, unit) = units(&shown, ch)?;
 
@@ -818,6 +819,7 @@ pub(crate) fn parse_curve(path: &Path, bytes: &[u8], time_scale: f64) -> Result<
 fn choose(
     channels: &[Channel],
     options: &ReadOptions,
+    present: &dyn Fn(&Channel) -> bool,
 ) -> Result<(usize, Option<channel_rule::Place>), InputErrorKind> {
     let vehicle = options.vehicle.unwrap_or(1);
     let on_vehicle = |c: &Channel| c.vehno.is_none_or(|v| v == vehicle);
@@ -841,9 +843,10 @@ fn choose(
             .map(|i| (i, None))
             .ok_or_else(|| InputErrorKind::UnknownChannel {
                 requested: want.to_owned(),
+                // Only the channels whose curve file is there can be read.
                 available: channels
                     .iter()
-                    .filter(|c| on_vehicle(c))
+                    .filter(|c| on_vehicle(c) && present(c))
                     .map(Channel::listed)
                     .collect(),
             });

@@ -111,6 +111,9 @@ pub fn read_pulse(
     options: &ReadOptions,
 ) -> Result<RecordedPulse, InputError> {
     let path = path.as_ref();
+    if let Some(file) = lone_pulse_file(path) {
+        return read_pulse(file, options);
+    }
     match detect_format(path)? {
         Format::Csv => {
             if is_zip(path) {
@@ -180,6 +183,35 @@ pub fn vehicles(path: &Path) -> Result<Vec<Option<u32>>, InputError> {
     })
 }
 
+/// The one pulse file of a folder that is not an ISO-MME or EV5 test: a
+/// folder whose regular files include exactly one `.csv` or `.tsv` file or
+/// NHTSA per-curve TSV file (`vNNNNNtsv.CCC`), and no `.mme` or `.ev5`.
+/// Such a folder reads as that file. `None` for anything else.
+pub fn lone_pulse_file(path: &Path) -> Option<PathBuf> {
+    if !path.is_dir() {
+        return None;
+    }
+    let mut lone = None;
+    for entry in std::fs::read_dir(path).ok()? {
+        let p = entry.ok()?.path();
+        let Some(name) = p.file_name().and_then(|n| n.to_str()) else {
+            continue;
+        };
+        if has_ext(name, "mme") || has_ext(name, "ev5") {
+            return None;
+        }
+        let pulse =
+            has_ext(name, "csv") || has_ext(name, "tsv") || nhtsa_tsv::name_pattern(&p).is_some();
+        if pulse && p.is_file() {
+            if lone.is_some() {
+                return None;
+            }
+            lone = Some(p);
+        }
+    }
+    lone
+}
+
 /// The format of a folder, zip (`csv`: a `.csv` inside counts) or
 /// in-memory test, by its files.
 fn format_of_bundle(b: &bundle::Bundle, csv: bool) -> Result<Format, InputError> {
@@ -202,6 +234,9 @@ fn format_of_bundle(b: &bundle::Bundle, csv: bool) -> Result<Format, InputError>
 /// `time<TAB>value` lines; ISO-MME `Key :value` header lines; an EV5 curve
 /// file `NAME.CCC` with its header `NAME.EV5` beside it; else CSV).
 pub fn detect_format(path: &Path) -> Result<Format, InputError> {
+    if let Some(file) = lone_pulse_file(path) {
+        return detect_format(&file);
+    }
     if path.is_dir() || is_zip(path) {
         return format_of_bundle(&bundle::Bundle::open(path)?, is_zip(path));
     }

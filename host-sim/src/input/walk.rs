@@ -8,14 +8,18 @@
 //! NHTSA test; its curve files, and per-curve TSV files beside it, are read
 //! through it) and `.zip`, and by name NHTSA's per-curve TSV files
 //! (`vNNNNNtsv.CCC`); other files there are listed in
-//! [`Collected::skipped`], never dropped without a word.
+//! [`Collected::skipped`], and NHTSA's metadata archives (`vNNNNNjson.zip`,
+//! the test's description, no pulse) in [`Collected::metadata`], never
+//! dropped without a word. A path given more than once (the same file or
+//! folder, by its canonical path) is taken once and listed in
+//! [`Collected::repeated`].
 //!
 //! Nothing found stops the walk: a path that does not exist, a folder that
 //! cannot be listed, a folder reached a second time through a link (a
 //! symlink loop) is each recorded in [`Collected::failed`], and the rest is
 //! walked.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -31,6 +35,11 @@ pub struct Collected {
     pub files: Vec<PathBuf>,
     /// The files passed over (not pulse files by extension).
     pub skipped: Vec<PathBuf>,
+    /// NHTSA metadata archives passed over (`vNNNNNjson.zip`).
+    pub metadata: Vec<PathBuf>,
+    /// Paths given again (the same file or folder as one before), taken
+    /// once.
+    pub repeated: Vec<PathBuf>,
     /// Paths that could not be walked, each with its error: a path given
     /// that does not exist, a folder that cannot be listed, a folder
     /// reached a second time (a symlink loop). Each is a failed row of the
@@ -45,7 +54,15 @@ pub struct Collected {
 pub fn collect(paths: &[PathBuf]) -> Collected {
     let mut found = Collected::default();
     let mut walked = HashMap::new();
+    let mut given = HashSet::new();
     for p in paths {
+        // The same file or folder named twice is taken once (and said).
+        if let Ok(real) = fs::canonicalize(p)
+            && !given.insert(real.clone())
+        {
+            found.repeated.push(p.clone());
+            continue;
+        }
         match fs::metadata(p) {
             Ok(meta) if meta.is_dir() => walk(p, &mut walked, &mut found),
             Ok(_) => found.files.push(p.clone()),
@@ -54,7 +71,27 @@ pub fn collect(paths: &[PathBuf]) -> Collected {
     }
     found.files.sort();
     found.files.dedup();
+    if paths.len() > 1 {
+        // A file named and also found under a folder named: once.
+        let mut seen = HashSet::new();
+        found
+            .files
+            .retain(|f| fs::canonicalize(f).map_or(true, |real| seen.insert(real)));
+    }
     found
+}
+
+/// Whether `p` is NHTSA's metadata archive of a test (`vNNNNNjson.zip`).
+pub fn is_nhtsa_metadata(p: &Path) -> bool {
+    p.file_name()
+        .and_then(|n| n.to_str())
+        .map(str::to_ascii_lowercase)
+        .and_then(|n| {
+            n.strip_prefix('v')
+                .and_then(|r| r.strip_suffix("json.zip"))
+                .map(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .unwrap_or(false)
 }
 
 fn walk(dir: &Path, walked: &mut HashMap<PathBuf, PathBuf>, found: &mut Collected) {
@@ -97,6 +134,8 @@ fn walk(dir: &Path, walked: &mut HashMap<PathBuf, PathBuf>, found: &mut Collecte
                 continue;
             }
             walk(&p, walked, found);
+        } else if is_nhtsa_metadata(&p) {
+            found.metadata.push(p);
         } else if has_ext(&p, &PULSE_EXTENSIONS)
             || (!is_test_folder && super::nhtsa_tsv::name_pattern(&p).is_some())
         {

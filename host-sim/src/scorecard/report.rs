@@ -120,6 +120,15 @@ fn ms(v: Option<f64>) -> String {
     v.map_or_else(|| "-".into(), |x| format!("{:.2}", x * 1e3))
 }
 
+/// `worst margin 1.54 ms`, or what there is instead when no event of the
+/// class has a margin (none fired, or the class is empty).
+fn worst_margin(m: Option<f64>, none: &str) -> String {
+    m.map_or_else(
+        || format!("worst margin: none ({none})"),
+        |m| format!("worst margin {:.2} ms", m * 1e3),
+    )
+}
+
 /// The text report: one row per event, then the totals.
 pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
     let mut out = String::new();
@@ -166,12 +175,12 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
     let s = summary;
     let _ = writeln!(
         out,
-        "\nmust-fire {}: {} on time, {} late, {} missed; worst margin {} ms",
+        "\nmust-fire {}: {} on time, {} late, {} missed; {}",
         s.must_fire,
         s.on_time,
         s.late,
         s.missed,
-        ms(s.worst_margin_s.must)
+        worst_margin(s.worst_margin_s.must, "no must-fire event fired")
     );
     let b = s.lateness_bands;
     let _ = writeln!(
@@ -191,10 +200,10 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
     );
     let _ = writeln!(
         out,
-        "may-fire {}: {} late fires; worst margin {} ms",
+        "may-fire {}: {} late fires; {}",
         s.may_fire,
         s.late_fire,
-        ms(s.worst_margin_s.may)
+        worst_margin(s.worst_margin_s.may, "no may-fire event fired")
     );
     let _ = writeln!(
         out,

@@ -482,7 +482,7 @@ pub fn write(
             ("vehicle", vehicle_note.to_string()),
             ("v0_mps", format!("{}", e.impact_speed_mps)),
             ("class", e.class.name().to_string()),
-            ("rate_hz", format!("{}", 1.0 / period_s)),
+            ("rate_hz", crate::quantity::readable(1.0 / period_s)),
         ];
         // A misuse event has no impact speed to give the reader.
         let params: Vec<(&str, String)> = params

@@ -1,9 +1,30 @@
-//! Helpers shared by the integration tests: the shared recorded-data
-//! folder, and building C plug-ins.
+//! Helpers shared by the integration tests: the `rttf-sim` binary
+//! ([`sim`], [`json`]), the shared recorded-data folder, and building C
+//! plug-ins.
 #![allow(dead_code)] // each test file uses a part
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+/// The `rttf-sim` binary of this build, ready for arguments.
+pub fn sim() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("rttf-sim").unwrap()
+}
+
+/// Runs `rttf-sim ARGS --format json`, which must succeed, and parses
+/// each line of its output as one JSON value.
+pub fn json(args: &[&str]) -> Vec<serde_json::Value> {
+    let out = sim()
+        .args(args)
+        .args(["--format", "json"])
+        .assert()
+        .success();
+    String::from_utf8(out.get_output().stdout.clone())
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
 
 /// The repository root.
 pub fn repo() -> PathBuf {
