@@ -11,27 +11,10 @@ use rttf_core::units::{G0, INCH, MPH};
 use serde_json::Value;
 
 mod common;
-use common::repo;
+use common::{json, repo, sim};
 
 fn example(name: &str) -> PathBuf {
     repo().join("examples/pulses").join(name)
-}
-
-fn sim() -> Command {
-    Command::cargo_bin("rttf-sim").unwrap()
-}
-
-/// Runs `rttf-sim ARGS --format json` and parses each output line.
-fn json(args: &[&str]) -> Vec<Value> {
-    let out = sim()
-        .args(args)
-        .args(["--format", "json"])
-        .assert()
-        .success();
-    let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
-    text.lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
 }
 
 fn f(v: &Value) -> f64 {

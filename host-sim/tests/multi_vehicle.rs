@@ -6,9 +6,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use assert_cmd::Command;
 use rttf_core::units::G0;
-use serde_json::Value;
+
+mod common;
+use common::{json, sim};
 
 const T: f64 = 0.08; // pulse length, s
 const RATE: f64 = 12_500.0;
@@ -63,20 +64,6 @@ fn write_test(dir: &Path) {
     std::fs::write(dir.join("V2V.EV5"), header).unwrap();
 }
 
-fn json(args: &[&str]) -> Vec<Value> {
-    let out = Command::cargo_bin("rttf-sim")
-        .unwrap()
-        .args(args)
-        .args(["--format", "json"])
-        .assert()
-        .success();
-    String::from_utf8(out.get_output().stdout.clone())
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
-}
-
 fn halfsine_dv(amp_g: f64) -> f64 {
     2.0 / std::f64::consts::PI * amp_g * G0 * T
 }
@@ -120,8 +107,7 @@ fn each_vehicle_is_read_on_its_own() {
 fn batch_vehicle_all_gives_a_row_per_vehicle() {
     let tmp = tempfile::tempdir().unwrap();
     write_test(tmp.path());
-    let out = Command::cargo_bin("rttf-sim")
-        .unwrap()
+    let out = sim()
         .args(["batch", tmp.path().to_str().unwrap(), "--vehicle", "all"])
         .assert()
         .success();
@@ -143,8 +129,7 @@ fn batch_vehicle_all_gives_a_row_per_vehicle() {
         assert_eq!(&row[col("channel_description")], "VEHICLE CG X");
     }
     // A vehicle the test does not have is an error that lists its vehicles.
-    Command::cargo_bin("rttf-sim")
-        .unwrap()
+    sim()
         .args([
             "evaluate",
             tmp.path().join("V2V.EV5").to_str().unwrap(),

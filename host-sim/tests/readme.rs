@@ -6,7 +6,8 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
+mod common;
+use common::sim;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -32,8 +33,7 @@ fn block_after<'a>(text: &'a str, marker: &str) -> &'a str {
 fn the_first_command_prints_what_the_readme_shows() {
     let text = readme();
     let shown = block_after(&text, "The first command prints (this is its real output):");
-    let out = Command::cargo_bin("rttf-sim")
-        .unwrap()
+    let out = sim()
         .current_dir(root())
         .args([
             "evaluate",
@@ -68,8 +68,7 @@ fn the_v2v_worked_case_prints_what_the_readme_shows() {
     let args: Vec<&str> = command.split_whitespace().collect();
     assert_eq!(args[0], "rttf-sim");
     let tmp = tempfile::tempdir().unwrap();
-    let out = Command::cargo_bin("rttf-sim")
-        .unwrap()
+    let out = sim()
         .current_dir(tmp.path())
         .args(&args[1..])
         .output()
@@ -133,12 +132,7 @@ fn every_shipped_command_example_prints_what_the_readme_shows() {
             if command.contains(" -o ") || command.contains('#') || !files_ship {
                 continue;
             }
-            let out = Command::cargo_bin("rttf-sim")
-                .unwrap()
-                .current_dir(root())
-                .args(&args)
-                .output()
-                .unwrap();
+            let out = sim().current_dir(root()).args(&args).output().unwrap();
             let got =
                 String::from_utf8(out.stderr).unwrap() + &String::from_utf8(out.stdout).unwrap();
             assert_eq!(got, shown, "README example `{command}`");

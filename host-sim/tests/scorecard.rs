@@ -5,15 +5,13 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use rttf_core::models::{Esw, PulseModel, SpringMass};
 use rttf_core::units::{G0, INCH, MPH};
 use serde_json::Value;
 
-fn sim() -> Command {
-    Command::cargo_bin("rttf-sim").unwrap()
-}
+mod common;
+use common::sim;
 
 const CAMRY: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -470,8 +468,6 @@ fn the_default_vehicle_against_the_real_camry_test() {
         "{b8}"
     );
 }
-
-mod common;
 
 #[test]
 fn a_c_plug_in_scores_the_matrix_as_the_same_built_in_algorithm_does() {

@@ -2,8 +2,10 @@
 //! values (oracle: numerical integration) and the written pulses against the
 //! printed figures.
 
-use assert_cmd::Command;
 use serde_json::Value;
+
+mod common;
+use common::sim;
 
 const CHECK: [&str; 18] = [
     "v2v",
@@ -25,10 +27,6 @@ const CHECK: [&str; 18] = [
     "70ms",
     "--test-speed2",
 ];
-
-fn sim() -> Command {
-    Command::cargo_bin("rttf-sim").unwrap()
-}
 
 fn close(v: &Value, want: f64, tol: f64) -> bool {
     v.as_f64().is_some_and(|x| (x - want).abs() <= tol)
