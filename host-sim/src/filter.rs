@@ -95,7 +95,7 @@ impl CfcFilter {
                 let fitting: Vec<String> = J211_CLASSES_HZ
                     .iter()
                     .filter(|&&c| c <= highest)
-                    .map(|c| c.to_string())
+                    .map(ToString::to_string)
                     .collect();
                 format!(
                     "CFC {} cannot be realised at {} Hz: its design frequency ({} Hz) must be below 90 % of the Nyquist frequency, so the highest class at this rate is CFC {}; SAE J211-1 defines 60, 180, 600, 1000{}",

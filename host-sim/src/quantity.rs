@@ -224,13 +224,13 @@ quantity!(
 /// formatting rule for numbers the text reports print without a fixed
 /// precision.
 pub fn readable(x: f64) -> String {
+    const DIGITS: i32 = 6;
     if !x.is_finite() {
         return format!("{x}");
     }
     if x == 0.0 {
         return "0".to_string();
     }
-    const DIGITS: i32 = 6;
     let magnitude = x.abs().log10().floor() as i32;
     let decimals = usize::try_from(DIGITS - 1 - magnitude).unwrap_or(0);
     let s = format!("{x:.decimals$}");

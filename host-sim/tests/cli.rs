@@ -4,7 +4,6 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use rttf_core::models::{ModelKind, PulseModel, SpringMass};
 use rttf_core::units::{G0, INCH, MPH};

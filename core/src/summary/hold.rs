@@ -90,7 +90,7 @@ pub fn delta_v_at<S: Copy + Into<f64>>(
     period_s: f64,
     t_s: f64,
 ) -> Option<f64> {
-    let k = (t_s / period_s).floor();
+    let k = libm::floor(t_s / period_s);
     if !(t_s >= 0.0 && k < samples.len() as f64) {
         return None;
     }

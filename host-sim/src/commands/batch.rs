@@ -162,7 +162,7 @@ pub fn run(
     run_collected(collect(paths), paths, plan, output)
 }
 
-/// Runs the batch on what [`collect`](crate::input::walk::collect) found under `paths` (a file that
+/// Runs the batch on what [`collect`] found under `paths` (a file that
 /// has gone since, or cannot be read, is a failed row like any other).
 pub fn run_collected(
     found: Collected,

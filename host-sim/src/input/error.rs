@@ -333,7 +333,12 @@ fn one_a_line(items: &[String]) -> String {
     if items.is_empty() {
         return " none".into();
     }
-    items.iter().map(|l| format!("\n  {l}")).collect()
+    let mut s = String::new();
+    for l in items {
+        s.push_str("\n  ");
+        s.push_str(l);
+    }
+    s
 }
 
 fn list_numbers(v: &[u32]) -> String {
