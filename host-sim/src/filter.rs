@@ -103,10 +103,10 @@ impl CfcFilter {
                     crate::quantity::readable(1.0 / sample_period_s),
                     crate::quantity::readable(self.class.hz() * self.variant.factor()),
                     highest.floor(),
-                    if fitting.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" ({} at this rate)", fitting.join(", "))
+                    match fitting.len() {
+                        4 => String::new(),
+                        0 => " (none of them at this rate)".to_string(),
+                        _ => format!(" (of those, {} at this rate)", fitting.join(", ")),
                     }
                 )
             }

@@ -141,9 +141,27 @@ fn cfc_classes_outside_j211_warn_and_unrealisable_ones_say_why() {
     assert!(
         err.contains("CFC 100000 cannot be realised at 10000 Hz")
             && err.contains("the highest class at this rate is CFC 2166;")
-            && err.contains(
-                "SAE J211-1 defines 60, 180, 600, 1000 (60, 180, 600, 1000 at this rate)"
-            ),
+            && err.contains("SAE J211-1 defines 60, 180, 600, 1000\n"),
+        "{err}"
+    );
+    // At 1 kHz the highest is 0.9 * 500 / 2.0775 = 216.6: CFC 600 cannot
+    // be realised, 60 and 180 can.
+    let dir = tempfile::tempdir().unwrap();
+    let slow = dir.path().join("slow.csv");
+    sim()
+        .args([
+            "synth", "sine", "--v0", "14mph", "--crush", "10in", "--rate", "1kHz", "-o",
+        ])
+        .arg(&slow)
+        .assert()
+        .success();
+    let (code, err) = stderr_of(&["evaluate", s(&slow), "--cfc", "600"]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("CFC 600 cannot be realised at 1000 Hz")
+            && err.contains("highest class at this rate is CFC 216;")
+            && err
+                .contains("SAE J211-1 defines 60, 180, 600, 1000 (of those, 60, 180 at this rate)"),
         "{err}"
     );
 }
