@@ -136,6 +136,27 @@ impl RecordArgs {
         }
     }
 
+    /// The options given that say how to read a file (all but `--v0`), as
+    /// flags: what a command without a file would not use.
+    pub fn reading_flags(&self) -> Vec<&'static str> {
+        let given = [
+            (self.filter.cfc.0.is_some(), "--cfc"),
+            (self.channel.is_some(), "--channel"),
+            (self.vehicle.is_some(), "--vehicle"),
+            (self.keep_padding, "--keep-padding"),
+            (self.remove_bias, "--remove-bias"),
+        ];
+        given.iter().filter(|g| g.0).map(|g| g.1).collect()
+    }
+
+    /// Refuses `--vehicle all` for a command that reads one record.
+    pub fn one_vehicle(&self, command: &str) -> anyhow::Result<()> {
+        if self.vehicle == Some(VehicleArg::All) {
+            anyhow::bail!("{command} reads one record: give --vehicle N, not all");
+        }
+        Ok(())
+    }
+
     /// The reader options (for `--vehicle all`, those of vehicle 1: see
     /// [`EvalPlan::jobs`]).
     pub fn read_options(&self) -> crate::input::ReadOptions {
@@ -167,7 +188,8 @@ pub struct ScorecardArgs {
     /// rate, saturation, drop, wake, seeds, seed); repeatable.
     #[arg(long = "perturb", value_name = "SPEC")]
     pub perturb: Vec<String>,
-    /// Clearance (the first is used) and inflation time.
+    /// Clearance (one: a scorecard judges one RTTF per event) and
+    /// inflation time.
     #[command(flatten)]
     pub criterion: CriterionArgs,
     /// CFC filter before evaluation (as for `evaluate`).
@@ -192,6 +214,12 @@ impl ScorecardArgs {
         let tolerance = self.tolerance.si();
         if !(tolerance >= 0.0) {
             anyhow::bail!("--tolerance must not be negative");
+        }
+        if self.criterion.clearances.len() > 1 {
+            anyhow::bail!(
+                "--clearance given {} times: a scorecard judges one RTTF per event, give one clearance",
+                self.criterion.clearances.len()
+            );
         }
         Ok(crate::scorecard::ScoreOptions {
             clearance_m: self

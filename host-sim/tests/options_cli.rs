@@ -380,3 +380,74 @@ fn the_clearance_count_is_checked_by_the_core_and_named() {
         "{err}"
     );
 }
+
+#[test]
+fn a_scorecard_refuses_a_second_clearance_it_would_not_use() {
+    let dir = tempfile::tempdir().unwrap();
+    let matrix = dir.path().join("matrix.csv");
+    std::fs::write(
+        &matrix,
+        format!(
+            "file,mode,impact_speed_mps,class,fire_s\n{},barrier,6.25856,must,0.01\n",
+            example("barrier_14mph_c10in_sine.csv").display()
+        ),
+    )
+    .unwrap();
+    let (code, err) = stderr_of(&[
+        "score",
+        s(&matrix),
+        "--clearance",
+        "127mm",
+        "--clearance",
+        "200mm",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("--clearance given 2 times"), "{err}");
+    sim()
+        .args(["score", s(&matrix), "--clearance", "127mm"])
+        .assert()
+        .success();
+}
+
+#[test]
+fn reading_options_without_a_file_or_for_every_vehicle_are_refused() {
+    let (code, err) = stderr_of(&[
+        "sensitivity",
+        "--v0",
+        "35mph",
+        "--crush",
+        "750mm",
+        "--cfc",
+        "60",
+        "--channel",
+        "x",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("sensitivity: --cfc, --channel say how to read a FILE, and none is given"),
+        "{err}"
+    );
+    let file = example("barrier_14mph_c10in_sine.csv");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.csv");
+    for args in [
+        vec!["sensitivity", s(&file), "--vehicle", "all"],
+        vec![
+            "scale",
+            s(&file),
+            "--speed",
+            "20mph",
+            "-o",
+            s(&out),
+            "--vehicle",
+            "all",
+        ],
+    ] {
+        let (code, err) = stderr_of(&args);
+        assert_eq!(code, Some(2), "{args:?}");
+        assert!(
+            err.contains("reads one record: give --vehicle N, not all"),
+            "{err}"
+        );
+    }
+}

@@ -57,6 +57,7 @@ pub struct ScaleCli {
 impl ScaleCli {
     /// Runs the command.
     pub fn run(self) -> anyhow::Result<ExitCode> {
+        self.record.one_vehicle("scale")?;
         let plan = self.record.plan(None, None);
         run(
             &ScaleArgs {

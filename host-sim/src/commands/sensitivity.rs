@@ -286,6 +286,14 @@ pub struct SensitivityCli {
 impl SensitivityCli {
     /// Runs the command.
     pub fn run(self) -> anyhow::Result<ExitCode> {
+        let reading = self.record.reading_flags();
+        if self.file.is_none() && !reading.is_empty() {
+            anyhow::bail!(
+                "sensitivity: {} say how to read a FILE, and none is given",
+                reading.join(", ")
+            );
+        }
+        self.record.one_vehicle("sensitivity")?;
         let plan = self.record.plan(Some(&self.criterion), None);
         let v0 = self.record.v0.map(Speed::si);
         let params = match (self.crush, self.tm, self.damping, self.frequency) {
