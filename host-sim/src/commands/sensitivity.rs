@@ -289,8 +289,9 @@ impl SensitivityCli {
         let reading = self.record.reading_flags();
         if self.file.is_none() && !reading.is_empty() {
             anyhow::bail!(
-                "sensitivity: {} say how to read a FILE, and none is given",
-                reading.join(", ")
+                "sensitivity: {} {} how to read a FILE, and none is given",
+                reading.join(", "),
+                if reading.len() == 1 { "says" } else { "say" }
             );
         }
         self.record.one_vehicle("sensitivity")?;
