@@ -7,10 +7,8 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
 mod common;
-use common::repo;
+use common::{repo, sim};
 
 /// README.md, then every `docs/*.md` by name: (path from the root, text).
 fn documents() -> Vec<(String, String)> {
@@ -54,8 +52,7 @@ fn block_after(marker: &str) -> String {
 #[test]
 fn the_first_command_prints_what_the_readme_shows() {
     let shown = block_after("The first command prints (this is its real output):");
-    let out = Command::cargo_bin("rttf-sim")
-        .unwrap()
+    let out = sim()
         .current_dir(repo())
         .args([
             "evaluate",
@@ -89,8 +86,7 @@ fn the_v2v_worked_case_prints_what_the_readme_shows() {
     let args: Vec<&str> = command.split_whitespace().collect();
     assert_eq!(args[0], "rttf-sim");
     let tmp = tempfile::tempdir().unwrap();
-    let out = Command::cargo_bin("rttf-sim")
-        .unwrap()
+    let out = sim()
         .current_dir(tmp.path())
         .args(&args[1..])
         .output()
@@ -138,12 +134,7 @@ impl Example {
     /// Runs the example in `dir` and checks that it prints (standard error
     /// first, as on a terminal) what its document shows.
     fn check_in(&self, dir: &Path) {
-        let out = Command::cargo_bin("rttf-sim")
-            .unwrap()
-            .current_dir(dir)
-            .args(self.args())
-            .output()
-            .unwrap();
+        let out = sim().current_dir(dir).args(self.args()).output().unwrap();
         let got = String::from_utf8(out.stderr).unwrap() + &String::from_utf8(out.stdout).unwrap();
         assert_eq!(
             got, self.shown,

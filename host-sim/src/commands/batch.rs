@@ -1,11 +1,8 @@
 //! `rttf-sim batch`: every pulse file under the paths, in parallel.
 //!
-//! Files named on the command line are always read. Folders are searched
-//! recursively for pulse files by extension: `.csv`, `.tsv`, `.mme` (an
-//! ISO-MME test; its `Channel/` files are read through it), `.ev5` (an
-//! NHTSA test; its curve files, and per-curve TSV files beside it, are read
-//! through it) and `.zip`, and by name NHTSA's per-curve TSV files
-//! (`vNNNNNtsv.CCC`); other files there are counted and named on standard
+//! The files are found by [`crate::input::walk`]: files named on the
+//! command line are always read, folders are searched recursively for
+//! pulse files; other files there are counted and named on standard
 //! error, never dropped without a word. With `--vehicle all` each vehicle
 //! of a test is its own row. A file that fails is listed with its error in the
 //! summary, and the exit status is 1.
@@ -18,7 +15,6 @@
 //! written chunk by chunk as they are made, so memory stays flat however
 //! many files there are.
 
-use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::fs;
 use std::io::Write;
@@ -30,13 +26,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::args::EvalArgs;
 use crate::evaluate::EvalPlan;
 use crate::evaluate::{EvalOptions, Evaluation, evaluate_with_traces};
-use crate::input::{InputError, InputErrorKind, ReadOptions};
+use crate::input::walk::{Collected, collect};
+use crate::input::{InputError, ReadOptions};
 use crate::plot;
 use crate::report;
-
-const PULSE_EXTENSIONS: [&str; 5] = ["csv", "tsv", "mme", "ev5", "zip"];
 
 /// The outcome for one file.
 #[derive(Debug, Serialize)]
@@ -60,94 +56,6 @@ pub enum BatchItem {
     },
 }
 
-/// What [`collect`] found under the paths.
-#[derive(Debug, Default)]
-pub struct Collected {
-    /// The pulse files, sorted.
-    pub files: Vec<PathBuf>,
-    /// The files passed over (not pulse files by extension).
-    pub skipped: Vec<PathBuf>,
-    /// Paths that could not be walked, each with its error: a path given
-    /// that does not exist, a folder that cannot be listed, a folder
-    /// reached a second time (a symlink loop). Each is a failed row of the
-    /// batch; the walk goes on past it.
-    pub failed: Vec<InputError>,
-}
-
-/// Finds the pulse files under `paths`. Nothing stops the walk: a path
-/// that cannot be read or walked is recorded in [`Collected::failed`] and
-/// the rest is walked. Folders are entered once each, by their canonical
-/// path, so a symlink loop ends (and is reported) at its first turn.
-pub fn collect(paths: &[PathBuf]) -> Collected {
-    let mut found = Collected::default();
-    let mut walked = HashMap::new();
-    for p in paths {
-        match fs::metadata(p) {
-            Ok(meta) if meta.is_dir() => walk(p, &mut walked, &mut found),
-            Ok(_) => found.files.push(p.clone()),
-            Err(e) => found.failed.push(InputError::file(p, e.into())),
-        }
-    }
-    found.files.sort();
-    found.files.dedup();
-    found
-}
-
-fn walk(dir: &Path, walked: &mut HashMap<PathBuf, PathBuf>, found: &mut Collected) {
-    match fs::canonicalize(dir) {
-        Ok(real) => {
-            if let Some(first) = walked.get(&real) {
-                let kind = InputErrorKind::FolderLoop(first.clone());
-                found.failed.push(InputError::file(dir, kind));
-                return;
-            }
-            walked.insert(real, dir.to_path_buf());
-        }
-        Err(e) => {
-            found.failed.push(InputError::file(dir, e.into()));
-            return;
-        }
-    }
-    let listed: std::io::Result<Vec<PathBuf>> =
-        fs::read_dir(dir).and_then(|entries| entries.map(|e| e.map(|e| e.path())).collect());
-    let mut entries = match listed {
-        Ok(entries) => entries,
-        Err(e) => {
-            found.failed.push(InputError::file(dir, e.into()));
-            return;
-        }
-    };
-    entries.sort();
-    // An ISO-MME test folder is read through its .mme file; an EV5 test
-    // through its .ev5 header: their channel and curve files are not pulses.
-    let is_test_folder = entries.iter().any(|p| has_ext(p, &["mme", "ev5"]));
-    for p in entries {
-        // Follows symlinks; a dangling link or one that loops on itself is
-        // not a folder, and is read (and its error reported) if its name is
-        // a pulse file's.
-        if fs::metadata(&p).is_ok_and(|m| m.is_dir()) {
-            if is_test_folder
-                && p.file_name()
-                    .is_some_and(|n| n.eq_ignore_ascii_case("channel"))
-            {
-                continue;
-            }
-            walk(&p, walked, found);
-        } else if has_ext(&p, &PULSE_EXTENSIONS)
-            || (!is_test_folder && crate::input::nhtsa_tsv::name_pattern(&p).is_some())
-        {
-            found.files.push(p);
-        } else if !is_test_folder {
-            found.skipped.push(p);
-        }
-    }
-}
-
-fn has_ext(p: &Path, exts: &[&str]) -> bool {
-    p.to_str()
-        .is_some_and(|name| exts.iter().any(|x| crate::input::has_ext(name, x)))
-}
-
 fn one(
     file: &Path,
     read: &ReadOptions,
@@ -169,6 +77,46 @@ fn one(
             file: file.display().to_string(),
             error: format!("{err:#}"),
         },
+    }
+}
+
+/// `rttf-sim batch`: every pulse file under the paths, in parallel.
+#[derive(Debug, clap::Args)]
+pub struct BatchCli {
+    /// Files or folders (searched recursively).
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    /// Evaluation options.
+    #[command(flatten)]
+    pub eval: EvalArgs,
+    /// Worker threads (default: all cores).
+    #[arg(long, short = 'j')]
+    pub jobs: Option<usize>,
+    /// Summary file: `.csv` or `.json` (default: CSV on standard output).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Write one SVG plot per file into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Only read and validate the files (no filter, no evaluation): the
+    /// baseline the benchmark compares evaluation against.
+    #[arg(long, conflicts_with = "plot")]
+    pub parse_only: bool,
+}
+
+impl BatchCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        run(
+            &self.paths,
+            &self.eval.plan(),
+            &BatchOutput {
+                jobs: self.jobs,
+                out: self.out.as_deref(),
+                plot: self.plot.as_deref(),
+                parse_only: self.parse_only,
+            },
+        )
     }
 }
 
@@ -232,19 +180,29 @@ pub fn run_collected(
     let Collected {
         files,
         skipped,
+        metadata,
+        repeated,
         failed: unwalked,
     } = found;
-    if !skipped.is_empty() {
-        let names: Vec<String> = skipped
-            .iter()
-            .take(5)
-            .map(|p| p.display().to_string())
-            .collect();
+    if !repeated.is_empty() {
         eprintln!(
-            "rttf-sim: passed over {} files that are not pulse files by extension ({}{})",
+            "rttf-sim: {} given more than once, taken once: {}",
+            repeated.len(),
+            shown(&repeated)
+        );
+    }
+    if !metadata.is_empty() {
+        eprintln!(
+            "rttf-sim: passed over {} NHTSA metadata archives (vNNNNNjson.zip: the test's description, no pulse): {}",
+            metadata.len(),
+            shown(&metadata)
+        );
+    }
+    if !skipped.is_empty() {
+        eprintln!(
+            "rttf-sim: passed over {} files that are not pulse files by extension ({})",
             skipped.len(),
-            names.join(", "),
-            if skipped.len() > 5 { ", ..." } else { "" }
+            shown(&skipped)
         );
     }
     if files.is_empty() && unwalked.is_empty() {
@@ -301,7 +259,7 @@ pub fn run_collected(
         w.write_all(b"\n")?;
         done
     } else {
-        writeln!(w, "{},error", report::CSV_HEADER)?;
+        writeln!(w, "{},error,warnings", report::CSV_HEADER)?;
         evaluate_all(&work, &pool, &bar, &context, &mut |_, rows| {
             Ok(w.write_all(rows.as_bytes())?)
         })?
@@ -324,6 +282,20 @@ pub fn run_collected(
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// The first five paths, and `...` after them.
+fn shown(paths: &[PathBuf]) -> String {
+    let names: Vec<String> = paths
+        .iter()
+        .take(5)
+        .map(|p| p.display().to_string())
+        .collect();
+    format!(
+        "{}{}",
+        names.join(", "),
+        if paths.len() > 5 { ", ..." } else { "" }
+    )
 }
 
 /// What every file of a batch is read and evaluated with.
@@ -425,23 +397,24 @@ fn parse(file: &Path, read: &ReadOptions) -> BatchItem {
     }
 }
 
-/// One file's rows of the CSV summary (under `CSV_HEADER,error`): the
-/// `evaluate --format csv` rows, or a row with its error in the `error`
+/// One file's rows of the CSV summary (under `CSV_HEADER,error,warnings`):
+/// the `evaluate --format csv` rows with the file's warnings (joined by
+/// `; `) in the `warnings` column, or a row with its error in the `error`
 /// column.
 fn summary_rows(item: &BatchItem) -> String {
     let columns = report::CSV_HEADER.split(',').count();
     let mut s = String::new();
     match item {
         BatchItem::Ok(e) => {
+            let warnings = report::quote(&e.warnings.join("; "));
             for row in report::csv_rows(e).lines() {
-                s.push_str(row);
-                s.push_str(",\n");
+                let _ = writeln!(s, "{row},,{warnings}");
             }
         }
         BatchItem::Parsed { file, samples } => {
             let _ = writeln!(
                 s,
-                "{},,{samples}{},",
+                "{},,{samples}{},,",
                 report::quote(file),
                 ",".repeat(columns - 3)
             );
@@ -450,7 +423,7 @@ fn summary_rows(item: &BatchItem) -> String {
             s.push_str(&report::quote(file));
             s.push_str(&",".repeat(columns));
             s.push_str(&report::quote(error));
-            s.push('\n');
+            s.push_str(",\n");
         }
     }
     s

@@ -10,9 +10,13 @@ use std::process::ExitCode;
 use rttf_core::models::{ModelKind, PulseModel};
 use serde::Serialize;
 
+use crate::args::{CriterionArgs, RecordArgs, TextOrJson, parse_model};
+use crate::evaluate::EvalOptions;
 use crate::evaluate::EvalPlan;
-use crate::evaluate::{EvalOptions, evaluate, prepare};
-use crate::fit::{FIT_KINDS, Fit, NormalizedPoint, Record, fit, normalized, normalized_spread};
+use crate::fit::{
+    FIT_KINDS, Fit, NormalizedPoint, Record, RecordedRttf, fit, normalized, normalized_spread,
+    read_record,
+};
 use crate::report::OutputFormat;
 
 /// The `fit` inputs.
@@ -93,45 +97,6 @@ pub struct Fitted {
     pub fits: Vec<Fit>,
 }
 
-/// Each clearance (m) with the record's RTTF (s).
-pub type RecordedRttf = Vec<(f64, Option<f64>)>;
-
-/// Reads `file` and reduces it to a [`Record`], with the record's RTTF per
-/// clearance.
-pub fn read_record(
-    file: &Path,
-    read: &crate::input::ReadOptions,
-    options: &EvalOptions,
-) -> anyhow::Result<(Record, RecordedRttf)> {
-    let pulse = crate::evaluate::load(file, read)?;
-    let prepared = prepare(pulse.clone(), options)?;
-    let e = evaluate(pulse, options)?;
-    let accel = &prepared.pulse.samples_mps2[prepared.zero..];
-    let summary = &prepared.summary;
-    let h = prepared.pulse.sample_period_s;
-    // A pulse whose dv reaches v0 only to within the sampling error (a
-    // sampled shape with dv = v0 exactly loses ~1e-6 of it on the hold) has
-    // no tm in the summary: within 1e-4 of v0, take its largest dv's.
-    let (crush, tm) = match (summary.dynamic_crush_m, summary.t_dynamic_crush_s) {
-        (Some(c), Some(tm)) => (Some(c), Some(tm)),
-        _ if summary.max_delta_v_mps >= prepared.v0 * (1.0 - 1e-4) => {
-            let tm = summary.t_max_delta_v_s;
-            let (_, sled) = crate::fit::integrate(accel, h);
-            let k = ((tm / h).round() as usize).min(sled.len().saturating_sub(1));
-            (Some(prepared.v0 * tm - sled[k]), Some(tm))
-        }
-        _ => (None, None),
-    };
-    let record = Record::new(accel, h, prepared.v0, crush, tm)
-        .map_err(|err| anyhow::anyhow!("{}: {err}", file.display()))?;
-    let recorded = e
-        .clearances
-        .iter()
-        .map(|c| (c.clearance_m, c.rttf_s))
-        .collect();
-    Ok((record, recorded))
-}
-
 /// Fits the models to one file.
 pub fn fit_file(
     file: &Path,
@@ -188,6 +153,52 @@ pub fn fit_file(
         record,
         fits,
     })
+}
+
+/// `rttf-sim fit` options.
+#[derive(Debug, clap::Args)]
+pub struct FitCli {
+    /// Recorded pulse files (several tests of one vehicle for
+    /// `--normalized`).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Model to fit; repeat for several (default: sine, esw, tesw, kelvin,
+    /// maxwell, halfsine, haversine, front-triangle, rear-triangle).
+    #[arg(long, value_name = "MODEL", value_parser = parse_model)]
+    pub model: Vec<ModelKind>,
+    /// The chapter's normalized view: x/c against p = t/tc per file, and
+    /// the largest spread between the files' curves.
+    #[arg(long)]
+    pub normalized: bool,
+    /// Write `<stem>_fit.svg` per file (and `normalized.svg`) here.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Clearances and inflation time.
+    #[command(flatten)]
+    pub criterion: CriterionArgs,
+    /// How each record is read (v0, channel, filter, ...).
+    #[command(flatten)]
+    pub record: RecordArgs,
+    /// Output format (text or json).
+    #[arg(long, value_enum, default_value_t = TextOrJson::Text)]
+    pub format: TextOrJson,
+}
+
+impl FitCli {
+    /// Runs the command.
+    pub fn run(self) -> anyhow::Result<ExitCode> {
+        let plan = self.record.plan(Some(&self.criterion), None);
+        run(
+            &FitArgs {
+                files: self.files,
+                models: self.model,
+                normalized: self.normalized,
+                plot: self.plot,
+                format: self.format.into(),
+            },
+            &plan,
+        )
+    }
 }
 
 /// Runs `fit`; exit 2 when a file cannot be read or fitted.
@@ -318,7 +329,7 @@ fn print_text(r: &FileFit) {
                     "ratio" => format!("r {v:.3}"),
                     "delta_v_mps" => format!("dv {v:.2} m/s"),
                     "duration_s" => format!("T {:.2} ms", v * 1e3),
-                    _ => format!("{k} {v}"),
+                    _ => format!("{k} {}", crate::quantity::readable(v)),
                 }
             })
             .collect();

@@ -158,7 +158,7 @@ pub enum InputErrorKind {
         reason: String,
     },
     /// No channel matches the `--channel` selector.
-    #[error("no channel matches {requested:?}; available: {}", .available.join(", "))]
+    #[error("no channel matches {requested:?}; the channels here:{}", one_a_line(.available))]
     UnknownChannel {
         /// The selector.
         requested: String,
@@ -322,6 +322,19 @@ fn candidate_list(c: &[String]) -> String {
     }
     let mut s = String::from("Acceleration channels:");
     for l in c {
+        s.push_str("\n  ");
+        s.push_str(l);
+    }
+    s
+}
+
+/// Each item on its own indented line.
+fn one_a_line(items: &[String]) -> String {
+    if items.is_empty() {
+        return " none".into();
+    }
+    let mut s = String::new();
+    for l in items {
         s.push_str("\n  ");
         s.push_str(l);
     }

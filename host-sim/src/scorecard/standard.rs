@@ -475,26 +475,21 @@ pub fn write(
             .decel_mps2
             .iter()
             .enumerate()
-            .map(|(i, d)| {
-                (
-                    crate::commands::synth::time_text(i as i64, period_s),
-                    -d / G0 + 0.0,
-                )
-            })
+            .map(|(i, d)| (crate::output::time_text(i as i64, period_s), -d / G0 + 0.0))
             .collect();
         let params = vec![
             ("event", e.note.clone()),
             ("vehicle", vehicle_note.to_string()),
             ("v0_mps", format!("{}", e.impact_speed_mps)),
             ("class", e.class.name().to_string()),
-            ("rate_hz", format!("{}", 1.0 / period_s)),
+            ("rate_hz", crate::quantity::readable(1.0 / period_s)),
         ];
         // A misuse event has no impact speed to give the reader.
         let params: Vec<(&str, String)> = params
             .into_iter()
             .filter(|(k, _)| !(*k == "v0_mps" && e.impact_speed_mps == 0.0))
             .collect();
-        crate::commands::synth::write_csv(&ev_dir.join(&e.name), &params, &samples)?;
+        crate::output::write_csv(&ev_dir.join(&e.name), &params, &samples)?;
         w.write_record([
             format!("events/{}", e.name),
             e.mode.to_string(),
