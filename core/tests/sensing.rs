@@ -310,3 +310,262 @@ fn parameter_tables_are_consistent_and_validated_by_name() {
         Ok(DvGate::default())
     );
 }
+
+/// The parameter tables are a contract: the replay link carries the values
+/// in table order after the kind's code, the C interface indexes them, and
+/// the fuzz seeds and the scorecard were made with these defaults. Every
+/// row is pinned here, written out by hand, so a change to any of them
+/// (order, name, unit, default, range, the text an error quotes) fails.
+#[test]
+fn parameter_tables_are_pinned_row_by_row() {
+    use Unit::{Metre as M, MetrePerSecond as Mps, Second as S};
+    use rttf_core::sensing::{Combined, Unit, VtBoundary};
+    type Row = (&'static str, Unit, f32, f32, f32, &'static str);
+    let expected: [(AlgorithmKind, u8, &str, &[Row]); 6] = [
+        (
+            AlgorithmKind::DvGate,
+            1,
+            "dv-gate",
+            &[
+                (
+                    "gate",
+                    Mps,
+                    3.7,
+                    0.0,
+                    50.0,
+                    "velocity change that must be exceeded before any fire",
+                ),
+                (
+                    "clearance",
+                    M,
+                    0.127,
+                    0.001,
+                    10.0,
+                    "free travel to the deployed bag",
+                ),
+                (
+                    "inflation",
+                    S,
+                    0.030,
+                    0.0,
+                    1.0,
+                    "projection horizon: the bag's inflation time",
+                ),
+            ],
+        ),
+        (
+            AlgorithmKind::Window,
+            2,
+            "window",
+            &[
+                ("window", S, 0.010, 0.0005, 0.1, "moving window length"),
+                (
+                    "threshold",
+                    Mps,
+                    1.0,
+                    0.01,
+                    20.0,
+                    "velocity change over the window that fires",
+                ),
+            ],
+        ),
+        (
+            AlgorithmKind::Predicted,
+            3,
+            "predicted",
+            &[
+                (
+                    "clearance",
+                    M,
+                    0.127,
+                    0.001,
+                    10.0,
+                    "free travel to the deployed bag",
+                ),
+                (
+                    "horizon",
+                    S,
+                    0.030,
+                    0.0,
+                    0.1,
+                    "projection horizon: the bag's inflation time",
+                ),
+                (
+                    "window",
+                    S,
+                    0.010,
+                    0.0005,
+                    0.1,
+                    "window of the severity and the mean deceleration",
+                ),
+                (
+                    "severity",
+                    Mps,
+                    0.5,
+                    0.0,
+                    20.0,
+                    "velocity change over the window needed to fire",
+                ),
+            ],
+        ),
+        (
+            AlgorithmKind::Immunity,
+            4,
+            "immunity",
+            &[
+                (
+                    "velocity",
+                    Mps,
+                    1.6,
+                    0.01,
+                    20.0,
+                    "velocity edge of the immunity box",
+                ),
+                (
+                    "travel",
+                    M,
+                    0.020,
+                    0.001,
+                    1.0,
+                    "travel edge of the immunity box",
+                ),
+            ],
+        ),
+        (
+            AlgorithmKind::VtBoundary,
+            5,
+            "vt-boundary",
+            &[
+                (
+                    "floor",
+                    Mps,
+                    1.0,
+                    0.01,
+                    20.0,
+                    "floor of the velocity-time boundary",
+                ),
+                (
+                    "knee",
+                    S,
+                    0.030,
+                    0.001,
+                    0.5,
+                    "time the boundary's parabola leaves the floor",
+                ),
+                (
+                    "start",
+                    S,
+                    0.0,
+                    0.0,
+                    0.1,
+                    "no fire before this time from time zero",
+                ),
+            ],
+        ),
+        (
+            AlgorithmKind::Combined,
+            6,
+            "combined",
+            &[
+                (
+                    "floor",
+                    Mps,
+                    0.8,
+                    0.01,
+                    20.0,
+                    "floor of the velocity-time boundary",
+                ),
+                (
+                    "knee",
+                    S,
+                    0.028,
+                    0.001,
+                    0.5,
+                    "time the boundary's parabola leaves the floor",
+                ),
+                (
+                    "start",
+                    S,
+                    0.0175,
+                    0.0,
+                    0.1,
+                    "no fire before this time from time zero",
+                ),
+                ("window", S, 0.0015, 0.0005, 0.1, "window of the severity"),
+                (
+                    "severity",
+                    Mps,
+                    0.11,
+                    0.0,
+                    20.0,
+                    "velocity change over the window needed to fire",
+                ),
+            ],
+        ),
+    ];
+    assert_eq!(AlgorithmKind::ALL.len(), expected.len());
+    for ((kind, code, name, rows), listed) in expected.iter().zip(AlgorithmKind::ALL) {
+        assert_eq!((*kind, kind.code(), kind.name()), (listed, *code, *name));
+        let table = kind.params();
+        assert_eq!(table.len(), rows.len(), "{kind}");
+        for (p, &(n, unit, default, min, max, doc)) in table.iter().zip(rows.iter()) {
+            assert_eq!(
+                (p.name, p.unit, p.default, p.min, p.max, p.doc),
+                (n, unit, default, min, max, doc),
+                "{kind}"
+            );
+        }
+        // The defaults are the values of a default algorithm, in order.
+        let defaults: Vec<f32> = rows.iter().map(|r| r.2).collect();
+        assert_eq!(
+            Algorithm::new(*kind).param_values(),
+            &defaults[..],
+            "{kind}"
+        );
+    }
+    assert_eq!(AlgorithmKind::MAX_PARAMS, 5);
+    // The typed constructors take the parameters in table order, and each
+    // accessor reads its own row.
+    let v = DvGate::new(1.0, 0.2, 0.01).unwrap();
+    assert_eq!(
+        (v.gate_mps(), v.clearance_m(), v.inflation_s()),
+        (1.0, 0.2, 0.01)
+    );
+    let v = Window::new(0.02, 2.0).unwrap();
+    assert_eq!((v.window_s(), v.threshold_mps()), (0.02, 2.0));
+    let v = Predicted::new(0.2, 0.02, 0.005, 1.0).unwrap();
+    assert_eq!(
+        (
+            v.clearance_m(),
+            v.horizon_s(),
+            v.window_s(),
+            v.severity_mps()
+        ),
+        (0.2, 0.02, 0.005, 1.0)
+    );
+    let v = Immunity::new(2.0, 0.03).unwrap();
+    assert_eq!((v.velocity_mps(), v.travel_m()), (2.0, 0.03));
+    let v = VtBoundary::new(2.0, 0.04, 0.001).unwrap();
+    assert_eq!((v.floor_mps(), v.knee_s(), v.start_s()), (2.0, 0.04, 0.001));
+    let v = Combined::new(2.0, 0.04, 0.001, 0.002, 0.3).unwrap();
+    assert_eq!(
+        (
+            v.floor_mps(),
+            v.knee_s(),
+            v.start_s(),
+            v.window_s(),
+            v.severity_mps()
+        ),
+        (2.0, 0.04, 0.001, 0.002, 0.3)
+    );
+    // A constructor reports the first parameter out of range, in order.
+    assert!(matches!(
+        Combined::new(0.0, 0.0, 0.001, 0.002, 0.3),
+        Err(ParamError::OutOfRange { algorithm: AlgorithmKind::Combined, param, value })
+            if param.name == "floor" && value == 0.0
+    ));
+    assert!(matches!(
+        Predicted::new(0.2, 0.02, 0.005, 21.0),
+        Err(ParamError::OutOfRange { param, .. }) if param.name == "severity"
+    ));
+}

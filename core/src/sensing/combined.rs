@@ -1,17 +1,12 @@
 //! `combined`: the velocity–time boundary gated by the windowed velocity
 //! change.
 
-use super::params::{AlgorithmKind, Param, ParamError, Unit, check, defaults};
+use super::param::fire_algorithm;
 use super::vt_boundary::boundary_mps;
 use super::window::DvHistory;
 use super::{FireAlgorithm, SensingInput};
 
-const FLOOR: usize = 0;
-const KNEE: usize = 1;
-const START: usize = 2;
-const WINDOW: usize = 3;
-const SEVERITY: usize = 4;
-
+fire_algorithm! {
 /// `combined`: fire when `dv` is above the velocity–time boundary of
 /// [`super::VtBoundary`] *and* the pulse is still on: the velocity change
 /// over the last `W` reaches a severity.
@@ -35,14 +30,6 @@ const SEVERITY: usize = 4;
 /// `(t, dv, dv_W)`: what the immunity box of [`super::Immunity`] does in
 /// `(s, dv)` for slow events, but the curb strike, being abrupt, leaves
 /// that box through its velocity edge as a severe crash does.
-///
-/// | parameter | unit | default | range | what |
-/// |---|---|---|---|---|
-/// | `floor` | m/s | 0.8 | 0.01 to 20 | the boundary's floor `v_min` |
-/// | `knee` | s | 0.028 | 0.001 to 0.5 | where the boundary's parabola leaves the floor, `t_k` |
-/// | `start` | s | 0.0175 | 0 to 0.1 | no fire before this time from time zero, `t_0` |
-/// | `window` | s | 0.0015 | 0.0005 to 0.1 | window of the severity, `W` |
-/// | `severity` | m/s | 0.11 | 0 to 20 | velocity change over the window needed to fire, `v_sev` |
 ///
 /// The defaults are an illustration: the calibration on the default
 /// vehicle's standard matrix (`rttf-sim calibrate --algorithm combined
@@ -81,123 +68,23 @@ const SEVERITY: usize = 4;
 /// // dv_W is 0 from 16.5 ms on, so the gate never opens after the start.
 /// assert_eq!(run(0.015), None);
 /// ```
-#[derive(Clone, Debug, PartialEq)]
-pub struct Combined {
-    p: [f32; 5],
-    history: DvHistory,
-}
-
-impl Combined {
-    /// The parameter table (SI units).
-    pub const PARAMS: [Param; 5] = [
-        Param {
-            name: "floor",
-            unit: Unit::MetrePerSecond,
-            default: 0.8,
-            min: 0.01,
-            max: 20.0,
-            doc: "floor of the velocity-time boundary",
-        },
-        Param {
-            name: "knee",
-            unit: Unit::Second,
-            default: 0.028,
-            min: 0.001,
-            max: 0.5,
-            doc: "time the boundary's parabola leaves the floor",
-        },
-        Param {
-            name: "start",
-            unit: Unit::Second,
-            default: 0.0175,
-            min: 0.0,
-            max: 0.1,
-            doc: "no fire before this time from time zero",
-        },
-        Param {
-            name: "window",
-            unit: Unit::Second,
-            default: 0.0015,
-            min: 0.0005,
-            max: 0.1,
-            doc: "window of the severity",
-        },
-        Param {
-            name: "severity",
-            unit: Unit::MetrePerSecond,
-            default: 0.11,
-            min: 0.0,
-            max: 20.0,
-            doc: "velocity change over the window needed to fire",
-        },
-    ];
-
-    /// `combined` with the floor (m/s), knee (s), start (s), window (s)
-    /// and severity (m/s), checked against [`Combined::PARAMS`].
-    pub fn new(
-        floor_mps: f32,
-        knee_s: f32,
-        start_s: f32,
-        window_s: f32,
-        severity_mps: f32,
-    ) -> Result<Self, ParamError> {
-        let k = AlgorithmKind::Combined;
-        Ok(Self {
-            p: [
-                check(k, FLOOR, floor_mps)?,
-                check(k, KNEE, knee_s)?,
-                check(k, START, start_s)?,
-                check(k, WINDOW, window_s)?,
-                check(k, SEVERITY, severity_mps)?,
-            ],
-            history: DvHistory::new(),
-        })
+pub struct Combined: Combined {
+    params {
+        FLOOR floor: MetrePerSecond = 0.8, 0.01 ..= 20.0,
+            "floor of the velocity-time boundary" symbol "v_min" => floor_mps;
+        KNEE knee: Second = 0.028, 0.001 ..= 0.5,
+            "time the boundary's parabola leaves the floor" symbol "t_k" => knee_s;
+        START start: Second = 0.0175, 0.0 ..= 0.1,
+            "no fire before this time from time zero" symbol "t_0" => start_s;
+        WINDOW window: Second = 0.0015, 0.0005 ..= 0.1,
+            "window of the severity" symbol "W" => window_s;
+        SEVERITY severity: MetrePerSecond = 0.11, 0.0 ..= 20.0,
+            "velocity change over the window needed to fire" symbol "v_sev" => severity_mps;
     }
-
-    /// The boundary's floor, m/s.
-    pub fn floor_mps(&self) -> f32 {
-        self.p[FLOOR]
-    }
-
-    /// The boundary's knee, s.
-    pub fn knee_s(&self) -> f32 {
-        self.p[KNEE]
-    }
-
-    /// The start, s.
-    pub fn start_s(&self) -> f32 {
-        self.p[START]
-    }
-
-    /// The severity window, s.
-    pub fn window_s(&self) -> f32 {
-        self.p[WINDOW]
-    }
-
-    /// The severity threshold, m/s.
-    pub fn severity_mps(&self) -> f32 {
-        self.p[SEVERITY]
-    }
-
-    pub(crate) fn values(&self) -> &[f32] {
-        &self.p
-    }
-
-    pub(crate) fn set_value(&mut self, i: usize, value: f32) {
-        if let Some(x) = self.p.get_mut(i) {
-            *x = value;
-        }
-        self.history.reset();
+    state {
+        history: DvHistory = DvHistory::new(),
     }
 }
-
-impl Default for Combined {
-    fn default() -> Self {
-        Self {
-            p: defaults(&Self::PARAMS),
-            history: DvHistory::new(),
-        }
-    }
 }
 
 impl FireAlgorithm for Combined {

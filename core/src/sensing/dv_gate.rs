@@ -1,14 +1,11 @@
 //! `dv-gate`: the evaluator's reference predictor as a fire algorithm.
 
-use super::params::{AlgorithmKind, Param, ParamError, Unit, check, defaults};
-use super::{FireAlgorithm, SensingInput};
+use super::param::fire_algorithm;
+use super::{FireAlgorithm, ParamError, SensingInput};
 use crate::config::{Config, DEFAULT_CLEARANCE_M, DEFAULT_FIRE_GATE_MPS, DEFAULT_INFLATION_S};
 use crate::predictor::Projection;
 
-const GATE: usize = 0;
-const CLEARANCE: usize = 1;
-const INFLATION: usize = 2;
-
+fire_algorithm! {
 /// `dv-gate`: fire when the velocity change exceeds a gate and the travel
 /// projected over the inflation time reaches the clearance.
 ///
@@ -27,12 +24,6 @@ const INFLATION: usize = 2;
 /// One exception: the evaluator's predictor also runs while debouncing
 /// ([`crate::TimeOrigin::Threshold`]) and may flag there, before time zero
 /// is confirmed; a fire algorithm sees only the event.
-///
-/// | parameter | unit | default | range | what |
-/// |---|---|---|---|---|
-/// | `gate` | m/s | 3.7 | 0 to 50 | velocity change that must be exceeded |
-/// | `clearance` | m | 0.127 | 0.001 to 10 | free travel to the deployed bag, `delta` |
-/// | `inflation` | s | 0.030 | 0 to 1 | projection horizon: the bag's inflation time `T_f` |
 ///
 /// Good: no history and no division, three multiply-adds a step; the
 /// projection is exact for a ramp from time zero and early for a falling
@@ -56,53 +47,20 @@ const INFLATION: usize = 2;
 /// assert!(!a.decide(&at(125)));
 /// assert!(a.decide(&at(126)));
 /// ```
-#[derive(Clone, Debug, PartialEq)]
-pub struct DvGate {
-    p: [f32; 3],
+pub struct DvGate: DvGate {
+    params {
+        GATE gate: MetrePerSecond = 3.7 (DEFAULT_FIRE_GATE_MPS), 0.0 ..= 50.0,
+            "velocity change that must be exceeded before any fire" => gate_mps;
+        CLEARANCE clearance: Metre = 0.127 (DEFAULT_CLEARANCE_M), 0.001 ..= 10.0,
+            "free travel to the deployed bag" symbol "delta" => clearance_m;
+        INFLATION inflation: Second = 0.030 (DEFAULT_INFLATION_S), 0.0 ..= 1.0,
+            "projection horizon: the bag's inflation time" symbol "T_f" => inflation_s;
+    }
+    state {}
+}
 }
 
 impl DvGate {
-    /// The parameter table (SI units).
-    pub const PARAMS: [Param; 3] = [
-        Param {
-            name: "gate",
-            unit: Unit::MetrePerSecond,
-            default: DEFAULT_FIRE_GATE_MPS,
-            min: 0.0,
-            max: 50.0,
-            doc: "velocity change that must be exceeded before any fire",
-        },
-        Param {
-            name: "clearance",
-            unit: Unit::Metre,
-            default: DEFAULT_CLEARANCE_M,
-            min: 0.001,
-            max: 10.0,
-            doc: "free travel to the deployed bag",
-        },
-        Param {
-            name: "inflation",
-            unit: Unit::Second,
-            default: DEFAULT_INFLATION_S,
-            min: 0.0,
-            max: 1.0,
-            doc: "projection horizon: the bag's inflation time",
-        },
-    ];
-
-    /// `dv-gate` with gate (m/s), clearance (m) and inflation time (s),
-    /// each checked against [`DvGate::PARAMS`].
-    pub fn new(gate_mps: f32, clearance_m: f32, inflation_s: f32) -> Result<Self, ParamError> {
-        let k = AlgorithmKind::DvGate;
-        Ok(Self {
-            p: [
-                check(k, GATE, gate_mps)?,
-                check(k, CLEARANCE, clearance_m)?,
-                check(k, INFLATION, inflation_s)?,
-            ],
-        })
-    }
-
     /// The evaluator's own reference predictor for `config`: its fire gate,
     /// first clearance and inflation time. An error when one of them is
     /// outside the table's ranges (a gate above 50 m/s, a clearance below
@@ -110,39 +68,6 @@ impl DvGate {
     pub fn from_config<const N: usize>(config: &Config<N>) -> Result<Self, ParamError> {
         let clearance = config.clearances().first().copied().unwrap_or(f32::NAN);
         Self::new(config.fire_gate_mps, clearance, config.inflation_s)
-    }
-
-    /// The gate, m/s.
-    pub fn gate_mps(&self) -> f32 {
-        self.p[GATE]
-    }
-
-    /// The clearance, m.
-    pub fn clearance_m(&self) -> f32 {
-        self.p[CLEARANCE]
-    }
-
-    /// The inflation time, s.
-    pub fn inflation_s(&self) -> f32 {
-        self.p[INFLATION]
-    }
-
-    pub(crate) fn values(&self) -> &[f32] {
-        &self.p
-    }
-
-    pub(crate) fn set_value(&mut self, i: usize, value: f32) {
-        if let Some(x) = self.p.get_mut(i) {
-            *x = value;
-        }
-    }
-}
-
-impl Default for DvGate {
-    fn default() -> Self {
-        Self {
-            p: defaults(&Self::PARAMS),
-        }
     }
 }
 

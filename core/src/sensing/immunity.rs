@@ -1,11 +1,9 @@
 //! `immunity`: the velocity–displacement immunity box.
 
-use super::params::{AlgorithmKind, Param, ParamError, Unit, check, defaults};
+use super::param::fire_algorithm;
 use super::{FireAlgorithm, SensingInput};
 
-const VELOCITY: usize = 0;
-const TRAVEL: usize = 1;
-
+fire_algorithm! {
 /// `immunity`: fire when the state `(s, dv)` leaves the immunity box
 /// `s < s_box, dv < v_box` through its velocity edge.
 ///
@@ -23,11 +21,6 @@ const TRAVEL: usize = 1;
 /// Along a pulse of a given shape and stiffness, `dv` grows as
 /// `v0^(1/3) s^(2/3)` early on (for the sine, `dv ~ v0 w^2 t^2 / 2`,
 /// `s ~ v0 w^2 t^3 / 6`), so the box edge separates impact speeds.
-///
-/// | parameter | unit | default | range | what |
-/// |---|---|---|---|---|
-/// | `velocity` | m/s | 1.6 | 0.01 to 20 | velocity edge of the box, `v_box` |
-/// | `travel` | m | 0.020 | 0.001 to 1 | travel edge of the box, `s_box` |
 ///
 /// The defaults separate the README's 14 mph spring-mass barrier test
 /// (`c = 10 in`: leaves at `dv = 1.6` m/s with `s = 16` mm, at 29.7 ms,
@@ -49,76 +42,18 @@ const TRAVEL: usize = 1;
 /// assert!(a.decide(&SensingInput::at(310, 1e-4, 100.0, 1.6, 0.012))); // velocity edge
 /// assert!(!a.decide(&SensingInput::at(400, 1e-4, 100.0, 2.0, 0.025))); // past the travel edge
 /// ```
-#[derive(Clone, Debug, PartialEq)]
-pub struct Immunity {
-    p: [f32; 2],
-    /// The travel edge was passed in this event.
-    spent: bool,
-}
-
-impl Immunity {
-    /// The parameter table (SI units).
-    pub const PARAMS: [Param; 2] = [
-        Param {
-            name: "velocity",
-            unit: Unit::MetrePerSecond,
-            default: 1.6,
-            min: 0.01,
-            max: 20.0,
-            doc: "velocity edge of the immunity box",
-        },
-        Param {
-            name: "travel",
-            unit: Unit::Metre,
-            default: 0.020,
-            min: 0.001,
-            max: 1.0,
-            doc: "travel edge of the immunity box",
-        },
-    ];
-
-    /// `immunity` with the box's velocity edge (m/s) and travel edge (m),
-    /// checked against [`Immunity::PARAMS`].
-    pub fn new(velocity_mps: f32, travel_m: f32) -> Result<Self, ParamError> {
-        let k = AlgorithmKind::Immunity;
-        Ok(Self {
-            p: [
-                check(k, VELOCITY, velocity_mps)?,
-                check(k, TRAVEL, travel_m)?,
-            ],
-            spent: false,
-        })
+pub struct Immunity: Immunity {
+    params {
+        VELOCITY velocity: MetrePerSecond = 1.6, 0.01 ..= 20.0,
+            "velocity edge of the immunity box" symbol "v_box" => velocity_mps;
+        TRAVEL travel: Metre = 0.020, 0.001 ..= 1.0,
+            "travel edge of the immunity box" symbol "s_box" => travel_m;
     }
-
-    /// The velocity edge, m/s.
-    pub fn velocity_mps(&self) -> f32 {
-        self.p[VELOCITY]
-    }
-
-    /// The travel edge, m.
-    pub fn travel_m(&self) -> f32 {
-        self.p[TRAVEL]
-    }
-
-    pub(crate) fn values(&self) -> &[f32] {
-        &self.p
-    }
-
-    pub(crate) fn set_value(&mut self, i: usize, value: f32) {
-        if let Some(x) = self.p.get_mut(i) {
-            *x = value;
-        }
-        self.spent = false;
+    state {
+        /// The travel edge was passed in this event.
+        spent: bool = false,
     }
 }
-
-impl Default for Immunity {
-    fn default() -> Self {
-        Self {
-            p: defaults(&Self::PARAMS),
-            spent: false,
-        }
-    }
 }
 
 impl FireAlgorithm for Immunity {

@@ -55,18 +55,27 @@
 //! assert!((margin - 0.000_887).abs() < 1e-6);
 //! ```
 
+// Layers, each using only those above it: the kinds and the parameter
+// tables' types (with the macro each algorithm declares its table with),
+// then the algorithms, then the `Algorithm` enum over them.
+mod kind;
+mod param;
+
 mod combined;
 mod dv_gate;
 mod immunity;
-mod params;
 mod predicted;
 mod vt_boundary;
 mod window;
 
+mod algorithm;
+
+pub use algorithm::Algorithm;
 pub use combined::Combined;
 pub use dv_gate::DvGate;
 pub use immunity::Immunity;
-pub use params::{Algorithm, AlgorithmKind, Param, ParamError, Unit};
+pub use kind::AlgorithmKind;
+pub use param::{Param, ParamError, Unit};
 pub use predicted::Predicted;
 pub use vt_boundary::VtBoundary;
 pub use window::{HISTORY_SLOTS, Window};

@@ -1,15 +1,11 @@
 //! `predicted`: predicted occupant displacement, gated by a severity estimate.
 
-use super::params::{AlgorithmKind, Param, ParamError, Unit, check, defaults};
+use super::param::fire_algorithm;
 use super::window::DvHistory;
 use super::{FireAlgorithm, SensingInput};
 use crate::config::{DEFAULT_CLEARANCE_M, DEFAULT_INFLATION_S};
 
-const CLEARANCE: usize = 0;
-const HORIZON: usize = 1;
-const WINDOW: usize = 2;
-const SEVERITY: usize = 3;
-
+fire_algorithm! {
 /// `predicted`: fire when the occupant's travel projected over the
 /// inflation time reaches the clearance and the crash is severe enough.
 ///
@@ -26,13 +22,6 @@ const SEVERITY: usize = 3;
 /// gates the fire. Before time zero the vehicle is at rest, so early in the
 /// event the window's mean counts that rest too: a blow of a fraction of
 /// `W` moves `d_W` by only that fraction of its peak.
-///
-/// | parameter | unit | default | range | what |
-/// |---|---|---|---|---|
-/// | `clearance` | m | 0.127 | 0.001 to 10 | free travel to the deployed bag, `delta` |
-/// | `horizon` | s | 0.030 | 0 to 0.1 | projection horizon: the bag's inflation time `T_f` |
-/// | `window` | s | 0.010 | 0.0005 to 0.1 | window of the severity and mean deceleration, `W` |
-/// | `severity` | m/s | 0.5 | 0 to 20 | velocity change over the window needed to fire, `v_sev` |
 ///
 /// Good: it asks the question the criterion asks (will the occupant have
 /// moved `delta` one inflation time from now?), so on a steady pulse it
@@ -62,108 +51,21 @@ const SEVERITY: usize = 3;
 /// });
 /// assert_eq!(fired, Some(82));
 /// ```
-#[derive(Clone, Debug, PartialEq)]
-pub struct Predicted {
-    p: [f32; 4],
-    history: DvHistory,
-}
-
-impl Predicted {
-    /// The parameter table (SI units).
-    pub const PARAMS: [Param; 4] = [
-        Param {
-            name: "clearance",
-            unit: Unit::Metre,
-            default: DEFAULT_CLEARANCE_M,
-            min: 0.001,
-            max: 10.0,
-            doc: "free travel to the deployed bag",
-        },
-        Param {
-            name: "horizon",
-            unit: Unit::Second,
-            default: DEFAULT_INFLATION_S,
-            min: 0.0,
-            max: 0.1,
-            doc: "projection horizon: the bag's inflation time",
-        },
-        Param {
-            name: "window",
-            unit: Unit::Second,
-            default: 0.010,
-            min: 0.0005,
-            max: 0.1,
-            doc: "window of the severity and the mean deceleration",
-        },
-        Param {
-            name: "severity",
-            unit: Unit::MetrePerSecond,
-            default: 0.5,
-            min: 0.0,
-            max: 20.0,
-            doc: "velocity change over the window needed to fire",
-        },
-    ];
-
-    /// `predicted` with clearance (m), horizon (s), window (s) and severity
-    /// (m/s), checked against [`Predicted::PARAMS`].
-    pub fn new(
-        clearance_m: f32,
-        horizon_s: f32,
-        window_s: f32,
-        severity_mps: f32,
-    ) -> Result<Self, ParamError> {
-        let k = AlgorithmKind::Predicted;
-        Ok(Self {
-            p: [
-                check(k, CLEARANCE, clearance_m)?,
-                check(k, HORIZON, horizon_s)?,
-                check(k, WINDOW, window_s)?,
-                check(k, SEVERITY, severity_mps)?,
-            ],
-            history: DvHistory::new(),
-        })
+pub struct Predicted: Predicted {
+    params {
+        CLEARANCE clearance: Metre = 0.127 (DEFAULT_CLEARANCE_M), 0.001 ..= 10.0,
+            "free travel to the deployed bag" symbol "delta" => clearance_m;
+        HORIZON horizon: Second = 0.030 (DEFAULT_INFLATION_S), 0.0 ..= 0.1,
+            "projection horizon: the bag's inflation time" symbol "T_f" => horizon_s;
+        WINDOW window: Second = 0.010, 0.0005 ..= 0.1,
+            "window of the severity and the mean deceleration" symbol "W" => window_s;
+        SEVERITY severity: MetrePerSecond = 0.5, 0.0 ..= 20.0,
+            "velocity change over the window needed to fire" symbol "v_sev" => severity_mps;
     }
-
-    /// The clearance, m.
-    pub fn clearance_m(&self) -> f32 {
-        self.p[CLEARANCE]
-    }
-
-    /// The projection horizon, s.
-    pub fn horizon_s(&self) -> f32 {
-        self.p[HORIZON]
-    }
-
-    /// The window, s.
-    pub fn window_s(&self) -> f32 {
-        self.p[WINDOW]
-    }
-
-    /// The severity threshold, m/s.
-    pub fn severity_mps(&self) -> f32 {
-        self.p[SEVERITY]
-    }
-
-    pub(crate) fn values(&self) -> &[f32] {
-        &self.p
-    }
-
-    pub(crate) fn set_value(&mut self, i: usize, value: f32) {
-        if let Some(x) = self.p.get_mut(i) {
-            *x = value;
-        }
-        self.history.reset();
+    state {
+        history: DvHistory = DvHistory::new(),
     }
 }
-
-impl Default for Predicted {
-    fn default() -> Self {
-        Self {
-            p: defaults(&Self::PARAMS),
-            history: DvHistory::new(),
-        }
-    }
 }
 
 impl FireAlgorithm for Predicted {

@@ -1,11 +1,7 @@
 //! `vt-boundary`: the velocity–time boundary.
 
-use super::params::{AlgorithmKind, Param, ParamError, Unit, check, defaults};
+use super::param::fire_algorithm;
 use super::{FireAlgorithm, SensingInput};
-
-const FLOOR: usize = 0;
-const KNEE: usize = 1;
-const START: usize = 2;
 
 /// The boundary `B(t)` of [`VtBoundary`] (and [`super::Combined`]), m/s:
 /// the floor up to the knee, then the parabola through the knee.
@@ -21,6 +17,7 @@ pub(crate) fn boundary_mps(floor_mps: f32, knee_s: f32, t_s: f32) -> f32 {
     }
 }
 
+fire_algorithm! {
 /// `vt-boundary`: fire when the velocity change since time zero crosses a
 /// boundary that rises with the time since time zero.
 ///
@@ -53,12 +50,6 @@ pub(crate) fn boundary_mps(floor_mps: f32, knee_s: f32, t_s: f32) -> f32 {
 /// t_k)` up, a little above `v_k` (`1 - cos` grows more slowly than its
 /// parabola, which is also why it never catches the parabola later).
 ///
-/// | parameter | unit | default | range | what |
-/// |---|---|---|---|---|
-/// | `floor` | m/s | 1.0 | 0.01 to 20 | the boundary's floor `v_min` |
-/// | `knee` | s | 0.030 | 0.001 to 0.5 | where the parabola leaves the floor, `t_k` |
-/// | `start` | s | 0 | 0 to 0.1 | no fire before this time from time zero, `t_0` |
-///
 /// The defaults are an illustration, not a calibration: on a spring-mass
 /// barrier of `tm = 74` ms (`w = 21.1` rad/s, the default vehicle of
 /// `rttf-sim matrix`) they fire from `1 / (1 - cos 0.634) = 5.15` m/s
@@ -83,68 +74,20 @@ pub(crate) fn boundary_mps(floor_mps: f32, knee_s: f32, t_s: f32) -> f32 {
 /// assert!(!a.decide(&SensingInput::at(400, 1e-4, 50.0, 1.77, 0.03)));
 /// assert!(a.decide(&SensingInput::at(400, 1e-4, 50.0, 1.78, 0.03)));
 /// ```
-#[derive(Clone, Debug, PartialEq)]
-pub struct VtBoundary {
-    p: [f32; 3],
+pub struct VtBoundary: VtBoundary {
+    params {
+        FLOOR floor: MetrePerSecond = 1.0, 0.01 ..= 20.0,
+            "floor of the velocity-time boundary" symbol "v_min" => floor_mps;
+        KNEE knee: Second = 0.030, 0.001 ..= 0.5,
+            "time the boundary's parabola leaves the floor" symbol "t_k" => knee_s;
+        START start: Second = 0.0, 0.0 ..= 0.1,
+            "no fire before this time from time zero" symbol "t_0" => start_s;
+    }
+    state {}
+}
 }
 
 impl VtBoundary {
-    /// The parameter table (SI units).
-    pub const PARAMS: [Param; 3] = [
-        Param {
-            name: "floor",
-            unit: Unit::MetrePerSecond,
-            default: 1.0,
-            min: 0.01,
-            max: 20.0,
-            doc: "floor of the velocity-time boundary",
-        },
-        Param {
-            name: "knee",
-            unit: Unit::Second,
-            default: 0.030,
-            min: 0.001,
-            max: 0.5,
-            doc: "time the boundary's parabola leaves the floor",
-        },
-        Param {
-            name: "start",
-            unit: Unit::Second,
-            default: 0.0,
-            min: 0.0,
-            max: 0.1,
-            doc: "no fire before this time from time zero",
-        },
-    ];
-
-    /// `vt-boundary` with the floor (m/s), knee (s) and start (s), checked
-    /// against [`VtBoundary::PARAMS`].
-    pub fn new(floor_mps: f32, knee_s: f32, start_s: f32) -> Result<Self, ParamError> {
-        let k = AlgorithmKind::VtBoundary;
-        Ok(Self {
-            p: [
-                check(k, FLOOR, floor_mps)?,
-                check(k, KNEE, knee_s)?,
-                check(k, START, start_s)?,
-            ],
-        })
-    }
-
-    /// The floor, m/s.
-    pub fn floor_mps(&self) -> f32 {
-        self.p[FLOOR]
-    }
-
-    /// The knee, s.
-    pub fn knee_s(&self) -> f32 {
-        self.p[KNEE]
-    }
-
-    /// The start, s.
-    pub fn start_s(&self) -> f32 {
-        self.p[START]
-    }
-
     /// The boundary `B(t)` at `t_s` s from time zero, m/s (infinite
     /// before the start).
     ///
@@ -160,24 +103,6 @@ impl VtBoundary {
             boundary_mps(self.p[FLOOR], self.p[KNEE], t_s)
         } else {
             f32::INFINITY
-        }
-    }
-
-    pub(crate) fn values(&self) -> &[f32] {
-        &self.p
-    }
-
-    pub(crate) fn set_value(&mut self, i: usize, value: f32) {
-        if let Some(x) = self.p.get_mut(i) {
-            *x = value;
-        }
-    }
-}
-
-impl Default for VtBoundary {
-    fn default() -> Self {
-        Self {
-            p: defaults(&Self::PARAMS),
         }
     }
 }

@@ -1,7 +1,7 @@
 //! `window`: the moving-window velocity change threshold, and the bounded
 //! history of `dv` it (and [`super::Predicted`]) reads the window from.
 
-use super::params::{AlgorithmKind, Param, ParamError, Unit, check, defaults};
+use super::param::fire_algorithm;
 use super::{FireAlgorithm, SensingInput};
 use core::num::NonZeroU64;
 
@@ -146,9 +146,7 @@ impl DvHistory {
     }
 }
 
-const WINDOW: usize = 0;
-const THRESHOLD: usize = 1;
-
+fire_algorithm! {
 /// `window`: fire when the velocity change over the last `W` reaches a
 /// threshold (a moving-window velocity boundary).
 ///
@@ -161,11 +159,6 @@ const THRESHOLD: usize = 1;
 /// [`HISTORY_SLOTS`]` - 2` samples (25.4 ms at 10 kHz) it is read from a
 /// decimated history and interpolated (see the history's notes in the
 /// source: exact for `dv` linear between stored samples).
-///
-/// | parameter | unit | default | range | what |
-/// |---|---|---|---|---|
-/// | `window` | s | 0.010 | 0.0005 to 0.1 | window length `W` |
-/// | `threshold` | m/s | 1.0 | 0.01 to 20 | velocity change over the window that fires, `v_th` |
 ///
 /// The default fires on a mean deceleration of 10.2 g held for 10 ms.
 ///
@@ -192,75 +185,17 @@ const THRESHOLD: usize = 1;
 ///     .find(|&n| w.decide(&SensingInput::at(n, 1e-4, d, d * n as f32 * 1e-4, 0.0)));
 /// assert_eq!(fired, Some(51));
 /// ```
-#[derive(Clone, Debug, PartialEq)]
-pub struct Window {
-    p: [f32; 2],
-    history: DvHistory,
-}
-
-impl Window {
-    /// The parameter table (SI units).
-    pub const PARAMS: [Param; 2] = [
-        Param {
-            name: "window",
-            unit: Unit::Second,
-            default: 0.010,
-            min: 0.0005,
-            max: 0.1,
-            doc: "moving window length",
-        },
-        Param {
-            name: "threshold",
-            unit: Unit::MetrePerSecond,
-            default: 1.0,
-            min: 0.01,
-            max: 20.0,
-            doc: "velocity change over the window that fires",
-        },
-    ];
-
-    /// `window` with window length (s) and threshold (m/s), checked against
-    /// [`Window::PARAMS`].
-    pub fn new(window_s: f32, threshold_mps: f32) -> Result<Self, ParamError> {
-        let k = AlgorithmKind::Window;
-        Ok(Self {
-            p: [
-                check(k, WINDOW, window_s)?,
-                check(k, THRESHOLD, threshold_mps)?,
-            ],
-            history: DvHistory::new(),
-        })
+pub struct Window: Window {
+    params {
+        WINDOW window: Second = 0.010, 0.0005 ..= 0.1,
+            "moving window length" symbol "W" => window_s;
+        THRESHOLD threshold: MetrePerSecond = 1.0, 0.01 ..= 20.0,
+            "velocity change over the window that fires" symbol "v_th" => threshold_mps;
     }
-
-    /// The window length, s.
-    pub fn window_s(&self) -> f32 {
-        self.p[WINDOW]
-    }
-
-    /// The threshold, m/s.
-    pub fn threshold_mps(&self) -> f32 {
-        self.p[THRESHOLD]
-    }
-
-    pub(crate) fn values(&self) -> &[f32] {
-        &self.p
-    }
-
-    pub(crate) fn set_value(&mut self, i: usize, value: f32) {
-        if let Some(x) = self.p.get_mut(i) {
-            *x = value;
-        }
-        self.history.reset();
+    state {
+        history: DvHistory = DvHistory::new(),
     }
 }
-
-impl Default for Window {
-    fn default() -> Self {
-        Self {
-            p: defaults(&Self::PARAMS),
-            history: DvHistory::new(),
-        }
-    }
 }
 
 impl FireAlgorithm for Window {
