@@ -3,7 +3,8 @@
 //! counting silently.
 //!
 //! ```text
-//! soak [--samples N]      default 10^10 (11.6 days of 10 kHz)
+//! soak [--samples N]      default 10^10 (11.6 days of 10 kHz), at least 10^6;
+//!                         N may be written 4.4e9
 //! ```
 //!
 //! The run is noise-only stretches (uniform noise of +-1 g, below the 3 g
@@ -33,6 +34,9 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
+use clap::Parser;
+use rand::rngs::SmallRng;
+use rand::{Rng as _, SeedableRng as _};
 use rttf_core::{Config, Evaluator, FaultCounters, Phase, StepOutcome, TimeOrigin};
 
 const RATE_HZ: f32 = 10_000.0;
@@ -41,22 +45,6 @@ const G0: f64 = 9.806_65;
 const FULL_SCALE_G: f32 = 200.0;
 /// Noise table: cycled through for every stretch.
 const NOISE_LEN: usize = 1 << 16;
-
-/// A tiny deterministic generator (xorshift64*).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    /// Uniform in `[lo, hi]`.
-    fn range(&mut self, lo: u64, hi: u64) -> u64 {
-        lo + self.next() % (hi - lo + 1)
-    }
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Kind {
@@ -213,7 +201,7 @@ struct Soak {
     ev: Evaluator<2>,
     noise: Vec<f32>,
     noise_at: usize,
-    rng: Rng,
+    rng: SmallRng,
     expected: Expected,
     last: FaultCounters,
     last_events: u32,
@@ -235,7 +223,7 @@ impl Soak {
     /// saturated samples and gaps between some blocks.
     fn noise(&mut self, mut n: u64, faults: bool) {
         while n > 0 {
-            let len = (self.rng.range(1, 4096)).min(n) as usize;
+            let len = self.rng.random_range(1..=4096u64).min(n) as usize;
             let at = self.noise_at;
             let end = (at + len).min(NOISE_LEN);
             let o = self.ev.step_block(&self.noise[at..end]);
@@ -247,7 +235,7 @@ impl Soak {
                 self.fail(&format!("noise changed the state: {o:?}"));
             }
             if faults {
-                match self.rng.next() % 4096 {
+                match self.rng.random_range(0..4096u32) {
                     0 => {
                         self.ev.step(f32::NAN);
                         self.expected.nan += 1;
@@ -266,7 +254,7 @@ impl Soak {
                         self.fed += 1;
                     }
                     3 => {
-                        let missing = self.rng.range(1, 50) as u32;
+                        let missing = self.rng.random_range(1..=50u32);
                         self.ev.report_gap(missing);
                         self.expected.gaps += 1;
                         self.expected.missing += u64::from(missing);
@@ -280,13 +268,13 @@ impl Soak {
     /// Feeds one event in blocks cut at random, with its fire command,
     /// gap and faults; returns the union of the outcomes and the events it
     /// started (by the counter).
-    fn feed_event(ev: &mut Evaluator<2>, e: &Event, rng: Option<&mut Rng>) -> StepOutcome {
+    fn feed_event(ev: &mut Evaluator<2>, e: &Event, rng: Option<&mut SmallRng>) -> StepOutcome {
         let mut out = StepOutcome::default();
         let mut cuts: Vec<usize> = e.fire_at.into_iter().collect();
         cuts.extend(e.gap_at.map(|(i, _)| i));
         if let Some(rng) = rng {
-            for _ in 0..rng.range(0, 6) {
-                cuts.push(rng.range(1, e.samples.len() as u64 - 1) as usize);
+            for _ in 0..rng.random_range(0..=6) {
+                cuts.push(rng.random_range(1..e.samples.len()));
             }
         }
         cuts.push(e.samples.len());
@@ -371,42 +359,36 @@ struct Reference {
     faults: FaultCounters,
 }
 
-fn parse_samples(args: &[String]) -> Result<u64, String> {
-    let mut samples = 10_000_000_000u64;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--samples" => {
-                let v = it.next().ok_or("--samples needs a value")?;
-                samples = v
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite() && *x >= 1e6)
-                    .ok_or_else(|| format!("--samples {v}: a count of at least 1e6"))?
-                    as u64;
-            }
-            _ => return Err(format!("unknown argument {a}; usage: soak [--samples N]")),
-        }
-    }
-    Ok(samples)
+/// `soak`: a very long run of samples through one evaluator, every
+/// event's result and every counter checked.
+#[derive(Parser)]
+#[command(name = "soak")]
+struct Args {
+    /// Samples to stream, at least 1e6 (10^10 is 11.6 days of 10 kHz); a
+    /// run past 2^32 + 2^26 has a first epoch longer than a u32 counts.
+    #[arg(long, default_value = "1e10", value_parser = sample_count)]
+    samples: u64,
+}
+
+/// A count of samples: a number of at least 10^6, `4.4e9` accepted.
+fn sample_count(text: &str) -> Result<u64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite() && *x >= 1e6)
+        .map(|x| x as u64)
+        .ok_or_else(|| format!("{text}: a count of at least 1e6"))
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let total = match parse_samples(&args) {
-        Ok(n) => n,
-        Err(e) => {
-            eprintln!("soak: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let total = Args::parse().samples;
     let Ok(fresh) = Evaluator::new(&config()) else {
         eprintln!("soak: the configuration is invalid");
         return ExitCode::FAILURE;
     };
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    // Uniform noise of +-1 g in steps of 1 mg, from a fixed seed.
+    let mut rng = SmallRng::seed_from_u64(0x9E37_79B9_7F4A_7C15);
     let noise: Vec<f32> = (0..NOISE_LEN)
-        .map(|_| (rng.next() % 2001) as f32 / 1000.0 - 1.0)
+        .map(|_| rng.random_range(0..=2000u32) as f32 / 1000.0 - 1.0)
         .collect();
     let events: Vec<Event> = KINDS.iter().map(|&k| event(k)).collect();
 
@@ -452,7 +434,7 @@ fn main() -> ExitCode {
         ev: fresh,
         noise,
         noise_at: 0,
-        rng: Rng(0xD1B5_4A32_D192_ED03),
+        rng: SmallRng::seed_from_u64(0xD1B5_4A32_D192_ED03),
         expected: Expected::default(),
         last: FaultCounters::default(),
         last_events: 0,
@@ -480,7 +462,7 @@ fn main() -> ExitCode {
         let in_first = soak.fed < first_epoch;
         let stretch = soak
             .rng
-            .range(spacing / 2, spacing * 3 / 2)
+            .random_range(spacing / 2..=spacing * 3 / 2)
             .min(total - soak.fed);
         soak.noise(stretch, true);
         if in_first && big_gaps < 3 && soak.fed > first_epoch / 4 * (big_gaps + 1) {

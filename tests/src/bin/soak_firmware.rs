@@ -434,41 +434,22 @@ impl Soak {
     }
 }
 
+/// `soak-firmware`: the replay firmware in QEMU under a link fault
+/// campaign, every status checked against the host's mirror.
+#[derive(clap::Parser)]
+#[command(name = "soak-firmware")]
 struct Args {
+    /// The `replay` firmware ELF for `mps2-an386`.
     elf: PathBuf,
+    /// Seconds of streaming.
+    #[arg(long, default_value_t = 1800)]
     seconds: u64,
+    /// Faults at 1 in N bytes, each way (0: none).
+    #[arg(long, default_value_t = 10_000)]
     one_in: u32,
+    /// Seed of the session generator and of the fault injector.
+    #[arg(long, default_value_t = 1)]
     seed: u64,
-}
-
-fn parse_args() -> Result<Args, String> {
-    let mut args = std::env::args().skip(1);
-    let mut out = Args {
-        elf: PathBuf::new(),
-        seconds: 1800,
-        one_in: 10_000,
-        seed: 1,
-    };
-    let mut elf = None;
-    while let Some(a) = args.next() {
-        let mut value = |name: &str| -> Result<u64, String> {
-            args.next()
-                .and_then(|v| v.parse::<u64>().ok())
-                .ok_or_else(|| format!("{name} takes a whole number"))
-        };
-        match a.as_str() {
-            "--seconds" => out.seconds = value("--seconds")?,
-            "--one-in" => {
-                out.one_in = u32::try_from(value("--one-in")?)
-                    .map_err(|_| "--one-in is at most 4294967295".to_string())?;
-            }
-            "--seed" => out.seed = value("--seed")?,
-            s if s.starts_with('-') => return Err(format!("unknown option {s}")),
-            s => elf = Some(PathBuf::from(s)),
-        }
-    }
-    out.elf = elf.ok_or("usage: soak-firmware ELF [--seconds N] [--one-in N] [--seed S]")?;
-    Ok(out)
 }
 
 fn print_tally(way: &str, t: &FaultTally) {
@@ -501,13 +482,7 @@ fn print_link(who: &str, l: &LinkSum) {
 }
 
 fn main() -> ExitCode {
-    let args = match parse_args() {
-        Ok(a) => a,
-        Err(e) => {
-            eprintln!("soak-firmware: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let args = <Args as clap::Parser>::parse();
     let (qemu, addr) = match start_qemu(&args.elf) {
         Ok(q) => q,
         Err(e) => {
