@@ -14,7 +14,8 @@ const MPH: f64 = 0.447_04;
 const INCH: f64 = 0.0254;
 const H: f64 = 1.0e-6;
 
-/// The RK4 oracle's record: states `[x, x', w, dv, s]` every 100 steps.
+/// The RK4 oracle's record: states `[x, x', w, dv, s]` every 100 steps,
+/// and the deceleration at each (`decels[i]` at `samples[i].0`).
 struct Rk4 {
     t_sep: f64,
     v_sep: f64,
@@ -24,6 +25,7 @@ struct Rk4 {
     peak: f64,
     t_127: Option<f64>,
     samples: Vec<(f64, [f64; 5])>,
+    decels: Vec<f64>,
 }
 
 /// Fixed-step RK4 of `z' = rhs(z)` from `[0, v0, 0, 0, 0]` until the
@@ -51,6 +53,7 @@ where
         peak: decel(&z),
         t_127: None,
         samples: vec![(0.0, z)],
+        decels: vec![decel(&z)],
     };
     let n = (t_max / H) as usize;
     for k in 1..=n {
@@ -84,15 +87,18 @@ where
         z = next;
         if k % 100 == 0 {
             out.samples.push((t, z));
+            out.decels.push(decel(&z));
         }
     }
     out
 }
 
-/// Largest differences between a model and its RK4 oracle: `d`, `dv`, `x`,
-/// `s` (each relative to its own scale over the contact), and the
-/// separation time, restitution, tm and peak (relative).
-fn compare<M: PulseModel>(m: &M, o: &Rk4) -> [f64; 8] {
+/// Largest differences between a model and its RK4 oracle: `dv` (from the
+/// velocity state and from the integrated deceleration), `x`, `s` (each
+/// relative to its own scale over the contact), the separation time,
+/// restitution, tm and peak (relative), and the deceleration `d` along the
+/// contact (relative to the model's peak).
+fn compare<M: PulseModel>(m: &M, o: &Rk4) -> [f64; 9] {
     let v0 = m.impact_speed();
     let scale_d = m.peak_decel();
     let scale_x = o
@@ -105,18 +111,18 @@ fn compare<M: PulseModel>(m: &M, o: &Rk4) -> [f64; 8] {
         .iter()
         .map(|(_, z)| z[4].abs())
         .fold(0.0, f64::max);
-    let mut err = [0.0_f64; 8];
-    for (t, z) in &o.samples {
+    let mut err = [0.0_f64; 9];
+    for ((t, z), d) in o.samples.iter().zip(&o.decels) {
         if *t >= m.duration() {
             break;
         }
+        err[8] = err[8].max((m.decel(*t) - d).abs() / scale_d);
         let d_ref = v0 - z[1]; // dv from the velocity state
         err[0] = err[0].max((m.delta_v(*t) - d_ref).abs() / v0);
         err[1] = err[1].max((m.delta_v(*t) - z[3]).abs() / v0);
         err[2] = err[2].max((m.vehicle_displacement(*t) - z[0]).abs() / scale_x);
         err[3] = err[3].max((m.sled_displacement(*t) - z[4]).abs() / scale_s);
     }
-    let _ = scale_d;
     err[4] = (m.duration() - o.t_sep).abs() / o.t_sep;
     err[5] = (m.restitution().unwrap() - (-o.v_sep / v0)).abs();
     err[6] = match (m.t_dynamic_crush(), o.t_rest) {
@@ -141,7 +147,7 @@ fn kelvin_oracle(m: &Kelvin) -> Rk4 {
 
 #[test]
 fn kelvin_matches_rk4_over_a_damping_and_frequency_grid() {
-    let mut worst = [0.0_f64; 8];
+    let mut worst = [0.0_f64; 9];
     for z in [0.0, 1e-6, 0.05, 0.2835, 0.5, 0.7, 0.9, 0.99] {
         for f in [2.0, 5.0, 12.0] {
             let m = Kelvin::new(15.0, z, f).unwrap();
@@ -156,7 +162,7 @@ fn kelvin_matches_rk4_over_a_damping_and_frequency_grid() {
             }
         }
     }
-    println!("Kelvin vs RK4, worst [dv(v), dv, x, s, ts, e, tm, peak]: {worst:?}");
+    println!("Kelvin vs RK4, worst [dv(v), dv, x, s, ts, e, tm, peak, d]: {worst:?}");
     for (i, w) in worst.iter().enumerate() {
         assert!(*w < 1e-8, "quantity {i}: {w:e}");
     }
@@ -327,7 +333,7 @@ fn maxwell_oracle(m: &Maxwell) -> Rk4 {
 
 #[test]
 fn maxwell_matches_rk4_and_its_closed_forms() {
-    let mut worst = [0.0_f64; 8];
+    let mut worst = [0.0_f64; 9];
     let mut worst_closed = 0.0_f64;
     for z in [0.0, 1e-6, 0.1, 0.3, 0.6, 0.9] {
         for f in [3.0, 8.0] {
@@ -355,7 +361,7 @@ fn maxwell_matches_rk4_and_its_closed_forms() {
         }
     }
     println!(
-        "Maxwell vs RK4 [dv(v), dv, x, s, ts, e, tm, peak]: {worst:?}; vs closed forms {worst_closed:.2e}"
+        "Maxwell vs RK4 [dv(v), dv, x, s, ts, e, tm, peak, d]: {worst:?}; vs closed forms {worst_closed:.2e}"
     );
     for (i, w) in worst.iter().enumerate() {
         assert!(*w < 1e-8, "quantity {i}: {w:e}");
@@ -380,7 +386,7 @@ fn solid_oracle(v0: f64, mass: f64, k1: f64, k2: f64, c: f64) -> Rk4 {
 
 #[test]
 fn standard_solid_matches_rk4_and_its_limits() {
-    let mut worst = [0.0_f64; 8];
+    let mut worst = [0.0_f64; 9];
     let mass = 1500.0;
     for (k1, k2, c) in [
         (4.0e5, 4.0e5, 3.0e4),
@@ -398,7 +404,7 @@ fn standard_solid_matches_rk4_and_its_limits() {
         let e = m.restitution().unwrap();
         assert!(e > 0.0 && e <= 1.0, "{e}");
     }
-    println!("standard solid vs RK4 [dv(v), dv, x, s, ts, e, tm, peak]: {worst:?}");
+    println!("standard solid vs RK4 [dv(v), dv, x, s, ts, e, tm, peak, d]: {worst:?}");
     for (i, w) in worst.iter().enumerate() {
         assert!(*w < 1e-8, "quantity {i}: {w:e}");
     }
@@ -490,7 +496,7 @@ fn v2v_check_values_of_physics_md() {
 fn v2v_matches_rk4_of_the_series_elements() {
     let front1 = Kelvin::from_barrier_test(35.0 * MPH, 0.600, 0.075).unwrap();
     let front2 = Kelvin::from_barrier_test(35.0 * MPH, 0.550, 0.070).unwrap();
-    let mut worst = [0.0_f64; 8];
+    let mut worst = [0.0_f64; 9];
     for (m1, m2, vr) in [
         (1500.0, 2200.0, 25.0),
         (900.0, 3000.0, 15.0),
@@ -526,7 +532,7 @@ fn v2v_matches_rk4_of_the_series_elements() {
             assert!((t - t_ref).abs() < 1e-6, "{t} vs {t_ref}");
         }
     }
-    println!("V2V vs RK4 [dv(v), dv, x, s, ts, e, tm, peak]: {worst:?}");
+    println!("V2V vs RK4 [dv(v), dv, x, s, ts, e, tm, peak, d]: {worst:?}");
     for (i, w) in worst.iter().enumerate() {
         assert!(*w < 1e-8, "quantity {i}: {w:e}");
     }
