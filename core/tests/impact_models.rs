@@ -169,7 +169,7 @@ fn kelvin_matches_rk4_over_a_damping_and_frequency_grid() {
 }
 
 #[test]
-fn kelvin_check_values_of_physics_md() {
+fn kelvin_check_values_of_method_md() {
     let m = Kelvin::from_barrier_test(35.0 * MPH, 0.600, 0.075).unwrap();
     assert!(
         (m.damping_ratio() - 0.2835).abs() < 5e-5,
@@ -429,7 +429,7 @@ fn check_v2v() -> V2v {
 }
 
 #[test]
-fn v2v_check_values_of_physics_md() {
+fn v2v_check_values_of_method_md() {
     let v = check_v2v();
     let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol;
     assert!(close(v.restitution(), 0.4569, 5e-5), "{}", v.restitution());

@@ -10,7 +10,7 @@ use std::fs;
 use std::path::PathBuf;
 
 /// 14 mph rigid-barrier test, dynamic crush c = 10 in, spring-mass model
-/// (physics notes, section 3).
+/// (`docs/method.md`, section 4, check values).
 const V0_MPS: f64 = 14.0 * 0.447_04;
 const CRUSH_M: f64 = 10.0 * 0.0254;
 const G0: f64 = 9.806_65;
@@ -80,7 +80,7 @@ fn main() {
         assert!(p < PI, "clearance reached after the pulse");
         expected.push(p / w - INFLATION_S);
     }
-    // The physics notes' worked cases: 30.8 ms at 5 in, 34.9 ms at 6 in.
+    // The worked cases of docs/method.md (section 4): 30.8 ms at 5 in, 34.9 ms at 6 in.
     assert!((expected[0] - 0.0308).abs() < 0.05e-3, "{expected:?}");
     assert!((expected[1] - 0.0349).abs() < 0.05e-3, "{expected:?}");
     writeln!(

@@ -8,8 +8,8 @@
 //! **End padding.** Each end of the record is extended before filtering by
 //! an *odd (point) reflection* about the end sample,
 //! `x[-k] = 2 x[0] - x[k]` and `x[n-1+k] = 2 x[n-1] - x[n-1-k]`, over
-//! [`pad_len`] samples: at least 10 ms (the minimum of the project's
-//! physics notes, section 5, after SAE J211-1), and at least one period of
+//! [`pad_len`] samples: at least 10 ms (after SAE J211-1; the CFC filter
+//! of the method is `docs/method.md`, section 6), and at least one period of
 //! the class frequency (`1/CFC`, about nine time constants of the stage) for
 //! low classes. J211-1 asks that the filter's start-up transients fall
 //! outside the data; reflecting (mirroring) the data at the ends and

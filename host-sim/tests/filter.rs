@@ -50,7 +50,7 @@ fn expected_gain(filter: CfcFilter, f: f64) -> f64 {
 }
 
 #[test]
-fn coefficient_table_of_the_physics_notes() {
+fn coefficient_table_of_method_md() {
     // docs/method.md section 6, T = 1e-4 s, to the printed digits.
     let c60 = CfcCoefficients::new(CfcClass::Cfc60, CfcVariant::J211, T).unwrap();
     assert_eq!(format!("{:.6e}", c60.a0), "1.452367e-3");

@@ -55,7 +55,7 @@ fn synth(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
 const MPH: f64 = 0.447_04;
 
 #[test]
-fn synth_kelvin_forms_give_the_physics_md_check_values_and_check_passes() {
+fn synth_kelvin_forms_give_the_method_md_check_values_and_check_passes() {
     let dir = tempfile::tempdir().unwrap();
     // docs/method.md section 7: 35 mph, C 600 mm, tm 75 ms: z 0.2835, f 2.840 Hz,
     // e 0.468, dv 22.97 m/s, t(127 mm) 36.56 ms.
@@ -724,7 +724,7 @@ fn sensitivity_names_missing_or_bad_parameters() {
 }
 
 #[test]
-fn scale_gives_physics_md_weight_and_speed_scaling_of_a_linear_pulse() {
+fn scale_gives_method_md_weight_and_speed_scaling_of_a_linear_pulse() {
     // docs/method.md section 7: the same spring-mass structure at r = 4 times
     // the mass: C' = C sqrt(r), tm' = tm sqrt(r); at twice the speed the
     // crush doubles and tm stays.
@@ -775,7 +775,7 @@ fn scale_gives_physics_md_weight_and_speed_scaling_of_a_linear_pulse() {
 }
 
 #[test]
-fn v2v_vehicle_from_a_recorded_barrier_test_gives_the_physics_md_check_values() {
+fn v2v_vehicle_from_a_recorded_barrier_test_gives_the_method_md_check_values() {
     // Vehicle 1's barrier test as a file (35 mph, C 600 mm, tm 75 ms);
     // vehicle 2 by its figures: docs/method.md section 7's V2V check, e 0.4569,
     // separation 146.0 ms, dv 21.66 / 14.77 m/s, RTTF 6.65 / 13.96 ms.

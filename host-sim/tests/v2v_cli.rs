@@ -35,7 +35,7 @@ fn close(v: &Value, want: f64, tol: f64) -> bool {
 }
 
 #[test]
-fn v2v_json_has_the_physics_md_check_values_and_writes_both_pulses() {
+fn v2v_json_has_the_method_md_check_values_and_writes_both_pulses() {
     let dir = tempfile::tempdir().unwrap();
     let out = sim()
         .args(CHECK)

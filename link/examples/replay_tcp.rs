@@ -7,10 +7,10 @@
 //! cargo run -p rttf-link --features std --example replay-tcp -- 127.0.0.1:PORT [samples.txt]
 //! ```
 //!
-//! Without a file it replays the 14 mph, c = 10 in spring-mass pulse of the
-//! physics notes at 10 kHz (RTTF 30.8 ms at 5 in, 34.9 ms at 6 in); a file
-//! holds one sample in g per line (SAE J211 signs, 10 kHz). Exit status 0
-//! only when the device and the host agree.
+//! Without a file it replays the 14 mph, c = 10 in spring-mass pulse of
+//! `docs/method.md` (section 4) at 10 kHz (RTTF 30.8 ms at 5 in, 34.9 ms at
+//! 6 in); a file holds one sample in g per line (SAE J211 signs, 10 kHz).
+//! Exit status 0 only when the device and the host agree.
 
 use std::process::ExitCode;
 use std::time::{Duration, Instant};

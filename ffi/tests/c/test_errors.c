@@ -202,7 +202,7 @@ static void test_ranges_and_events(void) {
     CHECK(strcmp(rttf_status_message(12345), "unknown status code") == 0);
 }
 
-/* Closed-form models: the worked cases of physics.md, and their errors. */
+/* Closed-form models: the worked cases of docs/method.md, and their errors. */
 static void test_models(void) {
     const double v0 = 14 * 0.44704, c = 10 * 0.0254; /* 14 mph, 10 in */
     double t = -1.0, rttf = -1.0, s = -1.0;

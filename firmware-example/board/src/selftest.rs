@@ -228,7 +228,7 @@ mod tests {
         assert_eq!(verdict(&o), Ok(()), "{o:?}");
         assert_eq!(o.phase, Phase::Latched);
         assert_eq!(o.lost, 0);
-        // The expected values are the physics notes' worked cases.
+        // The expected values are the worked cases of docs/method.md (section 4).
         assert!((EXPECTED_RTTF_S[0] - 0.0308).abs() < 0.05e-3);
         assert!((EXPECTED_RTTF_S[1] - 0.0349).abs() < 0.05e-3);
         assert_eq!(o.sensor_fire_step, Some(EXPECTED_FIRE_STEP));
