@@ -7,84 +7,84 @@ use super::window::DvHistory;
 use super::{FireAlgorithm, SensingInput};
 
 fire_algorithm! {
-/// `combined`: fire when `dv` is above the velocity–time boundary of
-/// [`super::VtBoundary`] *and* the pulse is still on: the velocity change
-/// over the last `W` reaches a severity.
-///
-/// ```text
-/// fire  <=>  t >= t_0  and  dv(t) >= B(t)  and  dv_W(t) >= v_sev
-/// B(t)   =   v_min max(1, (t / t_k)^2)
-/// dv_W   =   dv(t) - dv(t - W)          (dv = 0 before time zero)
-/// ```
-///
-/// The boundary separates the barrier crashes by speed (the linear-structure
-/// argument in [`super::VtBoundary`]) and the floor rejects misuse that
-/// never builds velocity. What it cannot reject is a misuse event that
-/// builds its velocity *quickly and then stops*: a curb strike (12 g for
-/// 20 ms, 1.5 m/s) is above the boundary of every fast barrier at every
-/// time before the barrier's RTTF. Its pulse is over early, though, and a
-/// crash's is not: the gate `dv_W >= v_sev` (the mean deceleration over
-/// `W`, times `W`) asks that the vehicle still be slowing hard at the fire.
-/// With the start `t_0` past the time a short blow has decayed, the
-/// boundary and the gate together are an immunity against short events in
-/// `(t, dv, dv_W)`: what the immunity box of [`super::Immunity`] does in
-/// `(s, dv)` for slow events, but the curb strike, being abrupt, leaves
-/// that box through its velocity edge as a severe crash does.
-///
-/// The defaults are an illustration: the calibration on the default
-/// vehicle's standard matrix (`rttf-sim calibrate --algorithm combined
-/// --perturb gain=0.9..1.1,noise=0.5g,seeds=3`) with margin added by hand
-/// towards the no-fire events (README, the scorecard). The start in
-/// particular is that vehicle's: a stiff vehicle whose fast barriers must
-/// fire before 17 ms needs another one, and then another way to reject
-/// the curb strike.
-///
-/// Good: it fires a barrier once it crosses the floor before the knee, so
-/// the fast barriers fire near `t_0` or when they reach the floor; a ±10 %
-/// gain error moves the speed it separates by only that much; short
-/// blows and decaying misuse pulses are rejected by the gate. Bad: the
-/// start is a hard limit on the earliest fire (a crash whose RTTF is
-/// before `t_0` is late); a misuse pulse that is still strong at `t_0`
-/// with enough `dv` (a longer curb strike) fires; the gate's short window
-/// is noisier than `dv` (0.5 g of white noise at 10 kHz is 2 mm/s over
-/// 2 ms). It needs 1 KB of history, as [`super::Window`].
-///
-/// ```
-/// use rttf_core::sensing::{Combined, FireAlgorithm, SensingInput};
-/// // 12 g (117.68 m/s^2) held from time zero, 10 kHz, defaults: dv is
-/// // above the floor from 6.8 ms and dv_W = 0.177 m/s above the severity
-/// // from 0.94 ms, so the start decides: step 175 (17.5 ms).
-/// let d = 12.0 * 9.80665;
-/// let run = |stop: f32| {
-///     let mut a = Combined::default();
-///     (0..600u32).find(|&n| {
-///         let t = n as f32 * 1e-4;
-///         let dv = d * if t < stop { t } else { stop };
-///         a.decide(&SensingInput::at(n, 1e-4, d, dv, 0.0))
-///     })
-/// };
-/// assert_eq!(run(1.0), Some(175));
-/// // The same level stopped at 15 ms (1.77 m/s, a curb-strike-like blow):
-/// // dv_W is 0 from 16.5 ms on, so the gate never opens after the start.
-/// assert_eq!(run(0.015), None);
-/// ```
-pub struct Combined: Combined {
-    params {
-        FLOOR floor: MetrePerSecond = 0.8, 0.01 ..= 20.0,
-            "floor of the velocity-time boundary" symbol "v_min" => floor_mps;
-        KNEE knee: Second = 0.028, 0.001 ..= 0.5,
-            "time the boundary's parabola leaves the floor" symbol "t_k" => knee_s;
-        START start: Second = 0.0175, 0.0 ..= 0.1,
-            "no fire before this time from time zero" symbol "t_0" => start_s;
-        WINDOW window: Second = 0.0015, 0.0005 ..= 0.1,
-            "window of the severity" symbol "W" => window_s;
-        SEVERITY severity: MetrePerSecond = 0.11, 0.0 ..= 20.0,
-            "velocity change over the window needed to fire" symbol "v_sev" => severity_mps;
+    /// `combined`: fire when `dv` is above the velocity–time boundary of
+    /// [`super::VtBoundary`] *and* the pulse is still on: the velocity change
+    /// over the last `W` reaches a severity.
+    ///
+    /// ```text
+    /// fire  <=>  t >= t_0  and  dv(t) >= B(t)  and  dv_W(t) >= v_sev
+    /// B(t)   =   v_min max(1, (t / t_k)^2)
+    /// dv_W   =   dv(t) - dv(t - W)          (dv = 0 before time zero)
+    /// ```
+    ///
+    /// The boundary separates the barrier crashes by speed (the linear-structure
+    /// argument in [`super::VtBoundary`]) and the floor rejects misuse that
+    /// never builds velocity. What it cannot reject is a misuse event that
+    /// builds its velocity *quickly and then stops*: a curb strike (12 g for
+    /// 20 ms, 1.5 m/s) is above the boundary of every fast barrier at every
+    /// time before the barrier's RTTF. Its pulse is over early, though, and a
+    /// crash's is not: the gate `dv_W >= v_sev` (the mean deceleration over
+    /// `W`, times `W`) asks that the vehicle still be slowing hard at the fire.
+    /// With the start `t_0` past the time a short blow has decayed, the
+    /// boundary and the gate together are an immunity against short events in
+    /// `(t, dv, dv_W)`: what the immunity box of [`super::Immunity`] does in
+    /// `(s, dv)` for slow events, but the curb strike, being abrupt, leaves
+    /// that box through its velocity edge as a severe crash does.
+    ///
+    /// The defaults are an illustration: the calibration on the default
+    /// vehicle's standard matrix (`rttf-sim calibrate --algorithm combined
+    /// --perturb gain=0.9..1.1,noise=0.5g,seeds=3`) with margin added by hand
+    /// towards the no-fire events (README, the scorecard). The start in
+    /// particular is that vehicle's: a stiff vehicle whose fast barriers must
+    /// fire before 17 ms needs another one, and then another way to reject
+    /// the curb strike.
+    ///
+    /// Good: it fires a barrier once it crosses the floor before the knee, so
+    /// the fast barriers fire near `t_0` or when they reach the floor; a ±10 %
+    /// gain error moves the speed it separates by only that much; short
+    /// blows and decaying misuse pulses are rejected by the gate. Bad: the
+    /// start is a hard limit on the earliest fire (a crash whose RTTF is
+    /// before `t_0` is late); a misuse pulse that is still strong at `t_0`
+    /// with enough `dv` (a longer curb strike) fires; the gate's short window
+    /// is noisier than `dv` (0.5 g of white noise at 10 kHz is 2 mm/s over
+    /// 2 ms). It needs 1 KB of history, as [`super::Window`].
+    ///
+    /// ```
+    /// use rttf_core::sensing::{Combined, FireAlgorithm, SensingInput};
+    /// // 12 g (117.68 m/s^2) held from time zero, 10 kHz, defaults: dv is
+    /// // above the floor from 6.8 ms and dv_W = 0.177 m/s above the severity
+    /// // from 0.94 ms, so the start decides: step 175 (17.5 ms).
+    /// let d = 12.0 * 9.80665;
+    /// let run = |stop: f32| {
+    ///     let mut a = Combined::default();
+    ///     (0..600u32).find(|&n| {
+    ///         let t = n as f32 * 1e-4;
+    ///         let dv = d * if t < stop { t } else { stop };
+    ///         a.decide(&SensingInput::at(n, 1e-4, d, dv, 0.0))
+    ///     })
+    /// };
+    /// assert_eq!(run(1.0), Some(175));
+    /// // The same level stopped at 15 ms (1.77 m/s, a curb-strike-like blow):
+    /// // dv_W is 0 from 16.5 ms on, so the gate never opens after the start.
+    /// assert_eq!(run(0.015), None);
+    /// ```
+    pub struct Combined: AlgorithmKind::Combined {
+        params {
+            FLOOR floor: MetrePerSecond = 0.8, 0.01 ..= 20.0,
+                "floor of the velocity-time boundary" symbol "v_min" => floor_mps;
+            KNEE knee: Second = 0.028, 0.001 ..= 0.5,
+                "time the boundary's parabola leaves the floor" symbol "t_k" => knee_s;
+            START start: Second = 0.0175, 0.0 ..= 0.1,
+                "no fire before this time from time zero" symbol "t_0" => start_s;
+            WINDOW window: Second = 0.0015, 0.0005 ..= 0.1,
+                "window of the severity" symbol "W" => window_s;
+            SEVERITY severity: MetrePerSecond = 0.11, 0.0 ..= 20.0,
+                "velocity change over the window needed to fire" symbol "v_sev" => severity_mps;
+        }
+        state {
+            history: DvHistory = DvHistory::new(),
+        }
     }
-    state {
-        history: DvHistory = DvHistory::new(),
-    }
-}
 }
 
 impl FireAlgorithm for Combined {

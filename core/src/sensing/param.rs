@@ -120,7 +120,7 @@ pub(crate) fn check(
 /// ```text
 /// fire_algorithm! {
 ///     /// docs ...
-///     pub struct Name: KindVariant {
+///     pub struct Name: AlgorithmKind::Name {
 ///         params {
 ///             INDEX name: Unit = default (CORE_CONSTANT), min ..= max,
 ///                 "what it is" symbol "x" => accessor;
@@ -144,7 +144,7 @@ macro_rules! fire_algorithm {
     (@symbol MetrePerSecond) => { "m/s" };
     (
         $(#[$doc:meta])*
-        pub struct $name:ident: $kind:ident {
+        pub struct $name:ident: AlgorithmKind::$kind:ident {
             params {
                 $(
                     $index:ident $param:ident: $unit:ident = $default:literal $(($core:path))?,

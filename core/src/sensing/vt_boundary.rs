@@ -18,73 +18,73 @@ pub(crate) fn boundary_mps(floor_mps: f32, knee_s: f32, t_s: f32) -> f32 {
 }
 
 fire_algorithm! {
-/// `vt-boundary`: fire when the velocity change since time zero crosses a
-/// boundary that rises with the time since time zero.
-///
-/// ```text
-/// fire  <=>  t >= t_0  and  dv(t) >= B(t)
-/// B(t)   =   v_min                   for t <= t_k
-///            v_min (t / t_k)^2       for t >  t_k      (k = v_min / t_k^2)
-/// ```
-///
-/// `t` is the time from the event's time zero ([`SensingInput::t_s`]).
-/// The floor `v_min` is the velocity no misuse event reaches (rough road,
-/// pothole, hammer blow, door slam); the parabola `k t^2` beyond the knee
-/// `t_k` rejects the slow barrier crashes; before the start `t_0` nothing
-/// fires (the boundary's vertical segment: a blow in the first
-/// milliseconds).
-///
-/// Why a parabola: early in a barrier crash of a linear structure the
-/// pulse is `a_v(t) = (v / v_ref) a_ref(t)` and the velocity change is
-/// `dv_v(t) = (v / v_ref) dv_ref(t)`, for the sine `v (1 - cos w t) ~
-/// v w^2 t^2 / 2`. A pulse of that shape crosses the floor at `t =
-/// sqrt(2 v_min / (v w^2))`: before the knee when `v w^2 / 2 >= k`, and
-/// then never crosses the parabola, which has its shape; a slower one
-/// crosses the floor after the knee, where the parabola is already above
-/// it, and never fires. So the boundary fires a barrier at the speed
-/// `v_k = 2 k / w^2` and above, and a sensor gain error `g` only moves
-/// that speed to `v_k / g`: a gain spread of ±10 % needs the slowest
-/// must-fire and the fastest no-fire barrier speeds at least `1.1 / 0.9 =
-/// 1.22` apart (the standard matrix: 14 and 9 mph, 1.56). Exactly, the
-/// sine crosses the floor before the knee from `v = v_min / (1 - cos w
-/// t_k)` up, a little above `v_k` (`1 - cos` grows more slowly than its
-/// parabola, which is also why it never catches the parabola later).
-///
-/// The defaults are an illustration, not a calibration: on a spring-mass
-/// barrier of `tm = 74` ms (`w = 21.1` rad/s, the default vehicle of
-/// `rttf-sim matrix`) they fire from `1 / (1 - cos 0.634) = 5.15` m/s
-/// (11.5 mph) up.
-///
-/// Good: two comparisons and no history; exact for a linear structure's
-/// barrier family, and a gain error only scales the speed it separates.
-/// Bad: it sees `dv` and `t` only, so a misuse event that gains its
-/// velocity quickly and then stops (a curb strike: 1.5 m/s in 20 ms)
-/// looks like a severe crash: any boundary low enough to time a fast
-/// barrier by its RTTF fires it. [`super::Combined`] gates it with the
-/// windowed velocity change for that. The boundary is calibrated per
-/// vehicle (the knee follows the structure's `w`).
-///
-/// ```
-/// use rttf_core::sensing::{FireAlgorithm, SensingInput, VtBoundary};
-/// // floor 1 m/s, knee 30 ms, start 5 ms.
-/// let mut a = VtBoundary::new(1.0, 0.030, 0.005).unwrap();
-/// assert!(!a.decide(&SensingInput::at(40, 1e-4, 300.0, 1.2, 0.001))); // 4 ms: before the start
-/// assert!(a.decide(&SensingInput::at(100, 1e-4, 100.0, 1.0, 0.005))); // 10 ms: on the floor
-/// // At 40 ms the boundary is 1 x (40/30)^2 = 1.7778 m/s.
-/// assert!(!a.decide(&SensingInput::at(400, 1e-4, 50.0, 1.77, 0.03)));
-/// assert!(a.decide(&SensingInput::at(400, 1e-4, 50.0, 1.78, 0.03)));
-/// ```
-pub struct VtBoundary: VtBoundary {
-    params {
-        FLOOR floor: MetrePerSecond = 1.0, 0.01 ..= 20.0,
-            "floor of the velocity-time boundary" symbol "v_min" => floor_mps;
-        KNEE knee: Second = 0.030, 0.001 ..= 0.5,
-            "time the boundary's parabola leaves the floor" symbol "t_k" => knee_s;
-        START start: Second = 0.0, 0.0 ..= 0.1,
-            "no fire before this time from time zero" symbol "t_0" => start_s;
+    /// `vt-boundary`: fire when the velocity change since time zero crosses a
+    /// boundary that rises with the time since time zero.
+    ///
+    /// ```text
+    /// fire  <=>  t >= t_0  and  dv(t) >= B(t)
+    /// B(t)   =   v_min                   for t <= t_k
+    ///            v_min (t / t_k)^2       for t >  t_k      (k = v_min / t_k^2)
+    /// ```
+    ///
+    /// `t` is the time from the event's time zero ([`SensingInput::t_s`]).
+    /// The floor `v_min` is the velocity no misuse event reaches (rough road,
+    /// pothole, hammer blow, door slam); the parabola `k t^2` beyond the knee
+    /// `t_k` rejects the slow barrier crashes; before the start `t_0` nothing
+    /// fires (the boundary's vertical segment: a blow in the first
+    /// milliseconds).
+    ///
+    /// Why a parabola: early in a barrier crash of a linear structure the
+    /// pulse is `a_v(t) = (v / v_ref) a_ref(t)` and the velocity change is
+    /// `dv_v(t) = (v / v_ref) dv_ref(t)`, for the sine `v (1 - cos w t) ~
+    /// v w^2 t^2 / 2`. A pulse of that shape crosses the floor at `t =
+    /// sqrt(2 v_min / (v w^2))`: before the knee when `v w^2 / 2 >= k`, and
+    /// then never crosses the parabola, which has its shape; a slower one
+    /// crosses the floor after the knee, where the parabola is already above
+    /// it, and never fires. So the boundary fires a barrier at the speed
+    /// `v_k = 2 k / w^2` and above, and a sensor gain error `g` only moves
+    /// that speed to `v_k / g`: a gain spread of ±10 % needs the slowest
+    /// must-fire and the fastest no-fire barrier speeds at least `1.1 / 0.9 =
+    /// 1.22` apart (the standard matrix: 14 and 9 mph, 1.56). Exactly, the
+    /// sine crosses the floor before the knee from `v = v_min / (1 - cos w
+    /// t_k)` up, a little above `v_k` (`1 - cos` grows more slowly than its
+    /// parabola, which is also why it never catches the parabola later).
+    ///
+    /// The defaults are an illustration, not a calibration: on a spring-mass
+    /// barrier of `tm = 74` ms (`w = 21.1` rad/s, the default vehicle of
+    /// `rttf-sim matrix`) they fire from `1 / (1 - cos 0.634) = 5.15` m/s
+    /// (11.5 mph) up.
+    ///
+    /// Good: two comparisons and no history; exact for a linear structure's
+    /// barrier family, and a gain error only scales the speed it separates.
+    /// Bad: it sees `dv` and `t` only, so a misuse event that gains its
+    /// velocity quickly and then stops (a curb strike: 1.5 m/s in 20 ms)
+    /// looks like a severe crash: any boundary low enough to time a fast
+    /// barrier by its RTTF fires it. [`super::Combined`] gates it with the
+    /// windowed velocity change for that. The boundary is calibrated per
+    /// vehicle (the knee follows the structure's `w`).
+    ///
+    /// ```
+    /// use rttf_core::sensing::{FireAlgorithm, SensingInput, VtBoundary};
+    /// // floor 1 m/s, knee 30 ms, start 5 ms.
+    /// let mut a = VtBoundary::new(1.0, 0.030, 0.005).unwrap();
+    /// assert!(!a.decide(&SensingInput::at(40, 1e-4, 300.0, 1.2, 0.001))); // 4 ms: before the start
+    /// assert!(a.decide(&SensingInput::at(100, 1e-4, 100.0, 1.0, 0.005))); // 10 ms: on the floor
+    /// // At 40 ms the boundary is 1 x (40/30)^2 = 1.7778 m/s.
+    /// assert!(!a.decide(&SensingInput::at(400, 1e-4, 50.0, 1.77, 0.03)));
+    /// assert!(a.decide(&SensingInput::at(400, 1e-4, 50.0, 1.78, 0.03)));
+    /// ```
+    pub struct VtBoundary: AlgorithmKind::VtBoundary {
+        params {
+            FLOOR floor: MetrePerSecond = 1.0, 0.01 ..= 20.0,
+                "floor of the velocity-time boundary" symbol "v_min" => floor_mps;
+            KNEE knee: Second = 0.030, 0.001 ..= 0.5,
+                "time the boundary's parabola leaves the floor" symbol "t_k" => knee_s;
+            START start: Second = 0.0, 0.0 ..= 0.1,
+                "no fire before this time from time zero" symbol "t_0" => start_s;
+        }
+        state {}
     }
-    state {}
-}
 }
 
 impl VtBoundary {

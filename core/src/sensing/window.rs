@@ -147,55 +147,55 @@ impl DvHistory {
 }
 
 fire_algorithm! {
-/// `window`: fire when the velocity change over the last `W` reaches a
-/// threshold (a moving-window velocity boundary).
-///
-/// ```text
-/// fire  <=>  dv_W(t) = dv(t) - dv(t - W) = integral_{t-W}^t d  >=  v_th
-/// ```
-///
-/// with `dv = 0` before time zero, so for `t < W` the window holds the
-/// whole event. `W` is rounded to whole samples; beyond
-/// [`HISTORY_SLOTS`]` - 2` samples (25.4 ms at 10 kHz) it is read from a
-/// decimated history and interpolated (see the history's notes in the
-/// source: exact for `dv` linear between stored samples).
-///
-/// The default fires on a mean deceleration of 10.2 g held for 10 ms.
-///
-/// Good: a short blow (a hammer, a curb strike, a door slam) carries little
-/// velocity change however high its peak, so it never fills the window: a
-/// 100 g blow of 1 ms gives 0.98 m/s and does not fire the default. It
-/// reads a rate of velocity change, so it is early on stiff crashes.
-/// Bad: it knows nothing of the occupant's travel or time, so it cannot
-/// tell a soft crash that needs a bag (a pole: low deceleration for long)
-/// from a rough-road ride; the threshold trades late fires on soft
-/// must-fire crashes against fires on stiff low-speed barriers (an 8 mph
-/// spring-mass barrier test as stiff as the README's 14 mph one peaks at
-/// 0.88 m/s in 10 ms, the 14 mph one has 0.91 m/s at its RTTF of 30.8 ms);
-/// it needs 1 KB of history
-/// (a ring of [`HISTORY_SLOTS`] `f32`).
-///
-/// ```
-/// use rttf_core::sensing::{FireAlgorithm, SensingInput, Window};
-/// let mut w = Window::new(0.010, 1.0).unwrap();
-/// // 20 g held from time zero at 10 kHz: dv = 196.13 n 1e-4 m/s reaches
-/// // 1.0 m/s at n = 50.99, so at step 51 (the window holds 100 steps).
-/// let d = 20.0 * 9.80665;
-/// let fired = (0..200u32)
-///     .find(|&n| w.decide(&SensingInput::at(n, 1e-4, d, d * n as f32 * 1e-4, 0.0)));
-/// assert_eq!(fired, Some(51));
-/// ```
-pub struct Window: Window {
-    params {
-        WINDOW window: Second = 0.010, 0.0005 ..= 0.1,
-            "moving window length" symbol "W" => window_s;
-        THRESHOLD threshold: MetrePerSecond = 1.0, 0.01 ..= 20.0,
-            "velocity change over the window that fires" symbol "v_th" => threshold_mps;
+    /// `window`: fire when the velocity change over the last `W` reaches a
+    /// threshold (a moving-window velocity boundary).
+    ///
+    /// ```text
+    /// fire  <=>  dv_W(t) = dv(t) - dv(t - W) = integral_{t-W}^t d  >=  v_th
+    /// ```
+    ///
+    /// with `dv = 0` before time zero, so for `t < W` the window holds the
+    /// whole event. `W` is rounded to whole samples; beyond
+    /// [`HISTORY_SLOTS`]` - 2` samples (25.4 ms at 10 kHz) it is read from a
+    /// decimated history and interpolated (see the history's notes in the
+    /// source: exact for `dv` linear between stored samples).
+    ///
+    /// The default fires on a mean deceleration of 10.2 g held for 10 ms.
+    ///
+    /// Good: a short blow (a hammer, a curb strike, a door slam) carries little
+    /// velocity change however high its peak, so it never fills the window: a
+    /// 100 g blow of 1 ms gives 0.98 m/s and does not fire the default. It
+    /// reads a rate of velocity change, so it is early on stiff crashes.
+    /// Bad: it knows nothing of the occupant's travel or time, so it cannot
+    /// tell a soft crash that needs a bag (a pole: low deceleration for long)
+    /// from a rough-road ride; the threshold trades late fires on soft
+    /// must-fire crashes against fires on stiff low-speed barriers (an 8 mph
+    /// spring-mass barrier test as stiff as the README's 14 mph one peaks at
+    /// 0.88 m/s in 10 ms, the 14 mph one has 0.91 m/s at its RTTF of 30.8 ms);
+    /// it needs 1 KB of history
+    /// (a ring of [`HISTORY_SLOTS`] `f32`).
+    ///
+    /// ```
+    /// use rttf_core::sensing::{FireAlgorithm, SensingInput, Window};
+    /// let mut w = Window::new(0.010, 1.0).unwrap();
+    /// // 20 g held from time zero at 10 kHz: dv = 196.13 n 1e-4 m/s reaches
+    /// // 1.0 m/s at n = 50.99, so at step 51 (the window holds 100 steps).
+    /// let d = 20.0 * 9.80665;
+    /// let fired = (0..200u32)
+    ///     .find(|&n| w.decide(&SensingInput::at(n, 1e-4, d, d * n as f32 * 1e-4, 0.0)));
+    /// assert_eq!(fired, Some(51));
+    /// ```
+    pub struct Window: AlgorithmKind::Window {
+        params {
+            WINDOW window: Second = 0.010, 0.0005 ..= 0.1,
+                "moving window length" symbol "W" => window_s;
+            THRESHOLD threshold: MetrePerSecond = 1.0, 0.01 ..= 20.0,
+                "velocity change over the window that fires" symbol "v_th" => threshold_mps;
+        }
+        state {
+            history: DvHistory = DvHistory::new(),
+        }
     }
-    state {
-        history: DvHistory = DvHistory::new(),
-    }
-}
 }
 
 impl FireAlgorithm for Window {
