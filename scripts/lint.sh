@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The same checks on every workspace of the repository: the host workspace
-# (root) and the four built on their own (firmware-example/, ffi/,
-# freestanding/, fuzz/), whose lint tables (unsafe_code, undocumented_unsafe_blocks,
+# (root) and the five built on their own (firmware-example/, ffi/,
+# freestanding/, fuzz/, python/), whose lint tables (unsafe_code, undocumented_unsafe_blocks,
 # pedantic clippy) are enforced here.
 #
 #   scripts/lint.sh fmt      cargo fmt --check
@@ -16,10 +16,15 @@
 # Each prints the workspaces that failed and exits 1 if any did.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WORKSPACES=(. firmware-example ffi freestanding fuzz)
+WORKSPACES=(. firmware-example ffi freestanding fuzz python)
 # fuzz/ is checked (not fuzzed) in the host workspace's target folder: its
 # dependencies are the host's, already built there.
-fuzz_env() { if [ "$1" = fuzz ]; then echo "CARGO_TARGET_DIR=$ROOT/target"; fi; }
+# python/ (the extension module) in target/python, where scripts/python.sh
+# builds it.
+fuzz_env() {
+    if [ "$1" = fuzz ]; then echo "CARGO_TARGET_DIR=$ROOT/target"; fi
+    if [ "$1" = python ]; then echo "CARGO_TARGET_DIR=$ROOT/target/python"; fi
+}
 MACHETE_VERSION=0.9.2
 failed=()
 

@@ -274,6 +274,9 @@ pub struct Traces {
     pub t_s: Vec<f64>,
     /// Acceleration as evaluated (filtered), g, SAE J211 sign.
     pub accel_g: Vec<f64>,
+    /// Deceleration as the core conditioned it (non-finite samples held,
+    /// saturated ones clipped), m/s^2, positive slowing.
+    pub decel_mps2: Vec<f64>,
     /// Velocity change, m/s.
     pub delta_v_mps: Vec<f64>,
     /// Occupant travel (sled displacement), m.
@@ -494,6 +497,7 @@ pub fn evaluate_with_traces(
             let k = ev.kinematics();
             tr.t_s.push(pulse.time_of(zero + i));
             tr.accel_g.push(a / rttf_core::units::G0);
+            tr.decel_mps2.push(f64::from(k.decel));
             tr.delta_v_mps.push(f64::from(k.delta_v));
             tr.travel_m.push(f64::from(k.travel));
             tr.crush_m

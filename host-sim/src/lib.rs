@@ -36,4 +36,4 @@ pub mod scorecard;
 
 pub use filter::{CfcFilter, apply_cfc, filter_phaseless, filter_pulse, parse_cfc};
 pub use input::{Format, InputError, InputErrorKind, ReadOptions, detect_format, read_pulse};
-pub use pulse::{BiasRemoval, RecordedPulse, RecordedUnit};
+pub use pulse::{BiasRemoval, RecordedPulse, RecordedUnit, TimeAxisError};

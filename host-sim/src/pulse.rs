@@ -49,6 +49,65 @@ pub enum BiasRemoval {
     NoPreTrigger,
 }
 
+/// Why a time axis given as an array cannot carry a [`RecordedPulse`]
+/// ([`RecordedPulse::from_time_series`]): each names the sample index
+/// (0-based) where the array first goes wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TimeAxisError {
+    /// Fewer than two samples: no sample period.
+    #[error("{0} samples: at least two are needed for the sample period")]
+    TooShort(usize),
+    /// The time and acceleration arrays differ in length.
+    #[error("{times} times but {samples} accelerations")]
+    LengthMismatch {
+        /// Length of the time array.
+        times: usize,
+        /// Length of the acceleration array.
+        samples: usize,
+    },
+    /// A time that is NaN or infinite.
+    #[error("time at index {index} is {value}, not a finite number")]
+    NonFiniteTime {
+        /// Index of the sample.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// An acceleration that is NaN or infinite (a file with one is refused
+    /// too).
+    #[error("acceleration at index {index} is {value}, not a finite number")]
+    NonFiniteSample {
+        /// Index of the sample.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// A time not after the previous one.
+    #[error(
+        "time at index {index} ({time} s) is not after the previous one ({previous} s): time must increase"
+    )]
+    NotIncreasing {
+        /// Index of the sample.
+        index: usize,
+        /// Its time, s.
+        time: f64,
+        /// The previous time, s.
+        previous: f64,
+    },
+    /// A step more than 1 % away from the median step.
+    #[error(
+        "non-uniform time step at index {index}: {step} s, but the median step is {median} s (tolerance 1 %)"
+    )]
+    NonUniformStep {
+        /// Index of the sample that ends the step.
+        index: usize,
+        /// This step, s.
+        step: f64,
+        /// The median step, s.
+        median: f64,
+    },
+}
+
 /// One acceleration channel of a crash test, in SI units and SAE J211-1
 /// signs (vehicle x forward: a frontal deceleration is negative).
 #[derive(Clone, Debug, PartialEq)]
@@ -119,6 +178,64 @@ impl RecordedPulse {
             static_crush_m: None,
             warnings: Vec::new(),
         }
+    }
+
+    /// A pulse from a time axis and its samples (m/s^2, SAE J211), with the
+    /// readers' rules for a time axis: finite, strictly increasing, each
+    /// step within 1 % of the median step, and finite samples. The sample
+    /// period is `(t_last - t_first) / (n - 1)` and `t0` the first time,
+    /// exactly as the CSV reader takes them, so the same numbers from a
+    /// file or from arrays give the very same pulse.
+    pub fn from_time_series(
+        source: impl Into<PathBuf>,
+        channel: impl Into<String>,
+        times_s: &[f64],
+        samples_mps2: Vec<f64>,
+        recorded_unit: RecordedUnit,
+    ) -> Result<Self, TimeAxisError> {
+        let n = times_s.len();
+        if n != samples_mps2.len() {
+            return Err(TimeAxisError::LengthMismatch {
+                times: n,
+                samples: samples_mps2.len(),
+            });
+        }
+        if n < 2 {
+            return Err(TimeAxisError::TooShort(n));
+        }
+        if let Some((index, &value)) = times_s.iter().enumerate().find(|(_, t)| !t.is_finite()) {
+            return Err(TimeAxisError::NonFiniteTime { index, value });
+        }
+        if let Some((index, &value)) = samples_mps2
+            .iter()
+            .enumerate()
+            .find(|(_, a)| !a.is_finite())
+        {
+            return Err(TimeAxisError::NonFiniteSample { index, value });
+        }
+        if let Some(i) = (1..n).find(|&i| !(times_s[i] > times_s[i - 1])) {
+            return Err(TimeAxisError::NotIncreasing {
+                index: i,
+                time: times_s[i],
+                previous: times_s[i - 1],
+            });
+        }
+        crate::input::uniform_step(times_s).map_err(|(index, step, median)| {
+            TimeAxisError::NonUniformStep {
+                index,
+                step,
+                median,
+            }
+        })?;
+        let period = (times_s[n - 1] - times_s[0]) / (n - 1) as f64;
+        Ok(Self::new(
+            source,
+            channel,
+            period,
+            times_s[0],
+            samples_mps2,
+            recorded_unit,
+        ))
     }
 
     /// Number of samples.

@@ -2,6 +2,8 @@
 //!
 //! * `cargo xtask test`: formatting, clippy, docs and unused dependencies on
 //!   every workspace (`scripts/lint.sh`), the host workspace's tests, the
+//!   Python package's pytest suite in a fresh virtual environment
+//!   (`scripts/python.sh`), the
 //!   freestanding `no_std`/panic-freedom proof, the firmware (host tests,
 //!   Cortex-M build, QEMU self-test and hardware-in-loop replays) and the C
 //!   interface (host and bare-metal C programs). Installs the cross toolchain
@@ -97,6 +99,10 @@ fn host_steps(root: &Path) -> Vec<Step> {
         Step {
             name: "host workspace tests",
             command: cargo(root, &["test", "--workspace", "--no-fail-fast"]),
+        },
+        Step {
+            name: "Python package: pip install ./python into a fresh venv, pytest (python/tests)",
+            command: script(root, "scripts/python.sh", &[]),
         },
         Step {
             name: "generated docs are current (docs/scorecard.txt)",

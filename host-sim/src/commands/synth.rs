@@ -318,33 +318,62 @@ pub(crate) fn time_text(i: i64, period: f64) -> String {
     }
 }
 
-/// Writes the pulse; prints what it wrote.
-pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
-    let model = args.spec.build()?;
-    if !(args.rate_hz.is_finite() && (1_000.0..=100_000.0).contains(&args.rate_hz)) {
-        anyhow::bail!("--rate must be 1 kHz to 100 kHz, not {} Hz", args.rate_hz);
+/// The samples `synth` writes for `model`: SAE J211 accelerations, m/s^2,
+/// at `t = first * T, (first + 1) * T, ...` (`T = 1 / rate_hz`) from `pre_s`
+/// before time zero to `post_s` after the pulse, with Gaussian noise of
+/// `noise_mps2` (seeded) where given. Returns `(first, T, samples)`; the
+/// rate must be 1 to 100 kHz and `pre_s + post_s` at most 60 s.
+pub fn sample(
+    model: &Model,
+    rate_hz: f64,
+    pre_s: f64,
+    post_s: f64,
+    noise_mps2: Option<f64>,
+    seed: u64,
+) -> anyhow::Result<(i64, f64, Vec<f64>)> {
+    if !(rate_hz.is_finite() && (1_000.0..=100_000.0).contains(&rate_hz)) {
+        anyhow::bail!("--rate must be 1 kHz to 100 kHz, not {rate_hz} Hz");
     }
-    if !(args.pre_s >= 0.0 && args.post_s >= 0.0 && args.pre_s + args.post_s <= 60.0) {
+    if !(pre_s >= 0.0 && post_s >= 0.0 && pre_s + post_s <= 60.0) {
         anyhow::bail!("--pre and --post must be non-negative and at most 60 s in all");
     }
-    let period = 1.0 / args.rate_hz;
-    let first = -(args.pre_s / period).round() as i64;
-    let last = ((model.duration() + args.post_s) / period).ceil() as i64;
-    let mut rng = rand::rngs::StdRng::seed_from_u64(args.seed);
-    let noise = match args.noise_mps2 {
+    let period = 1.0 / rate_hz;
+    let first = -(pre_s / period).round() as i64;
+    let last = ((model.duration() + post_s) / period).ceil() as i64;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let noise = match noise_mps2 {
         Some(sigma) if sigma > 0.0 => Some(Normal::new(0.0, sigma).context("--noise")?),
         Some(_) | None => None,
     };
-    let samples: Vec<(String, f64)> = (first..=last)
+    let samples = (first..=last)
         .map(|i| {
             let t = i as f64 * period;
             let mut a = -model.sampled_decel(t);
             if let Some(n) = &noise {
                 a += n.sample(&mut rng);
             }
-            // `+ 0.0` turns -0 into 0.
-            (time_text(i, period), a / G0 + 0.0)
+            a
         })
+        .collect();
+    Ok((first, period, samples))
+}
+
+/// Writes the pulse; prints what it wrote.
+pub fn run(args: &SynthArgs) -> anyhow::Result<ExitCode> {
+    let model = args.spec.build()?;
+    let (first, period, accel) = sample(
+        &model,
+        args.rate_hz,
+        args.pre_s,
+        args.post_s,
+        args.noise_mps2,
+        args.seed,
+    )?;
+    // `+ 0.0` turns -0 into 0.
+    let samples: Vec<(String, f64)> = accel
+        .iter()
+        .enumerate()
+        .map(|(k, &a)| (time_text(first + k as i64, period), a / G0 + 0.0))
         .collect();
     let mut params: Vec<(&str, String)> = vec![("model", args.spec.kind.name().to_string())];
     params.extend(args.spec.params());

@@ -171,8 +171,10 @@ fn write_pulse(
     Ok(path)
 }
 
-/// Computes and prints the `v2v` report, writing the pulses with `-o`.
-pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
+/// The `v2v` report and the two vehicles' pulses (what `run` prints and
+/// writes; the Python package's `models.v2v` returns the same report).
+/// `args`' output, format and plot are not used here.
+pub fn solve(args: &V2vArgs) -> anyhow::Result<(V2vReport, [V2vPulse; 2])> {
     let [f1, f2] = args.fronts;
     let (k1, k2) = (front(f1, 1)?, front(f2, 2)?);
     let [m1, m2] = args.masses_kg;
@@ -224,6 +226,17 @@ pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
             delta_v_mps: r.delta_v_mps,
             delta_v_error_mps: r.delta_v_error_mps,
         }),
+    };
+    Ok((report, pulses))
+}
+
+/// Computes and prints the `v2v` report, writing the pulses with `-o`.
+pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
+    let (report, pulses) = solve(args)?;
+    let clearances: &[f64] = if args.clearances_m.is_empty() {
+        &[0.127]
+    } else {
+        &args.clearances_m
     };
     if let Some(dir) = &args.output {
         for (i, p) in pulses.iter().enumerate() {

@@ -284,6 +284,36 @@ where
     flat.chunks(np).map(<[_]>::to_vec).collect()
 }
 
+/// The fire times of every (event, perturbation) pair under one sensor,
+/// `[event][perturbation]`, one run after the other (the sensor is reset
+/// for each run): for an algorithm that cannot be cloned or shared between
+/// threads (a C plug-in, an algorithm written in another language).
+pub fn fire_times_sequential<A: FireAlgorithm>(
+    events: &[&Event],
+    sensor: &mut Sensor<A>,
+    perturbations: &[Perturbation],
+) -> Vec<Vec<Option<f64>>> {
+    events
+        .iter()
+        .map(|e| {
+            perturbations
+                .iter()
+                .map(|p| {
+                    let base = e.base(p.rate_hz);
+                    perturb::run(
+                        &mut *sensor,
+                        &base.config,
+                        &base.stream,
+                        base.period_s,
+                        p,
+                        e.row.line,
+                    )
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// The fire times of every (event, perturbation) pair under a C plug-in:
 /// one instance of the library's algorithm, reset for each run (a plug-in
 /// is not known to be thread-safe, so the runs are sequential).
@@ -295,25 +325,7 @@ fn plugin_fire_times(
 ) -> anyhow::Result<Vec<Vec<Option<f64>>>> {
     let lib = crate::plugin::Plugin::load(path)?;
     let mut sensor = Sensor::new(lib.instance(params)?);
-    Ok(events
-        .iter()
-        .map(|e| {
-            perturbations
-                .iter()
-                .map(|p| {
-                    let base = e.base(p.rate_hz);
-                    perturb::run(
-                        &mut sensor,
-                        &base.config,
-                        &base.stream,
-                        base.period_s,
-                        p,
-                        e.row.line,
-                    )
-                })
-                .collect()
-        })
-        .collect())
+    Ok(fire_times_sequential(events, &mut sensor, perturbations))
 }
 
 /// The device's fire time for each event: the file prepared as `evaluate`

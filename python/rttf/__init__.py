@@ -1,0 +1,272 @@
+"""rttf: the required time to fire (RTTF) of airbag crash sensing, in Python.
+
+The same Rust code as the `rttf-sim` command line and the firmware, bit for
+bit: read every crash-test format rttf reads, evaluate files and numpy arrays,
+stream samples through the core, build model pulses, and score fire
+algorithms (built-in ones, or your own written in Python) on a test matrix.
+
+    import rttf
+    p = rttf.read("tests/v10146.EV5")            # or rttf.Pulse.from_arrays(t, a)
+    ev = rttf.evaluate(p, clearances=(0.127, 0.2))
+    print(ev.clearances[0].rttf_s, ev.delta_v_mps)
+    tr = ev.trace()                               # numpy: t, decel, dv, travel, crush
+
+Units are SI (s, m, m/s, m/s^2) and signs SAE J211 (a frontal deceleration
+is negative) unless a name says otherwise. See `help(rttf.evaluate)`,
+`help(rttf.batch)`, `help(rttf.Evaluator)`, `help(rttf.models)`,
+`help(rttf.score)`.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, Iterable, List, NamedTuple, Optional, Sequence, Union
+
+try:
+    from typing import Protocol
+except ImportError:  # pragma: no cover
+    Protocol = object  # type: ignore
+
+from . import _rttf, models
+from ._rttf import ConfigError, Evaluator, InputError, Pulse, SensingInput
+from ._views import Evaluation, Record, Scorecard
+
+__version__: str = _rttf.__version__
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+class FireAlgorithm(Protocol):
+    """What `rttf.score(algorithm=...)` takes besides a built-in's name: any
+    object with these two methods."""
+
+    def reset(self) -> None:
+        """Forget the event: called before each event's first step."""
+
+    def decide(self, inp: SensingInput) -> bool:
+        """Whether to fire at this step (latched: the first True counts)."""
+        ...
+
+__all__ = [
+    "Calibration",
+    "ConfigError",
+    "Evaluator",
+    "FireAlgorithm",
+    "Scorecard",
+    "SensingInput",
+    "calibrate",
+    "models",
+    "score",
+    "Evaluation",
+    "InputError",
+    "Pulse",
+    "Record",
+    "batch",
+    "evaluate",
+    "read",
+]
+
+
+def read(
+    path: PathLike,
+    *,
+    channel: Optional[str] = None,
+    vehicle: int = 1,
+    keep_padding: bool = False,
+) -> Pulse:
+    """Read one acceleration channel of a crash test.
+
+    path: a CSV file; an ISO-MME test (its folder, `.mme` file or `.zip`); an
+        NHTSA EV5 test (its `.EV5` header, folder or `.zip`); an NHTSA
+        per-curve TSV file (`vNNNNNtsv.CCC`): every format `rttf-sim` reads.
+    channel: which channel (a CSV column; an ISO-MME code pattern with `?`
+        and `*`; an EV5 curve number or words); None: the vehicle pulse by
+        the rule (vehicle CG X, else rear-seat crossmember X, else sill,
+        pillar, floor or seat X).
+    vehicle: which vehicle of a test with several, from 1.
+    keep_padding: keep NHTSA's trailing zero padding instead of cutting it.
+
+    Returns a `Pulse` (m/s^2, SAE J211 sign). Raises `InputError` (`.path`,
+    `.line`) with the message `rttf-sim` prints.
+    """
+    return _rttf.read(os.fspath(path), channel=channel, vehicle=vehicle, keep_padding=keep_padding)
+
+
+def evaluate(
+    pulse: Pulse,
+    *,
+    clearances: Sequence[float] = (0.127,),
+    inflation: float = 0.030,
+    cfc: Union[None, int, str] = None,
+    v0: Optional[float] = None,
+    remove_bias: bool = False,
+    fire_at: Optional[float] = None,
+) -> Evaluation:
+    """Evaluate a pulse through the rttf core, as `rttf-sim evaluate` does.
+
+    pulse: a `Pulse` (`rttf.read(...)` or `rttf.Pulse.from_arrays(...)`).
+    clearances: clearances of the unbelted occupant to the deployed bag, m
+        (1 to 8; default 5 in = 0.127 m).
+    inflation: the bag's inflation time, s (default 0.030).
+    cfc: CFC filter applied first (phaseless, SAE J211-1): None, 60, 180,
+        600, 1000, "cfc180", "iso:180" (ISO 6487 variant), ...
+    v0: impact speed, m/s, overriding the file's; without either it is taken
+        as the largest velocity change (a warning says so).
+    remove_bias: subtract the mean of the pre-trigger samples first.
+    fire_at: the sensing algorithm's fire time, s from time zero: each
+        clearance then has a `margin_s` (RTTF - fire time).
+
+    Returns an `Evaluation`: `to_dict()` equals the JSON line `rttf-sim
+    evaluate --format json` prints for the same input and options; the
+    same values are attributes (`ev.delta_v_mps`, `ev.clearances[0].rttf_s`,
+    `ev.olc_g`, ...); `ev.trace()` gives the integrated traces.
+
+    Raises `ConfigError` for options out of range, `InputError` for a record
+    the core cannot take (no sample at time zero, a sample rate outside
+    1 to 100 kHz).
+    """
+    return Evaluation(
+        _rttf.evaluate_pulse(pulse, list(clearances), inflation, cfc, v0, remove_bias, fire_at)
+    )
+
+
+def batch(
+    paths: Union[PathLike, Iterable[PathLike]],
+    *,
+    jobs: Optional[int] = None,
+    clearances: Sequence[float] = (0.127,),
+    inflation: float = 0.030,
+    cfc: Union[None, int, str] = None,
+    v0: Optional[float] = None,
+    remove_bias: bool = False,
+    fire_at: Optional[float] = None,
+) -> List[Union[Evaluation, InputError]]:
+    """Evaluate every pulse file under `paths`, in parallel, as `rttf-sim batch`.
+
+    paths: files and folders; folders are walked as `rttf-sim batch` walks
+        them (`.csv`, `.tsv`, `.mme`, `.ev5`, `.zip` and NHTSA `vNNNNNtsv.CCC`
+        files; an ISO-MME or EV5 test folder read through its header;
+        symlink loops reported, never followed twice).
+    jobs: worker threads (None: every core). The GIL is released while the
+        files are read and evaluated.
+    The other options are `evaluate`'s.
+
+    Returns one item per file (and per path that could not be walked), in
+    path order: an `Evaluation`, or the `InputError` of a file that failed
+    (not raised: one bad file never loses the rest).
+    """
+    if isinstance(paths, (str, bytes, os.PathLike)):
+        paths = [paths]
+    items = _rttf.batch(
+        [os.fspath(p) for p in paths], jobs, list(clearances), inflation, cfc, v0, remove_bias, fire_at
+    )
+    return [Evaluation(i) if isinstance(i, _rttf.NativeEvaluation) else i for i in items]
+
+
+class Calibration(NamedTuple):
+    """What `rttf.calibrate` chose: the algorithm's specification (as
+    `algorithm=` and `rttf-sim --algorithm` read it back), its name, its
+    parameters (SI), the settings searched, the event runs, and its
+    scorecard."""
+
+    algorithm: str
+    name: str
+    params: Dict[str, float]
+    settings: int
+    runs: int
+    scorecard: Scorecard
+
+
+def _perturb_list(perturb: Union[None, str, Sequence[str]]) -> List[str]:
+    if perturb is None:
+        return []
+    if isinstance(perturb, str):
+        return [perturb]
+    return list(perturb)
+
+
+def score(
+    matrix: PathLike,
+    *,
+    algorithm: Union[None, str, FireAlgorithm] = "combined",
+    perturb: Union[None, str, Sequence[str]] = None,
+    no_fire_below: Optional[float] = None,
+    must_fire_above: Optional[float] = None,
+    clearance: float = 0.127,
+    inflation: float = 0.030,
+    cfc: Union[None, int, str] = None,
+    tolerance: float = 0.0,
+) -> Scorecard:
+    """Judge the fire times of an algorithm over a test matrix, as `rttf-sim score`.
+
+    matrix: a matrix CSV (`file,impact_speed_mps,...`; `rttf-sim matrix`
+        writes the standard one).
+    algorithm: a built-in's specification, `"name"` or `"name:k=v,..."`
+        (`"combined"`, `"window:window=10ms,threshold=1.2m/s"`; values with
+        units or plain SI); or any object with `reset()` and `decide(inp) ->
+        bool` (a fire algorithm written in Python: `inp` has `step`, `t`,
+        `period`, `decel`, `dv`, `travel`, `event`, `degraded`, SI); or None
+        for the matrix's `fire_s` column. A Python algorithm is latched per
+        event by the same core `Sensor` as the built-ins (reset before each
+        event, consulted until it first fires) and runs on one thread.
+    perturb: perturbation specifications (`"gain=0.9,1.1"`, `"noise=2g"`,
+        `"standard"`, ...; the `--perturb` syntax): each event is run under
+        each and scored on its worst case.
+    no_fire_below, must_fire_above: speed rules (m/s) classing the events
+        the matrix does not class.
+    clearance, inflation: for the RTTF, m and s. cfc: filter first.
+    tolerance: on-time tolerance, s.
+
+    Returns a `Scorecard` (`.events`, `.summary`, `.to_pandas()`) equal to
+    `rttf-sim score --format json`. Raises `InputError` for a matrix or event
+    file that cannot be read, `ConfigError` for bad options, and whatever a
+    Python algorithm raised.
+    """
+    return Scorecard(
+        _rttf.score_matrix(
+            os.fspath(matrix),
+            algorithm,
+            _perturb_list(perturb),
+            no_fire_below,
+            must_fire_above,
+            clearance,
+            inflation,
+            cfc,
+            tolerance,
+        )
+    )
+
+
+def calibrate(
+    matrix: PathLike,
+    *,
+    algorithm: str,
+    perturb: Union[None, str, Sequence[str]] = None,
+    no_fire_below: Optional[float] = None,
+    must_fire_above: Optional[float] = None,
+    clearance: float = 0.127,
+    inflation: float = 0.030,
+    cfc: Union[None, int, str] = None,
+    tolerance: float = 0.0,
+) -> Calibration:
+    """Choose a built-in algorithm's thresholds over a matrix, as `rttf-sim calibrate`.
+
+    algorithm: the built-in (`"window"`, `"combined:start=5ms"`, ...): its
+        kind, and the values of what is not calibrated. The other options
+        are `score`'s.
+
+    Returns a `Calibration` (`algorithm` specification, `name`, `params`,
+    `settings`, `runs`, `scorecard`).
+    """
+    spec, name, params, settings, runs, lines = _rttf.calibrate_matrix(
+        os.fspath(matrix),
+        algorithm,
+        _perturb_list(perturb),
+        no_fire_below,
+        must_fire_above,
+        clearance,
+        inflation,
+        cfc,
+        tolerance,
+    )
+    return Calibration(spec, name, dict(params), settings, runs, Scorecard(lines))

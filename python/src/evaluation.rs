@@ -1,0 +1,222 @@
+//! `rttf.evaluate` and `rttf.batch`: a pulse, or every file under some
+//! paths, through `rttf_sim::evaluate::evaluate` (the function `rttf-sim
+//! evaluate` and `batch` call). The result's dictionary is the JSON line
+//! `rttf-sim evaluate --format json` prints, made by the same
+//! `rttf_sim::report::json_line`: a field the library adds appears in both.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+use rttf_sim::evaluate::{EvalOptions, MAX_CLEARANCES, evaluate, evaluate_with_traces};
+use rttf_sim::input::ReadOptions;
+use rttf_sim::{RecordedPulse, parse_cfc};
+
+use crate::errors::{Failure, config_error};
+use crate::pulse::Pulse;
+
+/// Builds evaluation options from Python's arguments, checked by the core's
+/// own configuration rules (clearances, inflation) and the CLI's CFC parser.
+pub(crate) fn eval_options(
+    clearances: &[f64],
+    inflation: f64,
+    cfc: Option<&Bound<'_, PyAny>>,
+    v0: Option<f64>,
+    remove_bias: bool,
+    fire_at: Option<f64>,
+) -> PyResult<EvalOptions> {
+    if clearances.is_empty() || clearances.len() > MAX_CLEARANCES {
+        return Err(config_error(format!(
+            "clearances: 1 to {MAX_CLEARANCES}, not {}",
+            clearances.len()
+        )));
+    }
+    let core: Vec<f32> = clearances.iter().map(|&c| c as f32).collect();
+    let probe = rttf_core::Config::<MAX_CLEARANCES>::new(1.0e-4)
+        .with_clearances(&core)
+        .with_inflation(inflation as f32);
+    if let Err(e) = probe.validate() {
+        return Err(config_error(format!(
+            "clearances {clearances:?} m, inflation {inflation} s: {e}"
+        )));
+    }
+    let cfc = match cfc {
+        None => None,
+        Some(obj) => {
+            let text = obj.str()?.to_string();
+            parse_cfc(&text).map_err(config_error)?
+        }
+    };
+    if let Some(v) = v0
+        && !(v.is_finite() && v > 0.0)
+    {
+        return Err(config_error(format!(
+            "v0 {v}: a finite, positive speed, m/s"
+        )));
+    }
+    if let Some(t) = fire_at
+        && !t.is_finite()
+    {
+        return Err(config_error(format!("fire_at {t}: a finite time, s")));
+    }
+    Ok(EvalOptions {
+        clearances_m: clearances.to_vec(),
+        inflation_s: inflation,
+        cfc,
+        v0_mps: v0,
+        remove_bias,
+        fire_at_s: fire_at,
+        ..EvalOptions::default()
+    })
+}
+
+/// Where an evaluation's samples came from, to integrate them again for
+/// `trace()`.
+enum Source {
+    /// A pulse held in memory.
+    Pulse(Arc<RecordedPulse>),
+    /// A file of a batch, read again.
+    File(PathBuf, ReadOptions),
+}
+
+/// One evaluation: its JSON line and what `trace()` needs. The Python class
+/// `rttf.Evaluation` wraps it.
+#[pyclass(frozen, module = "rttf._rttf")]
+pub struct NativeEvaluation {
+    json: String,
+    source: Source,
+    options: EvalOptions,
+}
+
+#[pymethods]
+impl NativeEvaluation {
+    /// The line `rttf-sim evaluate --format json` prints.
+    #[getter]
+    fn json(&self) -> &str {
+        &self.json
+    }
+
+    /// The kinematic traces from time zero, as the core integrated them
+    /// (sample by sample): a dict of float64 arrays `t` (s), `decel`
+    /// (m/s^2, positive slowing, as the core conditioned it), `dv` (m/s),
+    /// `travel` (m, the unbelted occupant's travel relative to the vehicle)
+    /// and `crush` (m, vehicle displacement `v0 t - s`; NaN without `v0`).
+    fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let result = py.detach(|| {
+            let pulse = match &self.source {
+                Source::Pulse(p) => RecordedPulse::clone(p),
+                Source::File(path, read) => rttf_sim::evaluate::load(path, read)?,
+            };
+            Ok::<_, Failure>(evaluate_with_traces(pulse, &self.options, true)?.1)
+        });
+        let tr = result.map_err(|e| e.to_err(py))?;
+        let d = PyDict::new(py);
+        d.set_item("t", PyArray1::from_vec(py, tr.t_s))?;
+        d.set_item("decel", PyArray1::from_vec(py, tr.decel_mps2))?;
+        d.set_item("dv", PyArray1::from_vec(py, tr.delta_v_mps))?;
+        d.set_item("travel", PyArray1::from_vec(py, tr.travel_m))?;
+        d.set_item("crush", PyArray1::from_vec(py, tr.crush_m))?;
+        Ok(d)
+    }
+}
+
+/// Evaluates `pulse` (see `rttf.evaluate`).
+#[pyfunction]
+#[pyo3(signature = (pulse, clearances, inflation, cfc, v0, remove_bias, fire_at))]
+pub fn evaluate_pulse(
+    py: Python<'_>,
+    pulse: &Pulse,
+    clearances: Vec<f64>,
+    inflation: f64,
+    cfc: Option<&Bound<'_, PyAny>>,
+    v0: Option<f64>,
+    remove_bias: bool,
+    fire_at: Option<f64>,
+) -> PyResult<NativeEvaluation> {
+    let options = eval_options(&clearances, inflation, cfc, v0, remove_bias, fire_at)?;
+    let inner = Arc::clone(&pulse.inner);
+    let json = py
+        .detach(|| {
+            evaluate(RecordedPulse::clone(&inner), &options)
+                .map(|e| rttf_sim::report::json_line(&e))
+        })
+        .map_err(|e| Failure::from(e).to_err(py))?;
+    Ok(NativeEvaluation {
+        json,
+        source: Source::Pulse(inner),
+        options,
+    })
+}
+
+/// Every pulse file under `paths`, walked as `rttf-sim batch` walks them,
+/// evaluated in parallel without the GIL: a list, in path order, of
+/// `NativeEvaluation` or `InputError` (one per file that failed, and one per
+/// path that could not be walked).
+#[pyfunction]
+#[pyo3(signature = (paths, jobs, clearances, inflation, cfc, v0, remove_bias, fire_at))]
+pub fn batch(
+    py: Python<'_>,
+    paths: Vec<PathBuf>,
+    jobs: Option<usize>,
+    clearances: Vec<f64>,
+    inflation: f64,
+    cfc: Option<&Bound<'_, PyAny>>,
+    v0: Option<f64>,
+    remove_bias: bool,
+    fire_at: Option<f64>,
+) -> PyResult<Vec<Py<PyAny>>> {
+    let options = eval_options(&clearances, inflation, cfc, v0, remove_bias, fire_at)?;
+    if jobs == Some(0) {
+        return Err(config_error("jobs: at least 1 (None for every core)"));
+    }
+    let read = ReadOptions::default();
+    let done: Result<Vec<(PathBuf, Result<String, Failure>)>, String> = py.detach(|| {
+        // The walk of `rttf-sim batch` (until it moves into the input
+        // module, it is the command's public `collect`).
+        let found = rttf_sim::commands::batch::collect(&paths);
+        let mut work: Vec<(PathBuf, Result<(), Failure>)> =
+            found.files.into_iter().map(|f| (f, Ok(()))).collect();
+        work.extend(
+            found
+                .failed
+                .into_iter()
+                .map(|e| (e.path.clone(), Err(Failure::from(e)))),
+        );
+        work.sort_by(|a, b| a.0.cmp(&b.0));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.unwrap_or(0))
+            .build()
+            .map_err(|e| format!("cannot start the worker threads: {e}"))?;
+        Ok(pool.install(|| {
+            work.into_par_iter()
+                .map(|(file, walked)| {
+                    let result = walked.and_then(|()| {
+                        let pulse = rttf_sim::evaluate::load(&file, &read)?;
+                        let e = evaluate(pulse, &options)?;
+                        Ok(rttf_sim::report::json_line(&e))
+                    });
+                    (file, result)
+                })
+                .collect()
+        }))
+    });
+    let done = done.map_err(pyo3::exceptions::PyRuntimeError::new_err)?;
+    done.into_iter()
+        .map(|(file, result)| match result {
+            Ok(json) => Ok(Py::new(
+                py,
+                NativeEvaluation {
+                    json,
+                    source: Source::File(file, read.clone()),
+                    options: options.clone(),
+                },
+            )?
+            .into_any()),
+            Err(f) => f.to_value(py),
+        })
+        .collect()
+}
