@@ -381,6 +381,58 @@ mod tests {
     }
 
     #[test]
+    fn time_series_is_checked_and_named_by_index() {
+        let t: Vec<f64> = (0..100).map(|i| f64::from(i) * 1e-4).collect();
+        let a = vec![-9.80665; 100];
+        let p = RecordedPulse::from_time_series("x", "a", &t, a.clone(), RecordedUnit::G).unwrap();
+        // The CSV reader's period and start: (t_last - t_first) / (n - 1).
+        assert_eq!(p.sample_period_s, t[99] / 99.0);
+        assert_eq!(p.t0_s, 0.0);
+        let err = |t: &[f64], a: Vec<f64>| {
+            RecordedPulse::from_time_series("x", "a", t, a, RecordedUnit::G).unwrap_err()
+        };
+        let mut nan = t.clone();
+        nan[37] = f64::NAN;
+        assert!(matches!(
+            err(&nan, a.clone()),
+            TimeAxisError::NonFiniteTime { index: 37, .. }
+        ));
+        let mut back = t.clone();
+        back[50] = back[49];
+        assert!(matches!(
+            err(&back, a.clone()),
+            TimeAxisError::NotIncreasing { index: 50, .. }
+        ));
+        let mut jump = t.clone();
+        for x in &mut jump[60..] {
+            *x += 5e-5;
+        }
+        assert!(matches!(
+            err(&jump, a.clone()),
+            TimeAxisError::NonUniformStep { index: 60, .. }
+        ));
+        let mut inf = a.clone();
+        inf[12] = f64::INFINITY;
+        assert!(matches!(
+            err(&t, inf),
+            TimeAxisError::NonFiniteSample { index: 12, .. }
+        ));
+        assert_eq!(
+            err(&t, a[..99].to_vec()),
+            TimeAxisError::LengthMismatch {
+                times: 100,
+                samples: 99
+            }
+        );
+        assert_eq!(err(&t[..1], a[..1].to_vec()), TimeAxisError::TooShort(1));
+        assert!(
+            err(&nan, a.clone())
+                .to_string()
+                .starts_with("time at index 37 is NaN")
+        );
+    }
+
+    #[test]
     fn rate_and_times() {
         let p = pulse(-0.001, 11);
         assert!((p.sample_rate_hz() - 10_000.0).abs() < 1e-9);

@@ -70,11 +70,19 @@ class Evaluation(Record):
     `trace()` gives the kinematic traces as the core integrated them.
     """
 
-    __slots__ = ("_native",)
+    __slots__ = ("_native", "_parsed")
 
     def __init__(self, native: Any) -> None:
+        # The JSON line is parsed on first use: evaluating stays as cheap as
+        # the core (a batch of thousands never parses what it does not read).
         object.__setattr__(self, "_native", native)
-        super().__init__(json.loads(native.json))
+        object.__setattr__(self, "_parsed", None)
+
+    @property
+    def _data(self) -> Dict[str, Any]:  # type: ignore[override]
+        if self._parsed is None:
+            object.__setattr__(self, "_parsed", json.loads(self._native.json))
+        return self._parsed
 
     def to_json(self) -> str:
         """The JSON line, exactly as `rttf-sim evaluate --format json` prints it."""

@@ -152,6 +152,9 @@ pub fn evaluate_pulse(
     })
 }
 
+/// One file of a batch: its path, and its JSON line or its failure.
+type BatchRow = (PathBuf, Result<String, Failure>);
+
 /// Every pulse file under `paths`, walked as `rttf-sim batch` walks them,
 /// evaluated in parallel without the GIL: a list, in path order, of
 /// `NativeEvaluation` or `InputError` (one per file that failed, and one per
@@ -174,7 +177,7 @@ pub fn batch(
         return Err(config_error("jobs: at least 1 (None for every core)"));
     }
     let read = ReadOptions::default();
-    let done: Result<Vec<(PathBuf, Result<String, Failure>)>, String> = py.detach(|| {
+    let done: Result<Vec<BatchRow>, String> = py.detach(|| {
         // The walk of `rttf-sim batch` (until it moves into the input
         // module, it is the command's public `collect`).
         let found = rttf_sim::commands::batch::collect(&paths);

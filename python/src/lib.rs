@@ -18,6 +18,14 @@ mod stream;
 
 use pyo3::prelude::*;
 
+/// Panics: the package's test that a Rust panic reaches Python as
+/// `pyo3_runtime.PanicException` and never aborts the interpreter (the
+/// profiles unwind). Not part of the API.
+#[pyfunction]
+fn _panic_for_test() {
+    panic!("a Rust panic, raised on purpose by the package's tests");
+}
+
 /// The extension module.
 #[pymodule]
 fn _rttf(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -35,6 +43,7 @@ fn _rttf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(score::calibrate_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(models::synth, m)?)?;
     m.add_function(wrap_pyfunction!(models::v2v, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -115,7 +115,7 @@ fn score_options(
     tolerance: f64,
 ) -> PyResult<ScoreOptions> {
     let perturbations = perturb::expand(&perturb).map_err(config_error)?;
-    if !(tolerance >= 0.0) {
+    if tolerance.is_nan() || tolerance < 0.0 {
         return Err(config_error("tolerance must not be negative"));
     }
     let cfc = match cfc {
@@ -141,7 +141,7 @@ fn score_options(
 /// a matrix or event file that cannot be read is an `InputError`.
 fn events_of(
     py: Python<'_>,
-    matrix: &PathBuf,
+    matrix: &std::path::Path,
     options: &ScoreOptions,
 ) -> PyResult<(Vec<Event>, bool)> {
     let loaded = py.detach(|| {

@@ -37,7 +37,7 @@ pub struct Evaluator {
     block: Vec<f32>,
 }
 
-fn outcome<'py>(py: Python<'py>, o: StepOutcome) -> PyResult<Bound<'py, PyDict>> {
+fn outcome(py: Python<'_>, o: StepOutcome) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("reached_mask", o.reached)?;
     d.set_item("fire_required_mask", o.fire_required)?;
@@ -150,13 +150,12 @@ impl Evaluator {
         samples: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let o = if let Ok(a) = samples.extract::<PyReadonlyArray1<'_, f32>>() {
-            match a.as_slice() {
-                Ok(s) => self.core.step_block(s),
-                Err(_) => {
-                    self.block.clear();
-                    self.block.extend(a.as_array().iter().copied());
-                    self.core.step_block(&self.block)
-                }
+            if let Ok(s) = a.as_slice() {
+                self.core.step_block(s)
+            } else {
+                self.block.clear();
+                self.block.extend(a.as_array().iter().copied());
+                self.core.step_block(&self.block)
             }
         } else {
             let v = crate::pulse::float_array(py, "samples", samples)?;

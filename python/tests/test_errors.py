@@ -123,3 +123,23 @@ def test_a_record_without_time_zero_is_an_input_error():
     with pytest.raises(rttf.InputError, match="no sample at time zero") as info:
         rttf.evaluate(p)
     assert info.value.path == "<arrays>"
+
+
+def test_a_rust_panic_is_a_python_exception_not_an_abort():
+    # In a child interpreter: an abort there fails this test, not the suite.
+    code = (
+        "import rttf\n"
+        "try:\n"
+        "    rttf._rttf._panic_for_test()\n"
+        "except BaseException as e:\n"
+        "    print(type(e).__name__, e)\n"
+        "print('alive')\n"
+    )
+    import sys
+
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == [
+        "PanicException a Rust panic, raised on purpose by the package's tests",
+        "alive",
+    ]

@@ -118,3 +118,21 @@ def test_trace_is_what_the_core_integrated():
     # The core's decel is the negated J211 sample.
     zero = int(np.argmin(np.abs(p.t)))
     assert tr["decel"][10] == pytest.approx(-p.accel_mps2[zero + 10], rel=1e-6)
+
+
+@pytest.mark.parametrize("folder", ["examples/pulses/ev5/BARRIER14", "examples/pulses/isomme/BARRIER14"])
+def test_zipped_tests_read_as_their_folders(folder, tmp_path, monkeypatch):
+    import zipfile
+
+    src = REPO / folder
+    z = tmp_path / "BARRIER14.zip"
+    with zipfile.ZipFile(z, "w") as f:
+        for p in sorted(src.rglob("*")):
+            if p.is_file():
+                f.write(p, p.relative_to(src))
+    a = rttf.evaluate(rttf.read(z)).to_dict()
+    (line,) = cli_json("evaluate", "--format", "json", str(z))
+    assert a == line
+    b = rttf.evaluate(rttf.read(src)).to_dict()
+    a.pop("file"), b.pop("file")
+    assert a == b
