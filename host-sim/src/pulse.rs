@@ -213,20 +213,33 @@ impl RecordedPulse {
         {
             return Err(TimeAxisError::NonFiniteSample { index, value });
         }
-        if let Some(i) = (1..n).find(|&i| !(times_s[i] > times_s[i - 1])) {
-            return Err(TimeAxisError::NotIncreasing {
-                index: i,
-                time: times_s[i],
-                previous: times_s[i - 1],
-            });
-        }
-        crate::input::uniform_step(times_s).map_err(|(index, step, median)| {
-            TimeAxisError::NonUniformStep {
-                index,
-                step,
-                median,
+        // The CSV reader's rule (`csv::TimeAxis`): increasing, each step
+        // within 1 % of the first; an axis that strays is checked exactly
+        // against the median step.
+        let mut axis = crate::input::csv::TimeAxis::default();
+        let mut strays = false;
+        for (i, &t) in times_s.iter().enumerate() {
+            match axis.push(i, t) {
+                crate::input::csv::Step::Uniform => {}
+                crate::input::csv::Step::Strays => strays = true,
+                crate::input::csv::Step::NotAfter => {
+                    return Err(TimeAxisError::NotIncreasing {
+                        index: i,
+                        time: t,
+                        previous: times_s[i - 1],
+                    });
+                }
             }
-        })?;
+        }
+        if strays {
+            crate::input::uniform_step(times_s).map_err(|(index, step, median)| {
+                TimeAxisError::NonUniformStep {
+                    index,
+                    step,
+                    median,
+                }
+            })?;
+        }
         let period = (times_s[n - 1] - times_s[0]) / (n - 1) as f64;
         Ok(Self::new(
             source,

@@ -47,26 +47,37 @@ def median_time(f, repeat: int, number: int = 1) -> float:
     return statistics.median(times)
 
 
+ACCORD = HERE.parents[2] / "shared/data/recorded/iihs_CEP1705_2017_honda_accord_small_overlap_passenger_ACXD.csv"
+
+
 def pulse_6000():
-    """A 6000-sample pulse: a Kelvin barrier pulse (35 mph, 600 mm, 75 ms)
-    at 10 kHz, with noise, padded to 0.6 s."""
+    """A 6000-sample pulse: the IIHS Accord test (6000 samples at 10 kHz,
+    from -0.0999 s; v0 64 km/h) where the shared data is beside the
+    repository, else a Kelvin barrier pulse (35 mph, 600 mm, 75 ms) with
+    0.5 g of noise. Returns (t, a in m/s^2, v0, name)."""
+    if ACCORD.exists():
+        p = rttf.read(ACCORD)
+        assert len(p) == 6000
+        return p.t, p.accel_mps2, 64.0 / 3.6, "IIHS CEP1705 (real, 6000 samples)"
     p = rttf.models.kelvin(15.6464, crush=0.6, tm=0.075, post=0.6, noise=0.5 * G0, seed=7)
-    t = p.t[:6000]
-    a = p.accel_mps2[:6000]
-    assert len(t) == 6000
-    return t, a, p.v0_mps
+    return p.t[:6000], p.accel_mps2[:6000], p.v0_mps, "Kelvin model with noise (6000 samples)"
 
 
 def bench_evaluate():
     import crashmetrics.pulse as cm
 
-    t, a, v0 = pulse_6000()
+    t, a, v0, name = pulse_6000()
     g = a / G0
+    # crashmetrics wants the record from T0 (its docs): the samples rttf
+    # integrates; rttf is given the whole array and finds T0 itself.
+    zero = int(np.flatnonzero(t >= -0.5e-4)[0])
+    t0, a0 = t[zero:] - t[zero], a[zero:]
 
     def with_rttf():
         return rttf.evaluate(rttf.Pulse.from_arrays(t, g, unit="g", v0=v0))
 
     def with_crashmetrics():
+        t, a = t0, a0
         s = cm.pulse_summary(t, a, v0)
         # The occupant's travel relative to the vehicle: -double integral.
         dt = np.diff(t)
@@ -86,10 +97,15 @@ def bench_evaluate():
         core_only.step_block(a32)
 
     s = median_time(stream, repeat=200, number=20)
-    print("1. one 6000-sample array")
+    p = rttf.Pulse.from_arrays(t, g, unit="g", v0=v0)
+    e = median_time(lambda: rttf.evaluate(p), repeat=200, number=20)
+    f = median_time(lambda: rttf.Pulse.from_arrays(t, g, unit="g", v0=v0), repeat=200, number=20)
+    print(f"1. one 6000-sample array: {name}")
     print(f"   rttf.evaluate(Pulse.from_arrays(...))          {r * 1e6:9.1f} us")
     print(f"   crashmetrics.pulse_summary + numpy travel     {c * 1e6:9.1f} us")
     print(f"   ratio                                          {c / r:9.1f} x faster")
+    print(f"   of which Pulse.from_arrays                     {f * 1e6:9.1f} us")
+    print(f"   of which rttf.evaluate                         {e * 1e6:9.1f} us")
     print(f"   (the core alone, Evaluator.step_block)         {s * 1e6:9.1f} us")
     return r, c
 
@@ -99,7 +115,7 @@ def bench_batch(copies: int, jobs: int):
     if not exe:
         print("2. batch: RTTF_SIM is not set (scripts/python.sh bench sets it): skipped")
         return None
-    t, a, v0 = pulse_6000()
+    t, a, v0, _ = pulse_6000()
     tmp = Path(tempfile.mkdtemp(prefix="rttf-bench-"))
     try:
         src = tmp / "pulse.csv"

@@ -283,7 +283,7 @@ pub fn parse_csv(
 /// is not after the previous one at its row and checks a file that strays
 /// exactly against the median step.
 #[derive(Default)]
-struct TimeAxis {
+pub(crate) struct TimeAxis {
     first: f64,
     last: f64,
     first_step: f64,
@@ -291,7 +291,7 @@ struct TimeAxis {
 
 /// What [`TimeAxis::push`] found.
 #[derive(Clone, Copy, PartialEq, Eq)]
-enum Step {
+pub(crate) enum Step {
     /// On the axis.
     Uniform,
     /// After the previous time, but more than 1 % off the first step.
@@ -303,7 +303,7 @@ enum Step {
 impl TimeAxis {
     /// Takes the time of row `n` (0-based), s.
     #[inline(always)]
-    fn push(&mut self, n: usize, t: f64) -> Step {
+    pub(crate) fn push(&mut self, n: usize, t: f64) -> Step {
         let mut found = Step::Uniform;
         match n {
             0 => self.first = t,
