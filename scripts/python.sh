@@ -8,6 +8,8 @@
 #   scripts/python.sh bench    the same install, then python/benches/bench.py
 #                              (release rttf-sim beside it)
 #
+# Test-only: pytest, numpy, pandas, crashmetrics (agreement), matplotlib (the
+# example), mypy (stubtest holds the .pyi stubs to the runtime).
 # The venv is target/python-venv, made anew each run; the extension is
 # built in target/python (its own workspace's target folder, kept between
 # runs so that a rebuild is incremental). The tests compare with the CLI:
@@ -32,7 +34,7 @@ rm -rf "$VENV"
 PY="$VENV/bin/python"
 "$PY" -m pip install --quiet --upgrade pip
 CARGO_TARGET_DIR="$ROOT/target/python" "$PY" -m pip install --quiet ./python
-"$PY" -m pip install --quiet pytest numpy pandas crashmetrics matplotlib
+"$PY" -m pip install --quiet pytest numpy pandas crashmetrics matplotlib mypy
 
 case "$mode" in
     test)

@@ -1,7 +1,7 @@
 # Type stub of the whole public API of `rttf` (the package re-exports the
 # extension module `rttf._rttf` and adds pure-Python views).
 import os
-from typing import Any, Dict, Iterable, List, NamedTuple, Optional, Protocol, Sequence, Tuple, Union
+from typing import Any, Dict, Iterable, List, NamedTuple, Optional, Protocol, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -9,10 +9,28 @@ import numpy.typing as npt
 from . import models as models
 
 __version__: str
+__all__ = [
+    "Calibration",
+    "ConfigError",
+    "Evaluation",
+    "Evaluator",
+    "FireAlgorithm",
+    "InputError",
+    "Pulse",
+    "Record",
+    "Scorecard",
+    "SensingInput",
+    "batch",
+    "calibrate",
+    "evaluate",
+    "models",
+    "read",
+    "score",
+]
 
-PathLike = Union[str, os.PathLike[str]]
-FloatArray = npt.NDArray[np.float64]
-ArrayLike = npt.ArrayLike
+_PathLike = Union[str, os.PathLike[str]]
+_FloatArray = npt.NDArray[np.float64]
+_ArrayLike = npt.ArrayLike
 
 class InputError(Exception):
     """A file that cannot be read or evaluated; the message is the CLI's."""
@@ -23,13 +41,14 @@ class InputError(Exception):
 class ConfigError(ValueError):
     """An option out of range or not understood."""
 
+@final
 class Pulse:
     """One acceleration channel, m/s^2, SAE J211 sign (read-only)."""
 
     @staticmethod
     def from_arrays(
-        t: ArrayLike,
-        accel: ArrayLike,
+        t: _ArrayLike,
+        accel: _ArrayLike,
         *,
         unit: str = "g",
         sign: str = "j211",
@@ -38,9 +57,9 @@ class Pulse:
         file: str = "<arrays>",
     ) -> Pulse: ...
     @property
-    def t(self) -> FloatArray: ...
+    def t(self) -> _FloatArray: ...
     @property
-    def accel_mps2(self) -> FloatArray: ...
+    def accel_mps2(self) -> _FloatArray: ...
     @property
     def v0_mps(self) -> Optional[float]: ...
     @property
@@ -74,16 +93,16 @@ class Record:
     def __getattr__(self, name: str) -> Any: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
-class ModelEstimate(Record):
+class _ModelEstimate(Record):
     t_clearance_s: Optional[float]
     rttf_s: Optional[float]
     difference_s: Optional[float]
 
-class ClosedForm(Record):
-    sine: ModelEstimate
-    esw: ModelEstimate
+class _ClosedForm(Record):
+    sine: _ModelEstimate
+    esw: _ModelEstimate
 
-class Clearance(Record):
+class _Clearance(Record):
     clearance_m: float
     t_clearance_s: Optional[float]
     rttf_s: Optional[float]
@@ -94,9 +113,9 @@ class Clearance(Record):
     v_contact_mps: Optional[float]
     v_contact_ratio: Optional[float]
     clearance_crush_ratio: Optional[float]
-    closed_form: ClosedForm
+    closed_form: _ClosedForm
 
-class Faults(Record):
+class _Faults(Record):
     nan: int
     infinite: int
     saturated: int
@@ -133,13 +152,15 @@ class Evaluation(Record):
     static_crush_m: Optional[float]
     inflation_s: float
     fire_at_s: Optional[float]
-    clearances: List[Clearance]
-    faults: Faults
+    clearances: List[_Clearance]
+    faults: _Faults
     degraded: bool
     warnings: List[str]
+    def __init__(self, native: Any) -> None: ...
     def to_json(self) -> str: ...
-    def trace(self) -> Dict[str, FloatArray]: ...
+    def trace(self) -> Dict[str, _FloatArray]: ...
 
+@final
 class SensingInput:
     """What a fire algorithm sees at one step (SI, deceleration positive)."""
 
@@ -164,11 +185,12 @@ class FireAlgorithm(Protocol):
     def reset(self) -> None: ...
     def decide(self, inp: SensingInput) -> bool: ...
 
+@final
 class Evaluator:
     """The streaming core (as in the firmware and the C API)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         sample_rate_hz: float,
         *,
         clearances: Sequence[float] = ...,
@@ -183,9 +205,9 @@ class Evaluator:
         end_quiet: float = 0.020,
         max_event: float = 0.3,
         fire_gate: Optional[float] = None,
-    ) -> None: ...
+    ) -> Evaluator: ...
     def step(self, accel: float) -> Dict[str, Any]: ...
-    def step_block(self, samples: ArrayLike) -> Dict[str, Any]: ...
+    def step_block(self, samples: _ArrayLike) -> Dict[str, Any]: ...
     def report_gap(self, missing: int) -> Dict[str, Any]: ...
     def command_fire(self) -> bool: ...
     def reset(self) -> None: ...
@@ -212,7 +234,7 @@ class Calibration(NamedTuple):
     scorecard: Scorecard
 
 def read(
-    path: PathLike, *, channel: Optional[str] = None, vehicle: int = 1, keep_padding: bool = False
+    path: _PathLike, *, channel: Optional[str] = None, vehicle: int = 1, keep_padding: bool = False
 ) -> Pulse: ...
 def evaluate(
     pulse: Pulse,
@@ -225,7 +247,7 @@ def evaluate(
     fire_at: Optional[float] = None,
 ) -> Evaluation: ...
 def batch(
-    paths: Union[PathLike, Iterable[PathLike]],
+    paths: Union[_PathLike, Iterable[_PathLike]],
     *,
     jobs: Optional[int] = None,
     clearances: Sequence[float] = (0.127,),
@@ -236,7 +258,7 @@ def batch(
     fire_at: Optional[float] = None,
 ) -> List[Union[Evaluation, InputError]]: ...
 def score(
-    matrix: PathLike,
+    matrix: _PathLike,
     *,
     algorithm: Union[None, str, FireAlgorithm] = "combined",
     perturb: Union[None, str, Sequence[str]] = None,
@@ -248,7 +270,7 @@ def score(
     tolerance: float = 0.0,
 ) -> Scorecard: ...
 def calibrate(
-    matrix: PathLike,
+    matrix: _PathLike,
     *,
     algorithm: str,
     perturb: Union[None, str, Sequence[str]] = None,

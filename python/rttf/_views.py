@@ -140,7 +140,7 @@ class Scorecard:
     def to_pandas(self) -> Any:
         """The events as a pandas DataFrame (pandas must be installed)."""
         try:
-            import pandas as pd
+            import pandas as pd  # type: ignore[import-untyped]
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("Scorecard.to_pandas() needs pandas: pip install pandas") from e
         return pd.DataFrame.from_records(self.events)
