@@ -50,23 +50,30 @@ def median_time(f, repeat: int, number: int = 1) -> float:
 ACCORD = HERE.parents[2] / "shared/data/recorded/iihs_CEP1705_2017_honda_accord_small_overlap_passenger_ACXD.csv"
 
 
+def kelvin_6000():
+    """A full-frontal barrier pulse that stops the vehicle and rebounds: a
+    Kelvin model (35 mph, 600 mm, 75 ms) with 0.5 g of noise, 6000 samples
+    at 10 kHz. Returns (t, a in m/s^2, v0, name)."""
+    p = rttf.models.kelvin(15.6464, crush=0.6, tm=0.075, post=0.6, noise=0.5 * G0, seed=7)
+    return p.t[:6000], p.accel_mps2[:6000], p.v0_mps, "Kelvin barrier model with 0.5 g noise"
+
+
 def pulse_6000():
-    """A 6000-sample pulse: the IIHS Accord test (6000 samples at 10 kHz,
-    from -0.0999 s; v0 64 km/h) where the shared data is beside the
-    repository, else a Kelvin barrier pulse (35 mph, 600 mm, 75 ms) with
-    0.5 g of noise. Returns (t, a in m/s^2, v0, name)."""
+    """A 6000-sample real record: the IIHS Accord small-overlap test (6000
+    samples at 10 kHz from -0.0999 s, 64 km/h; the vehicle does not stop in
+    it) where the shared data is beside the repository, else the Kelvin
+    model. Returns (t, a in m/s^2, v0, name)."""
     if ACCORD.exists():
         p = rttf.read(ACCORD)
         assert len(p) == 6000
-        return p.t, p.accel_mps2, 64.0 / 3.6, "IIHS CEP1705 (real, 6000 samples)"
-    p = rttf.models.kelvin(15.6464, crush=0.6, tm=0.075, post=0.6, noise=0.5 * G0, seed=7)
-    return p.t[:6000], p.accel_mps2[:6000], p.v0_mps, "Kelvin model with noise (6000 samples)"
+        return p.t, p.accel_mps2, 64.0 / 3.6, "IIHS CEP1705 (real)"
+    return kelvin_6000()
 
 
-def bench_evaluate():
+def bench_evaluate(case):
     import crashmetrics.pulse as cm
 
-    t, a, v0, name = pulse_6000()
+    t, a, v0, name = case()
     g = a / G0
     # crashmetrics wants the record from T0 (its docs): the samples rttf
     # integrates; rttf is given the whole array and finds T0 itself.
@@ -203,7 +210,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     args = ap.parse_args()
     print(f"rttf {rttf.__version__}, Python {sys.version.split()[0]}, numpy {np.__version__}, {os.cpu_count()} CPUs")
-    bench_evaluate()
+    bench_evaluate(pulse_6000)
+    bench_evaluate(kelvin_6000)
     bench_batch(args.copies, args.jobs)
     bench_python_algorithm()
 
