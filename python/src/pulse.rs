@@ -148,7 +148,9 @@ impl Pulse {
         })
     }
 
-    /// Sample times, s from the test's time zero (float64 array).
+    /// Sample times, s from the test's time zero (float64 array): the
+    /// uniform axis `t0 + i T` the evaluation integrates on (for a pulse
+    /// from arrays, `t0` is the first time given and `T` the mean step).
     #[getter]
     fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let p = &self.inner;
