@@ -49,6 +49,65 @@ pub enum BiasRemoval {
     NoPreTrigger,
 }
 
+/// Why a time axis given as an array cannot carry a [`RecordedPulse`]
+/// ([`RecordedPulse::from_time_series`]): each names the sample index
+/// (0-based) where the array first goes wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TimeAxisError {
+    /// Fewer than two samples: no sample period.
+    #[error("{0} samples: at least two are needed for the sample period")]
+    TooShort(usize),
+    /// The time and acceleration arrays differ in length.
+    #[error("{times} times but {samples} accelerations")]
+    LengthMismatch {
+        /// Length of the time array.
+        times: usize,
+        /// Length of the acceleration array.
+        samples: usize,
+    },
+    /// A time that is NaN or infinite.
+    #[error("time at index {index} is {value}, not a finite number")]
+    NonFiniteTime {
+        /// Index of the sample.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// An acceleration that is NaN or infinite (a file with one is refused
+    /// too).
+    #[error("acceleration at index {index} is {value}, not a finite number")]
+    NonFiniteSample {
+        /// Index of the sample.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// A time not after the previous one.
+    #[error(
+        "time at index {index} ({time} s) is not after the previous one ({previous} s): time must increase"
+    )]
+    NotIncreasing {
+        /// Index of the sample.
+        index: usize,
+        /// Its time, s.
+        time: f64,
+        /// The previous time, s.
+        previous: f64,
+    },
+    /// A step more than 1 % away from the median step.
+    #[error(
+        "non-uniform time step at index {index}: {step} s, but the median step is {median} s (tolerance 1 %)"
+    )]
+    NonUniformStep {
+        /// Index of the sample that ends the step.
+        index: usize,
+        /// This step, s.
+        step: f64,
+        /// The median step, s.
+        median: f64,
+    },
+}
+
 /// One acceleration channel of a crash test, in SI units and SAE J211-1
 /// signs (vehicle x forward: a frontal deceleration is negative).
 #[derive(Clone, Debug, PartialEq)]
@@ -119,6 +178,77 @@ impl RecordedPulse {
             static_crush_m: None,
             warnings: Vec::new(),
         }
+    }
+
+    /// A pulse from a time axis and its samples (m/s^2, SAE J211), with the
+    /// readers' rules for a time axis: finite, strictly increasing, each
+    /// step within 1 % of the median step, and finite samples. The sample
+    /// period is `(t_last - t_first) / (n - 1)` and `t0` the first time,
+    /// exactly as the CSV reader takes them, so the same numbers from a
+    /// file or from arrays give the very same pulse.
+    pub fn from_time_series(
+        source: impl Into<PathBuf>,
+        channel: impl Into<String>,
+        times_s: &[f64],
+        samples_mps2: Vec<f64>,
+        recorded_unit: RecordedUnit,
+    ) -> Result<Self, TimeAxisError> {
+        let n = times_s.len();
+        if n != samples_mps2.len() {
+            return Err(TimeAxisError::LengthMismatch {
+                times: n,
+                samples: samples_mps2.len(),
+            });
+        }
+        if n < 2 {
+            return Err(TimeAxisError::TooShort(n));
+        }
+        if let Some((index, &value)) = times_s.iter().enumerate().find(|(_, t)| !t.is_finite()) {
+            return Err(TimeAxisError::NonFiniteTime { index, value });
+        }
+        if let Some((index, &value)) = samples_mps2
+            .iter()
+            .enumerate()
+            .find(|(_, a)| !a.is_finite())
+        {
+            return Err(TimeAxisError::NonFiniteSample { index, value });
+        }
+        // The CSV reader's rule (`csv::TimeAxis`): increasing, each step
+        // within 1 % of the first; an axis that strays is checked exactly
+        // against the median step.
+        let mut axis = crate::input::csv::TimeAxis::default();
+        let mut strays = false;
+        for (i, &t) in times_s.iter().enumerate() {
+            match axis.push(i, t) {
+                crate::input::csv::Step::Uniform => {}
+                crate::input::csv::Step::Strays => strays = true,
+                crate::input::csv::Step::NotAfter => {
+                    return Err(TimeAxisError::NotIncreasing {
+                        index: i,
+                        time: t,
+                        previous: times_s[i - 1],
+                    });
+                }
+            }
+        }
+        if strays {
+            crate::input::uniform_step(times_s).map_err(|(index, step, median)| {
+                TimeAxisError::NonUniformStep {
+                    index,
+                    step,
+                    median,
+                }
+            })?;
+        }
+        let period = (times_s[n - 1] - times_s[0]) / (n - 1) as f64;
+        Ok(Self::new(
+            source,
+            channel,
+            period,
+            times_s[0],
+            samples_mps2,
+            recorded_unit,
+        ))
     }
 
     /// Number of samples.
@@ -291,6 +421,58 @@ mod tests {
         let mut q = pulse(0.0, 3);
         assert_eq!(q.remove_bias_pre_trigger(), BiasRemoval::NoPreTrigger);
         assert_eq!(q.samples_mps2, vec![1.0; 3]);
+    }
+
+    #[test]
+    fn time_series_is_checked_and_named_by_index() {
+        let t: Vec<f64> = (0..100).map(|i| f64::from(i) * 1e-4).collect();
+        let a = vec![-9.80665; 100];
+        let p = RecordedPulse::from_time_series("x", "a", &t, a.clone(), RecordedUnit::G).unwrap();
+        // The CSV reader's period and start: (t_last - t_first) / (n - 1).
+        assert_eq!(p.sample_period_s, t[99] / 99.0);
+        assert_eq!(p.t0_s, 0.0);
+        let err = |t: &[f64], a: Vec<f64>| {
+            RecordedPulse::from_time_series("x", "a", t, a, RecordedUnit::G).unwrap_err()
+        };
+        let mut nan = t.clone();
+        nan[37] = f64::NAN;
+        assert!(matches!(
+            err(&nan, a.clone()),
+            TimeAxisError::NonFiniteTime { index: 37, .. }
+        ));
+        let mut back = t.clone();
+        back[50] = back[49];
+        assert!(matches!(
+            err(&back, a.clone()),
+            TimeAxisError::NotIncreasing { index: 50, .. }
+        ));
+        let mut jump = t.clone();
+        for x in &mut jump[60..] {
+            *x += 5e-5;
+        }
+        assert!(matches!(
+            err(&jump, a.clone()),
+            TimeAxisError::NonUniformStep { index: 60, .. }
+        ));
+        let mut inf = a.clone();
+        inf[12] = f64::INFINITY;
+        assert!(matches!(
+            err(&t, inf),
+            TimeAxisError::NonFiniteSample { index: 12, .. }
+        ));
+        assert_eq!(
+            err(&t, a[..99].to_vec()),
+            TimeAxisError::LengthMismatch {
+                times: 100,
+                samples: 99
+            }
+        );
+        assert_eq!(err(&t[..1], a[..1].to_vec()), TimeAxisError::TooShort(1));
+        assert!(
+            err(&nan, a.clone())
+                .to_string()
+                .starts_with("time at index 37 is NaN")
+        );
     }
 
     #[test]
