@@ -265,6 +265,26 @@ pub struct Evaluation {
     pub degraded: bool,
     /// Things the user should know (`v0` guessed, bias, ...).
     pub warnings: Vec<String>,
+    /// The peak deceleration of the record before the evaluation's filter
+    /// (as recorded, bias removed when asked), from time zero.
+    pub peak_decel_unfiltered: crate::quality::Peak,
+    /// The peak deceleration at CFC 60 (SAE J211 practice), whatever filter
+    /// the evaluation used; `None` when CFC 60 cannot run at the rate.
+    pub peak_decel_cfc60: Option<crate::quality::Peak>,
+    /// The filter the file says was applied before (`none` when it says
+    /// nothing).
+    pub file_filter: String,
+    /// Pre-trigger samples (`t < 0`), the bias window of `--remove-bias`.
+    pub pre_trigger_samples: usize,
+    /// Whether their mean was subtracted (`--remove-bias`).
+    pub bias_removed: bool,
+    /// The trailing zero padding the reader cut.
+    pub padding_cut: Option<crate::pulse::PaddingCut>,
+    /// The redundant partner of the channel (its `--channel` selector),
+    /// which [`evaluate_file`] compares with it.
+    pub redundant_channel: Option<String>,
+    /// Data-quality flags ([`crate::quality`]).
+    pub quality: Vec<crate::quality::Flag>,
 }
 
 /// Kinematic traces from time zero, for plots (SI units).
@@ -341,6 +361,8 @@ pub struct Prepared {
     pub config: Config<MAX_CLEARANCES>,
     /// Step of `--fire-at`.
     pub fire_step: Option<usize>,
+    /// What was measured on the record as read (quality flags, peaks).
+    pub raw: crate::quality::RawFacts,
 }
 
 impl Prepared {
@@ -366,6 +388,7 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
             ),
         ));
     }
+    let raw = crate::quality::RawFacts::measure(&pulse, options.remove_bias);
     if options.remove_bias {
         match pulse.remove_bias_pre_trigger() {
             BiasRemoval::Removed { bias_mps2, samples } => warnings.push(format!(
@@ -442,6 +465,7 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
         summary,
         config,
         fire_step,
+        raw,
     })
 }
 
@@ -479,6 +503,7 @@ pub fn evaluate_with_traces(
         summary,
         config,
         fire_step,
+        raw,
     } = prepare(pulse, options)?;
     let period = pulse.sample_period_s;
     let stream = &pulse.samples_mps2[zero..];
@@ -601,6 +626,48 @@ pub fn evaluate_with_traces(
         faults: *ev.faults(),
         degraded: ev.degraded(),
         warnings,
+        peak_decel_unfiltered: raw.unfiltered,
+        peak_decel_cfc60: raw.cfc60,
+        file_filter: raw
+            .file_cfc
+            .map_or_else(|| "none".to_string(), |c| c.to_string()),
+        pre_trigger_samples: raw.pre_trigger_samples,
+        bias_removed: options.remove_bias && raw.pre_trigger_samples > 0,
+        padding_cut: pulse.padding_cut,
+        redundant_channel: pulse.redundant_channel.clone(),
+        quality: Vec::new(),
     };
+    let mut evaluation = evaluation;
+    evaluation.quality =
+        crate::quality::flags(&raw, &pulse, zero, &evaluation, options.remove_bias);
     Ok((evaluation, tr))
+}
+
+/// Reads and evaluates `path` as [`load`] and [`evaluate_with_traces`] do,
+/// then compares a primary channel the rule chose with its redundant
+/// partner (the quality flags of [`crate::quality::redundant`]); a partner
+/// that cannot be read or evaluated is a warning, not a failure.
+pub fn evaluate_file(
+    path: &std::path::Path,
+    read: &crate::input::ReadOptions,
+    options: &EvalOptions,
+    traces: bool,
+) -> anyhow::Result<(Evaluation, Traces)> {
+    let (mut e, tr) = evaluate_with_traces(load(path, read)?, options, traces)?;
+    if let Some(partner) = e.redundant_channel.clone() {
+        let read = crate::input::ReadOptions {
+            channel: Some(partner.clone()),
+            ..read.clone()
+        };
+        let other = load(path, &read)
+            .map_err(anyhow::Error::from)
+            .and_then(|p| Ok(evaluate(p, options)?));
+        match other {
+            Ok(r) => e.quality.extend(crate::quality::redundant(&e, &r)),
+            Err(err) => e.warnings.push(format!(
+                "the redundant channel {partner} could not be compared: {err}"
+            )),
+        }
+    }
+    Ok((e, tr))
 }

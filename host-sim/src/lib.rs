@@ -12,6 +12,7 @@
 //!   firmware runs), with the pulse summary and closed-form estimates.
 //! * [`fit`]: the models fitted to a recorded pulse (`rttf-sim fit`,
 //!   `v2v --vehicle1-from`).
+//! * [`quality`]: data-quality flags of a record (codes, thresholds).
 //! * [`report`], [`plot`]: text, JSON and CSV reports; SVG plots.
 //! * [`hil`]: hardware-in-loop replay of a prepared file with a fire
 //!   algorithm (QEMU, serial, TCP, loopback), device against host.
@@ -30,6 +31,7 @@ pub mod input;
 pub mod plot;
 pub mod plugin;
 pub mod pulse;
+pub mod quality;
 pub mod quantity;
 pub mod report;
 pub mod scorecard;

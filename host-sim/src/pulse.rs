@@ -90,6 +90,32 @@ pub struct RecordedPulse {
     /// What the reader assumed or changed that a user should know (units
     /// taken as g, zero padding cut, ...).
     pub warnings: Vec<String>,
+    /// The trailing zero padding the reader cut ([`crate::input::padding`]),
+    /// `None` when it cut nothing.
+    pub padding_cut: Option<PaddingCut>,
+    /// The largest deviation of one time step from the sample period, as a
+    /// fraction of the period (readers reject more than 0.01); `None` where
+    /// the format has no time column (ISO-MME states its interval).
+    pub time_step_deviation: Option<f64>,
+    /// For a channel asked for by `--channel`: whether the vehicle-pulse
+    /// rule ([`crate::input::channel_rule`]) would ever choose it (`false`
+    /// for a dummy, a load cell, a crush-zone channel); `None` when the rule
+    /// chose it or the format has no rule.
+    pub channel_qualifies: Option<bool>,
+    /// The redundant partner of a primary channel the rule chose (EV5
+    /// `CHSTAT` `R`, same place and side): its `--channel` selector.
+    pub redundant_channel: Option<String>,
+}
+
+/// Trailing zero padding cut from a record.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PaddingCut {
+    /// Time of the first sample cut, s.
+    pub at_s: f64,
+    /// Samples cut.
+    pub samples: usize,
+    /// How many of them were not zero.
+    pub not_zero: usize,
 }
 
 impl RecordedPulse {
@@ -118,6 +144,10 @@ impl RecordedPulse {
             vehicle: None,
             static_crush_m: None,
             warnings: Vec::new(),
+            padding_cut: None,
+            time_step_deviation: None,
+            channel_qualifies: None,
+            redundant_channel: None,
         }
     }
 

@@ -175,10 +175,21 @@ pub fn text(e: &Evaluation) -> String {
     for w in &e.warnings {
         let _ = writeln!(s, "  warning: {w}");
     }
+    for f in &e.quality {
+        let _ = writeln!(
+            s,
+            "  quality {} {}: {}",
+            f.severity.name(),
+            f.code.name(),
+            f.message
+        );
+    }
     s
 }
 
-/// One JSON object on one line.
+/// One JSON object on one line: every field of [`Evaluation`], its data-quality
+/// flags included (`quality: [{code, severity, message, value, threshold,
+/// unit}]`, [`crate::quality`]).
 pub fn json_line(e: &Evaluation) -> String {
     serde_json::to_string(e).unwrap_or_else(|err| format!("{{\"error\":\"{err}\"}}"))
 }
@@ -219,10 +230,12 @@ struct CsvRow<'a> {
     v_contact_mps: Option<f64>,
     v_contact_ratio: Option<f64>,
     clearance_crush_ratio: Option<f64>,
+    quality_flags: usize,
+    quality_codes: String,
 }
 
 /// The CSV header of [`csv_rows`]: the names of its row type's fields, in order.
-pub const CSV_HEADER: &str = "file,channel,samples,sample_rate_hz,v0_mps,v0_source,delta_v_mps,dynamic_crush_m,t_dynamic_crush_s,t_centroid_s,olc_g,inflation_s,clearance_m,t_clearance_s,rttf_s,fire_required_s,margin_s,sine_t_clearance_s,esw_t_clearance_s,degraded,channel_description,vehicle,peak_decel_mps2,t_peak_decel_s,rebound_velocity_mps,restitution,mean_decel_mps2,static_crush_m,v_contact_mps,v_contact_ratio,clearance_crush_ratio";
+pub const CSV_HEADER: &str = "file,channel,samples,sample_rate_hz,v0_mps,v0_source,delta_v_mps,dynamic_crush_m,t_dynamic_crush_s,t_centroid_s,olc_g,inflation_s,clearance_m,t_clearance_s,rttf_s,fire_required_s,margin_s,sine_t_clearance_s,esw_t_clearance_s,degraded,channel_description,vehicle,peak_decel_mps2,t_peak_decel_s,rebound_velocity_mps,restitution,mean_decel_mps2,static_crush_m,v_contact_mps,v_contact_ratio,clearance_crush_ratio,quality_flags,quality_codes";
 
 /// A CSV field, quoted where it must be (RFC 4180: a delimiter, a quote,
 /// CR or LF), by the `csv` crate's own rule.
@@ -242,6 +255,15 @@ pub(crate) fn quote(s: &str) -> String {
         bytes.clear();
     }
     String::from_utf8(bytes).unwrap_or_default()
+}
+
+/// The codes of an evaluation's quality flags, `;`-separated, in order.
+pub fn quality_codes(e: &Evaluation) -> String {
+    e.quality
+        .iter()
+        .map(|f| f.code.name())
+        .collect::<Vec<_>>()
+        .join(";")
 }
 
 /// CSV rows, one per clearance, LF-terminated.
@@ -283,6 +305,8 @@ pub fn csv_rows(e: &Evaluation) -> String {
             v_contact_mps: c.v_contact_mps,
             v_contact_ratio: c.v_contact_ratio,
             clearance_crush_ratio: c.clearance_crush_ratio,
+            quality_flags: e.quality.len(),
+            quality_codes: quality_codes(e),
         };
         // Writing to memory fails only on a serialisation bug.
         let _ = w.serialize(row);
@@ -329,6 +353,8 @@ mod tests {
             v_contact_mps: None,
             v_contact_ratio: None,
             clearance_crush_ratio: None,
+            quality_flags: 0,
+            quality_codes: String::new(),
         };
         w.serialize(row).unwrap();
         let text = String::from_utf8(w.into_inner().unwrap()).unwrap();

@@ -449,14 +449,14 @@ fn batch_and_check_take_the_whole_folder() {
         .collect();
     names.sort();
     assert_eq!(names, [IIHS, "v02320tsv.078", "v10146.EV5"]);
-    // The CSV summary has the new columns.
+    // The CSV summary has the new columns (the data-quality flags last).
     let csv = sim().args(["batch", s(&dir)]).assert().success();
     let text = String::from_utf8(csv.get_output().stdout.clone()).unwrap();
     assert!(
         text.lines()
             .next()
             .unwrap()
-            .ends_with("v_contact_mps,v_contact_ratio,clearance_crush_ratio,error")
+            .ends_with("clearance_crush_ratio,quality_flags,quality_codes,error")
     );
     assert_eq!(text.lines().count(), 4);
 

@@ -31,7 +31,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::evaluate::EvalPlan;
-use crate::evaluate::{EvalOptions, Evaluation, evaluate_with_traces};
+use crate::evaluate::{EvalOptions, Evaluation};
 use crate::input::{InputError, InputErrorKind, ReadOptions};
 use crate::plot;
 use crate::report;
@@ -154,15 +154,14 @@ fn one(
     options: &EvalOptions,
     plot_dir: Option<&Path>,
 ) -> BatchItem {
-    let result = crate::evaluate::load(file, read)
-        .map_err(anyhow::Error::from)
-        .and_then(|p| Ok(evaluate_with_traces(p, options, plot_dir.is_some())?))
-        .and_then(|(e, tr)| {
+    let result = crate::evaluate::evaluate_file(file, read, options, plot_dir.is_some()).and_then(
+        |(e, tr)| {
             if let Some(dir) = plot_dir {
                 plot::write_svg(dir, &e, &tr)?;
             }
             Ok(e)
-        });
+        },
+    );
     match result {
         Ok(e) => BatchItem::Ok(Box::new(e)),
         Err(err) => BatchItem::Failed {
@@ -291,7 +290,7 @@ pub fn run_collected(
         json,
     };
     let mut w = writer;
-    let (results, errors) = if json {
+    let tally = if json {
         let mut serializer = serde_json::Serializer::pretty(&mut w);
         let mut seq = serde::Serializer::serialize_seq(&mut serializer, None)?;
         let done = evaluate_all(&work, &pool, &bar, &context, &mut |item, _| {
@@ -311,13 +310,19 @@ pub fn run_collected(
     if let Some(p) = out {
         eprintln!("rttf-sim: wrote {}", p.display());
     }
-    for e in &errors {
+    let Tally {
+        results, errors, ..
+    } = &tally;
+    let results = *results;
+    for e in errors {
         eprintln!("rttf-sim: {e}");
     }
     let failed = errors.len();
     eprintln!(
-        "rttf-sim: {n_files} files, {results} results: {} evaluated, {failed} failed",
-        results - failed
+        "rttf-sim: {n_files} files, {results} results: {} evaluated, {failed} failed; {} data-quality flags on {} results (CSV column quality_flags, JSON quality)",
+        results - failed,
+        tally.flags,
+        tally.flagged_results
     );
     Ok(if failed > 0 {
         ExitCode::from(1)
@@ -336,16 +341,17 @@ struct Context<'a> {
 }
 
 /// Evaluates `work` chunk by chunk in parallel and hands each result and
-/// its CSV rows to `emit`, in order; returns the number of results and the
-/// errors of those that failed.
+/// its CSV rows to `emit`, in order; returns the number of results, the
+/// errors of those that failed and the data-quality flags counted.
 fn evaluate_all(
     work: &[Job],
     pool: &rayon::ThreadPool,
     bar: &ProgressBar,
     cx: &Context<'_>,
     emit: &mut dyn FnMut(&BatchItem, &str) -> anyhow::Result<()>,
-) -> anyhow::Result<(usize, Vec<String>)> {
+) -> anyhow::Result<Tally> {
     let (mut results, mut errors) = (0usize, Vec::new());
+    let mut flagged = (0usize, 0usize);
     for chunk in work.chunks(CHUNK) {
         // Each worker also writes its file's CSV rows: formatting is a share
         // of the work, and would otherwise run on one thread after the rest.
@@ -379,10 +385,29 @@ fn evaluate_all(
             if let BatchItem::Failed { error, .. } = &item {
                 errors.push(error.clone());
             }
+            if let BatchItem::Ok(e) = &item {
+                flagged.0 += usize::from(!e.quality.is_empty());
+                flagged.1 += e.quality.len();
+            }
             emit(&item, &rows)?;
         }
     }
-    Ok((results, errors))
+    Ok(Tally {
+        results,
+        errors,
+        flagged_results: flagged.0,
+        flags: flagged.1,
+    })
+}
+
+/// What [`evaluate_all`] counted.
+struct Tally {
+    results: usize,
+    errors: Vec<String>,
+    /// Results with at least one data-quality flag.
+    flagged_results: usize,
+    /// Data-quality flags over all results.
+    flags: usize,
 }
 
 /// The results of one file: one, or with `--vehicle all` one per vehicle.

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::evaluate::EvalPlan;
-use crate::evaluate::evaluate_with_traces;
+use crate::evaluate::evaluate_file;
 use crate::plot;
 use crate::report::{self, OutputFormat};
 
@@ -24,9 +24,8 @@ pub fn run(
     let jobs = plan.jobs(files);
     for (n, (file, read)) in jobs.into_iter().enumerate() {
         let result = read
-            .and_then(|read| crate::evaluate::load(file, &read))
             .map_err(anyhow::Error::from)
-            .and_then(|p| Ok(evaluate_with_traces(p, &options, plot_dir.is_some())?));
+            .and_then(|read| evaluate_file(file, &read, &options, plot_dir.is_some()));
         match result {
             Ok((e, traces)) => {
                 match format {

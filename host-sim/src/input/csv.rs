@@ -273,6 +273,7 @@ pub fn parse_csv(
             values,
             t_first: axis.first,
             t_last: axis.last,
+            largest_step_deviation: axis.largest_deviation,
         },
     )
 }
@@ -287,6 +288,8 @@ struct TimeAxis {
     first: f64,
     last: f64,
     first_step: f64,
+    /// Largest `|step - first step|` so far, s.
+    largest_deviation: f64,
 }
 
 /// What [`TimeAxis::push`] found.
@@ -310,7 +313,9 @@ impl TimeAxis {
             _ if t <= self.last => return Step::NotAfter,
             1 => self.first_step = t - self.last,
             _ => {
-                if ((t - self.last) - self.first_step).abs() > 0.01 * self.first_step {
+                let deviation = ((t - self.last) - self.first_step).abs();
+                self.largest_deviation = self.largest_deviation.max(deviation);
+                if deviation > 0.01 * self.first_step {
                     found = Step::Strays;
                 }
             }
@@ -337,6 +342,8 @@ impl TimeAxis {
 /// times (scaled), the time axis already checked.
 struct Parsed {
     values: Vec<f64>,
+    /// Largest deviation of a step from the first step, s.
+    largest_step_deviation: f64,
     t_first: f64,
     t_last: f64,
 }
@@ -372,6 +379,7 @@ fn finish(
         p.values,
         cols.unit,
     );
+    pulse.time_step_deviation = Some(p.largest_step_deviation / pulse.sample_period_s);
     pulse.cfc = meta.cfc;
     pulse.v0_mps = meta.v0_mps;
     pulse.static_crush_m = meta.static_crush_m;
@@ -453,6 +461,7 @@ fn fast_body(body: &Body<'_>, cols: &Columns, fields: usize) -> Option<Parsed> {
         values,
         t_first: axis.first,
         t_last: axis.last,
+        largest_step_deviation: axis.largest_deviation,
     })
 }
 

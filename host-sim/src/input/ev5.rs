@@ -715,6 +715,7 @@ fn read_opened(opened: Opened, options: &ReadOptions) -> Result<RecordedPulse, I
     let (times, values) = parse_curve(&curve_shown, &curve_bytes, time_scale)?;
     let (times, lines): (Vec<f64>, Vec<u64>) = times.into_iter().unzip();
     let period = check_curve(&shown, &curve_shown, &ch.record, &times, &lines)?;
+    let deviation = super::fields::step_deviation(&times, period);
 
     let scale = unit.to_si();
     let mut pulse = RecordedPulse::new(
@@ -731,6 +732,20 @@ fn read_opened(opened: Opened, options: &ReadOptions) -> Result<RecordedPulse, I
     pulse.channel_place = place;
     pulse.vehicle = ch.vehno;
     pulse.static_crush_m = static_crush(&header, ch.vehno);
+    pulse.time_step_deviation = Some(deviation);
+    let facts = ch.facts();
+    if options.channel.is_some() {
+        pulse.channel_qualifies = Some(facts.place().is_some());
+    } else if place.is_some() && !facts.redundant {
+        pulse.redundant_channel = header
+            .channels
+            .iter()
+            .find(|c| {
+                let f = c.facts();
+                c.vehno == ch.vehno && f.redundant && f.place() == place && f.side() == facts.side()
+            })
+            .map(|c| c.curno.to_string());
+    }
     Ok(pulse)
 }
 

@@ -109,6 +109,16 @@ pub(crate) fn uniform_step(times: &[f64]) -> Result<f64, (usize, f64, f64)> {
     Ok((times[n - 1] - times[0]) / (n - 1) as f64)
 }
 
+/// The largest deviation of one step of `times` from `period`, as a
+/// fraction of `period` (0 for a perfectly uniform axis).
+pub(crate) fn step_deviation(times: &[f64], period: f64) -> f64 {
+    times
+        .windows(2)
+        .map(|w| ((w[1] - w[0]) - period).abs())
+        .fold(0.0, f64::max)
+        / period
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

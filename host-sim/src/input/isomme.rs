@@ -611,6 +611,9 @@ fn read_opened(
         .unwrap_or_else(|| l.description.clone());
     pulse.channel_place = place;
     pulse.vehicle = object.to_digit(10);
+    if options.channel.is_some() {
+        pulse.channel_qualifies = Some(facts(&l.code, &l.description).place().is_some());
+    }
     Ok(pulse)
 }
 

@@ -117,6 +117,7 @@ pub fn read_nhtsa_tsv(path: &Path, options: &ReadOptions) -> Result<RecordedPuls
             InputErrorKind::NonUniformStep { step, median },
         )
     })?;
+    let deviation = super::fields::step_deviation(&times, period);
     let unit = info.as_ref().map_or(RecordedUnit::G, |i| i.unit);
     let scale = unit.to_si();
     let label = info
@@ -130,6 +131,7 @@ pub fn read_nhtsa_tsv(path: &Path, options: &ReadOptions) -> Result<RecordedPuls
         values.iter().map(|v| v * scale).collect(),
         unit,
     );
+    pulse.time_step_deviation = Some(deviation);
     pulse.metadata.push(("test".into(), test.to_string()));
     pulse.metadata.push(("curve".into(), curno.to_string()));
     match info {

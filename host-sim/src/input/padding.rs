@@ -58,6 +58,11 @@ pub fn cut_padding(pulse: &mut RecordedPulse, keep: bool) {
         ));
     } else {
         pulse.samples_mps2.truncate(at);
+        pulse.padding_cut = Some(crate::pulse::PaddingCut {
+            at_s: t,
+            samples: n,
+            not_zero: other,
+        });
         pulse.warnings.push(format!(
             "zero padding from {t:.5} s cut: {n} samples to the end ({other} of them not zero) dropped; --keep-padding keeps them"
         ));
