@@ -152,6 +152,10 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = FormatArg::Text)]
         format: FormatArg,
     },
+    /// Write the HTML review report of pulse files: one self-contained page
+    /// (provenance, summary with units, data-quality flags, RTTF table,
+    /// plots), one section per test.
+    Report(crate::commands::report::ReportArgs),
     /// Stream recorded pulses to a device (QEMU, serial port or TCP) and
     /// compare its results with the host's, step for step.
     Replay(ReplayCli),
@@ -518,6 +522,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             format.into(),
         ),
         Command::Replay(args) => commands::replay::run(&args.to_args()?),
+        Command::Report(args) => commands::report::run(&args),
         Command::V2v(args) => commands::v2v::run(&args.to_args()?),
         Command::Scale(args) => commands::scale::run(
             &commands::scale::ScaleArgs {

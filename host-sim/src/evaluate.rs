@@ -265,6 +265,11 @@ pub struct Evaluation {
     pub degraded: bool,
     /// Things the user should know (`v0` guessed, bias, ...).
     pub warnings: Vec<String>,
+    /// The test's number or name, where the file says (EV5 and TSV: the
+    /// NHTSA test number; CSV: a `# test:` line).
+    pub test: Option<String>,
+    /// The test's title, where the file says (EV5 `TITLE`).
+    pub title: Option<String>,
     /// The peak deceleration of the record before the evaluation's filter
     /// (as recorded, bias removed when asked), from time zero.
     pub peak_decel_unfiltered: crate::quality::Peak,
@@ -300,6 +305,9 @@ pub struct Traces {
     pub travel_m: Vec<f64>,
     /// Vehicle displacement (crush), m.
     pub crush_m: Vec<f64>,
+    /// The samples as evaluated, filtered at CFC 60 (SAE J211 practice for
+    /// a vehicle pulse), g; empty where CFC 60 cannot run at the rate.
+    pub accel_cfc60_g: Vec<f64>,
 }
 
 /// The name of a filter choice as reports print it: `none`, `CFC 180`,
@@ -508,8 +516,14 @@ pub fn evaluate_with_traces(
     let period = pulse.sample_period_s;
     let stream = &pulse.samples_mps2[zero..];
     let clearances = config.clearances().to_vec();
-    let mut ev = Evaluator::new(&config).map_err(|e| config_error(&file, e.to_string()))?;
     let mut tr = Traces::default();
+    if traces {
+        let cfc60 = CfcFilter::j211(rttf_core::cfc::CfcClass::Cfc60);
+        if let Ok(f) = crate::filter::filter_phaseless(&pulse.samples_mps2, period, cfc60) {
+            tr.accel_cfc60_g = f[zero..].iter().map(|a| a / rttf_core::units::G0).collect();
+        }
+    }
+    let mut ev = Evaluator::new(&config).map_err(|e| config_error(&file, e.to_string()))?;
     if traces {
         for (i, &a) in stream.iter().enumerate() {
             ev.step(a as f32);
@@ -626,6 +640,8 @@ pub fn evaluate_with_traces(
         faults: *ev.faults(),
         degraded: ev.degraded(),
         warnings,
+        test: pulse.meta("test").map(str::to_owned),
+        title: pulse.meta("TEST.TITLE").map(str::to_owned),
         peak_decel_unfiltered: raw.unfiltered,
         peak_decel_cfc60: raw.cfc60,
         file_filter: raw

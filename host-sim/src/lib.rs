@@ -14,6 +14,8 @@
 //!   `v2v --vehicle1-from`).
 //! * [`quality`]: data-quality flags of a record (codes, thresholds).
 //! * [`report`], [`plot`]: text, JSON and CSV reports; SVG plots.
+//! * [`review`]: the self-contained HTML review report (`rttf-sim report`,
+//!   `score --html`).
 //! * [`hil`]: hardware-in-loop replay of a prepared file with a fire
 //!   algorithm (QEMU, serial, TCP, loopback), device against host.
 //! * [`plugin`]: fire algorithms from C shared libraries
@@ -34,6 +36,7 @@ pub mod pulse;
 pub mod quality;
 pub mod quantity;
 pub mod report;
+pub mod review;
 pub mod scorecard;
 
 pub use filter::{CfcFilter, apply_cfc, filter_phaseless, filter_pulse, parse_cfc};

@@ -7,6 +7,7 @@ pub mod evaluate;
 pub mod fit;
 pub mod matrix;
 pub mod replay;
+pub mod report;
 pub mod ridedown;
 pub mod scale;
 pub mod score;

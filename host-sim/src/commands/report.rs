@@ -1,0 +1,73 @@
+//! `rttf-sim report`: the HTML review report of one or more tests
+//! ([`crate::review::test`]).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context as _;
+use clap::Args;
+
+use crate::cli::EvalArgs;
+use crate::evaluate::evaluate_file;
+use crate::review::test::{Outcome, page};
+
+/// `rttf-sim report` options.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Pulse files (as for `evaluate`).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// The page to write (`.html`).
+    #[arg(short, long, value_name = "OUT.html")]
+    pub output: PathBuf,
+    /// Evaluation options (as for `evaluate`).
+    #[command(flatten)]
+    pub eval: EvalArgs,
+}
+
+/// Evaluates each file and writes the page; a file that cannot be read or
+/// evaluated is a section naming its error (and on standard error), and the
+/// exit status is 2, as for `evaluate`.
+pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
+    let plan = args.eval.plan()?;
+    let mut outcomes = Vec::new();
+    for (file, read) in plan.jobs(&args.files) {
+        let result = read
+            .map_err(anyhow::Error::from)
+            .and_then(|read| evaluate_file(file, &read, &plan.options, true));
+        outcomes.push(match result {
+            Ok((e, tr)) => Outcome::Evaluated {
+                evaluation: Box::new(e),
+                traces: Box::new(tr),
+                format: crate::input::detect_format(file).ok(),
+            },
+            Err(err) => {
+                eprintln!("rttf-sim: {err}");
+                Outcome::Failed {
+                    file: file.display().to_string(),
+                    error: err.to_string(),
+                }
+            }
+        });
+    }
+    let command: Vec<String> = std::env::args()
+        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+        .collect();
+    let html = page(&outcomes, &plan.options, &command.join(" "));
+    std::fs::write(&args.output, html)
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    let failed = outcomes
+        .iter()
+        .filter(|o| matches!(o, Outcome::Failed { .. }))
+        .count();
+    eprintln!(
+        "rttf-sim: wrote {} ({} tests, {failed} failed)",
+        args.output.display(),
+        outcomes.len()
+    );
+    Ok(if failed > 0 {
+        ExitCode::from(2)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
