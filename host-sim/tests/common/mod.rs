@@ -66,3 +66,63 @@ pub fn recorded(test: &str) -> Option<PathBuf> {
     );
     None
 }
+
+/// Whether a missing tool must fail the run rather than skip: under CI
+/// (`CI=true`), with `RTTF_REQUIRE_SHARED_DATA` or with
+/// `RTTF_REQUIRE_BROWSER` set.
+pub fn required() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
+        || std::env::var_os("RTTF_REQUIRE_SHARED_DATA").is_some()
+        || std::env::var_os("RTTF_REQUIRE_BROWSER").is_some()
+}
+
+/// Debian's `chromium` on PATH (`scripts/browser.sh` installs it), or
+/// `None` (after saying why) when it is absent; panics then under
+/// [`required`].
+pub fn chromium(test: &str) -> Option<PathBuf> {
+    let found = std::env::var_os("PATH").and_then(|paths| {
+        std::env::split_paths(&paths)
+            .map(|d| d.join("chromium"))
+            .find(|p| p.is_file())
+    });
+    if found.is_none() {
+        assert!(
+            !required(),
+            "{test}: chromium is not on PATH (scripts/browser.sh installs it), and CI or RTTF_REQUIRE_BROWSER is set"
+        );
+        eprintln!("SKIPPED {test}: chromium is not on PATH (scripts/browser.sh installs it)");
+    }
+    found
+}
+
+/// Runs headless `chromium` on `page` with `args` (`--dump-dom`,
+/// `--screenshot=...`, `--print-to-pdf=...`), as root needs it: no sandbox,
+/// no GPU, no network of its own, a new empty profile. Returns its standard
+/// output.
+pub fn run_chromium(chromium: &Path, page: &Path, args: &[String]) -> Vec<u8> {
+    let profile = tempfile::tempdir().unwrap();
+    let out = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-pdf-header-footer",
+            "--hide-scrollbars",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .args(args)
+        .arg(format!("file://{}", page.canonicalize().unwrap().display()))
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", chromium.display()));
+    assert!(
+        out.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}

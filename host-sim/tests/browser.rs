@@ -1,0 +1,243 @@
+//! The review report in a real browser: Debian's `chromium`, headless
+//! (installed by `scripts/browser.sh`, which the test command runs first).
+//! Without it these tests skip with a reason, and fail under CI
+//! (`CI=true`, `RTTF_REQUIRE_SHARED_DATA` or `RTTF_REQUIRE_BROWSER` set).
+//!
+//! For a test report (example pulses, the real Camry where the shared data
+//! is present, and one bad file) and for a scorecard report:
+//! * `--dump-dom` holds every number of the JSON output of the same run, as
+//!   the page formats it ([`rttf_sim::review::format::Quantity`]);
+//! * a `--screenshot` is the size asked, with many distinct colours;
+//! * `--print-to-pdf` has the expected page count (`pdfinfo`): the head and
+//!   contents, then two pages a test (tables, plots), one a failed file;
+//! * nothing in the file refers outside it.
+
+use std::path::{Path, PathBuf};
+use std::process::Command as Process;
+
+use assert_cmd::Command;
+use rttf_sim::review::format::Quantity;
+use serde_json::Value;
+
+mod common;
+use common::{chromium, recorded, repo, run_chromium};
+
+fn sim() -> Command {
+    Command::cargo_bin("rttf-sim").unwrap()
+}
+
+/// Every number of `v` with the key it stands under (a quality flag's
+/// `value` and `threshold` under its `unit`), as the page writes it.
+fn numbers(v: &Value, key: &str, unit: Option<&str>, out: &mut Vec<(String, String)>) {
+    match v {
+        Value::Number(n) => {
+            let x = n.as_f64().unwrap();
+            let q = match unit {
+                Some(u) if key == "value" || key == "threshold" => match u {
+                    "m/s^2" => Quantity::Accel,
+                    "s" => Quantity::Time,
+                    "m" => Quantity::Length,
+                    "m/s" => Quantity::Speed,
+                    _ => Quantity::Ratio,
+                },
+                _ => Quantity::of_key(key),
+            };
+            out.push((key.to_string(), q.text(x)));
+        }
+        Value::Array(a) => {
+            for x in a {
+                numbers(x, key, None, out);
+            }
+        }
+        Value::Object(m) => {
+            let unit = m.get("unit").and_then(Value::as_str);
+            for (k, x) in m {
+                numbers(x, k, unit, out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Whether `text` occurs in `dom` as a whole number (not inside a longer
+/// one).
+fn has_number(dom: &str, text: &str) -> bool {
+    let part = |c: char| c.is_ascii_digit() || c == '.';
+    dom.match_indices(text).any(|(i, _)| {
+        let before = dom[..i].chars().next_back();
+        let after = dom[i + text.len()..].chars().next();
+        !before.is_some_and(|c| part(c) || (c == '-' && !text.starts_with('-')))
+            && !after.is_some_and(part)
+    })
+}
+
+/// Nothing in the page refers outside it: no URL, no script, no linked
+/// style sheet or image; links and clip paths are to anchors in the page.
+fn assert_self_contained(html: &str) {
+    let lower = html.to_ascii_lowercase();
+    for bad in [
+        "http:", "https:", "//", "<script", "<link", "@import", "src=", "<iframe", "<img",
+    ] {
+        let hits: Vec<&str> = lower
+            .match_indices(bad)
+            .map(|(i, _)| &html[i.saturating_sub(40)..(i + 40).min(html.len())])
+            .filter(|ctx| !(bad == "//" && ctx.contains("<!DOCTYPE")))
+            .collect();
+        assert!(hits.is_empty(), "{bad:?} in the page: {hits:?}");
+    }
+    for (i, _) in lower.match_indices("href=\"") {
+        assert_eq!(
+            &lower[i + 6..i + 7],
+            "#",
+            "{}",
+            &html[i..(i + 60).min(html.len())]
+        );
+    }
+    for (i, _) in lower.match_indices("url(") {
+        assert_eq!(
+            &lower[i + 4..i + 5],
+            "#",
+            "{}",
+            &html[i..(i + 60).min(html.len())]
+        );
+    }
+}
+
+/// The PNG's size and its number of distinct colours.
+fn png_facts(path: &Path) -> (u32, u32, usize) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let bytes = info.color_type.samples();
+    let mut colours: Vec<u32> = buf[..info.buffer_size()]
+        .chunks(bytes)
+        .map(|p| {
+            let c = |i: usize| u32::from(*p.get(i).unwrap_or(&0));
+            (c(0) << 16) | (c(1) << 8) | c(2)
+        })
+        .collect();
+    colours.sort_unstable();
+    colours.dedup();
+    (info.width, info.height, colours.len())
+}
+
+fn pdf_pages(pdf: &Path) -> usize {
+    let out = Process::new("pdfinfo")
+        .arg(pdf)
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("cannot run pdfinfo (poppler-utils; scripts/browser.sh installs it): {e}")
+        });
+    let text = String::from_utf8(out.stdout).unwrap();
+    text.lines()
+        .find_map(|l| l.strip_prefix("Pages:"))
+        .unwrap_or_else(|| panic!("no page count from pdfinfo: {text}"))
+        .trim()
+        .parse()
+        .unwrap()
+}
+
+/// The page in the browser: its DOM, a screenshot's size and colours, and
+/// the printed page count.
+fn in_browser(chromium: &Path, page: &Path, dir: &Path) -> (String, (u32, u32, usize), usize) {
+    let dom = String::from_utf8(run_chromium(chromium, page, &["--dump-dom".into()])).unwrap();
+    let png = dir.join("shot.png");
+    run_chromium(
+        chromium,
+        page,
+        &[
+            "--window-size=1200,1500".into(),
+            format!("--screenshot={}", png.display()),
+        ],
+    );
+    let pdf = dir.join("page.pdf");
+    run_chromium(
+        chromium,
+        page,
+        &[format!("--print-to-pdf={}", pdf.display())],
+    );
+    (dom, png_facts(&png), pdf_pages(&pdf))
+}
+
+/// The numbers of `json` missing from `dom`.
+fn missing(json: &Value, dom: &str) -> Vec<(String, String)> {
+    let mut all = Vec::new();
+    numbers(json, "", None, &mut all);
+    assert!(all.len() > 40, "{}", all.len());
+    all.into_iter()
+        .filter(|(_, t)| !has_number(dom, t))
+        .collect()
+}
+
+#[test]
+fn test_report_in_a_real_browser() {
+    let Some(chromium) = chromium("test_report_in_a_real_browser") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let pulses = repo().join("examples/pulses");
+    let mut files: Vec<PathBuf> = vec![
+        pulses.join("barrier_14mph_c10in_sine.csv"),
+        pulses.join("kelvin_35mph_c600mm_tm75ms.csv"),
+    ];
+    if let Some(shared) = recorded("test_report_in_a_real_browser") {
+        files.push(shared.join("nhtsa-10146-camry-2018-ncap/v10146.EV5"));
+    }
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "time_s,accel_g\n0,-1\n0.0001,-2\n0.0002,abc\n").unwrap();
+    let options = [
+        "--clearance",
+        "127mm",
+        "--clearance",
+        "200mm",
+        "--fire-at",
+        "12ms",
+    ];
+    let page = dir.path().join("report.html");
+    let run = sim()
+        .arg("report")
+        .args(&files)
+        .arg(&bad)
+        .args(options)
+        .arg("-o")
+        .arg(&page)
+        .output()
+        .unwrap();
+    // One file failed: exit 2, as for `evaluate`; the others are reported.
+    assert_eq!(run.status.code(), Some(2));
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert_self_contained(&html);
+    // The bad file's section names the file, the line and the problem.
+    assert!(
+        html.contains("bad.csv:4"),
+        "no file:line in the failed section"
+    );
+    assert!(html.contains("abc"));
+
+    let out = sim()
+        .arg("evaluate")
+        .args(&files)
+        .args(options)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let (dom, (w, h, colours), pages) = in_browser(&chromium, &page, dir.path());
+    for line in String::from_utf8(out.stdout).unwrap().lines() {
+        let mut json: Value = serde_json::from_str(line).unwrap();
+        let gone = missing(&json, &dom);
+        assert!(
+            gone.is_empty(),
+            "{}: not on the page: {gone:?}",
+            json["file"]
+        );
+        // The check can fail: a v0 off by 1.234 m/s is not on the page.
+        json["v0_mps"] = (json["v0_mps"].as_f64().unwrap() + 1.234).into();
+        assert_eq!(missing(&json, &dom).len(), 1);
+    }
+    assert_eq!((w, h), (1200, 1500));
+    assert!(colours > 200, "{colours} colours: a blank page?");
+    // Head and contents, two pages a test, one for the failed file.
+    assert_eq!(pages, 1 + 2 * files.len() + 1);
+}
