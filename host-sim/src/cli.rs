@@ -286,6 +286,9 @@ pub struct ScorecardArgs {
     /// Write the scatter of fire time against RTTF as DIR/scorecard.svg.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    /// Write the scorecard's HTML review report (one self-contained page).
+    #[arg(long, value_name = "OUT.html")]
+    pub html: Option<PathBuf>,
 }
 
 impl ScorecardArgs {
@@ -573,6 +576,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 source,
                 format: card.format.into(),
                 plot: card.plot,
+                html: card.html,
             })
         }
         Command::Matrix {
@@ -620,6 +624,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 algorithm,
                 format: card.format.into(),
                 plot: card.plot,
+                html: card.html,
             })
         }
     }

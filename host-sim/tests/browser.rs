@@ -52,6 +52,12 @@ fn numbers(v: &Value, key: &str, unit: Option<&str>, out: &mut Vec<(String, Stri
         Value::Object(m) => {
             let unit = m.get("unit").and_then(Value::as_str);
             for (k, x) in m {
+                // `worst_margin_s: {must, no, may}`: the parent's unit.
+                let k = if Quantity::of_key(k) == Quantity::Count && key.ends_with("_s") {
+                    key
+                } else {
+                    k
+                };
                 numbers(x, k, unit, out);
             }
         }
@@ -240,4 +246,53 @@ fn test_report_in_a_real_browser() {
     assert!(colours > 200, "{colours} colours: a blank page?");
     // Head and contents, two pages a test, one for the failed file.
     assert_eq!(pages, 1 + 2 * files.len() + 1);
+}
+
+#[test]
+fn scorecard_report_in_a_real_browser() {
+    let Some(chromium) = chromium("scorecard_report_in_a_real_browser") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let m = dir.path().join("m");
+    sim().arg("matrix").arg("-o").arg(&m).assert().success();
+    let matrix = m.join("matrix.csv");
+    let options = ["--algorithm", "window:window=20ms,threshold=1.67m/s"];
+    let page = dir.path().join("score.html");
+    let run = sim()
+        .arg("score")
+        .arg(&matrix)
+        .args(options)
+        .arg("--html")
+        .arg(&page)
+        .output()
+        .unwrap();
+    // The default vehicle's matrix has late must-fire events: exit 1.
+    assert_eq!(run.status.code(), Some(1));
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert_self_contained(&html);
+    let out = sim()
+        .arg("score")
+        .arg(&matrix)
+        .args(options)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    let (dom, (w, h, colours), pages) = in_browser(&chromium, &page, dir.path());
+    let mut lines = 0;
+    for line in String::from_utf8(out.stdout).unwrap().lines() {
+        let json: Value = serde_json::from_str(line).unwrap();
+        let mut all = Vec::new();
+        numbers(&json, "", None, &mut all);
+        let gone: Vec<_> = all.iter().filter(|(_, t)| !has_number(&dom, t)).collect();
+        assert!(gone.is_empty(), "{line}: not on the page: {gone:?}");
+        lines += 1;
+    }
+    assert_eq!(lines, 21, "20 events and the summary");
+    // One panel pair per event.
+    assert_eq!(dom.matches("<svg").count(), 1 + 2 * 20);
+    assert_eq!((w, h), (1200, 1500));
+    assert!(colours > 200, "{colours} colours: a blank page?");
+    // Head, counts and plot; the matrix; the events, 16 to a page.
+    assert_eq!(pages, 4);
 }

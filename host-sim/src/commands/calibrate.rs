@@ -23,6 +23,8 @@ pub struct CalibrateArgs {
     pub format: OutputFormat,
     /// Folder for the SVG scatter.
     pub plot: Option<PathBuf>,
+    /// The HTML review report to write.
+    pub html: Option<PathBuf>,
 }
 
 /// Runs `calibrate`: prints the parameters, then their scorecard (exit 1
@@ -58,6 +60,11 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<ExitCode> {
         &c.scores,
         &summary,
         args.format,
-        args.plot.as_deref(),
+        &crate::commands::score::Extras {
+            plot: args.plot.as_deref(),
+            html: args.html.as_deref(),
+            options: Some(&args.options),
+            calibration: Some(&c),
+        },
     )
 }

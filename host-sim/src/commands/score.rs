@@ -21,17 +21,33 @@ pub struct ScoreArgs {
     pub format: OutputFormat,
     /// Folder for the SVG scatter.
     pub plot: Option<PathBuf>,
+    /// The HTML review report to write.
+    pub html: Option<PathBuf>,
 }
 
-/// Prints a scorecard in `format` (and writes the plot); exit 1 when any
-/// event failed.
+/// Where a scorecard goes besides standard output.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Extras<'a> {
+    /// Folder for the SVG scatter.
+    pub plot: Option<&'a Path>,
+    /// The HTML review report.
+    pub html: Option<&'a Path>,
+    /// The options it was scored with (for the HTML report).
+    pub options: Option<&'a ScoreOptions>,
+    /// The calibration that chose the algorithm.
+    pub calibration: Option<&'a crate::scorecard::calibrate::Calibration>,
+}
+
+/// Prints a scorecard in `format` (and writes the plot and the HTML
+/// report); exit 1 when any event failed.
 pub fn print(
     matrix: &Path,
     scores: &[crate::scorecard::EventScore],
     summary: &Summary,
     format: OutputFormat,
-    plot: Option<&Path>,
+    extras: &Extras<'_>,
 ) -> anyhow::Result<ExitCode> {
+    let plot = extras.plot;
     let title = format!("scorecard of {}", matrix.display());
     match format {
         OutputFormat::Text => print!("{}", report::text(scores, summary, &title)),
@@ -40,6 +56,20 @@ pub fn print(
     }
     if let Some(dir) = plot {
         let path = crate::scorecard::plot::write_scatter(dir, scores, &title)?;
+        eprintln!("rttf-sim: wrote {}", path.display());
+    }
+    if let (Some(path), Some(options)) = (extras.html, extras.options) {
+        let command = std::env::args().collect::<Vec<_>>().join(" ");
+        let html = crate::review::scorecard::page(&crate::review::scorecard::Scorecard {
+            matrix,
+            scores,
+            summary,
+            options,
+            calibration: extras.calibration,
+            command: &command,
+        });
+        std::fs::write(path, html)
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         eprintln!("rttf-sim: wrote {}", path.display());
     }
     Ok(if summary.failed {
@@ -58,6 +88,11 @@ pub fn run(args: &ScoreArgs) -> anyhow::Result<ExitCode> {
         &scores,
         &summary,
         args.format,
-        args.plot.as_deref(),
+        &Extras {
+            plot: args.plot.as_deref(),
+            html: args.html.as_deref(),
+            options: Some(&args.options),
+            calibration: None,
+        },
     )
 }

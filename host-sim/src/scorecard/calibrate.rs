@@ -40,6 +40,24 @@ pub struct Calibration {
     pub settings: usize,
     /// Event runs in all.
     pub runs: usize,
+    /// Every setting searched with its rank's terms, best first (the chosen
+    /// one first).
+    pub tried: Vec<Tried>,
+}
+
+/// One setting the search tried, and the terms it was ranked by.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Tried {
+    /// The setting, as `--algorithm` takes it.
+    pub spec: String,
+    /// False fires.
+    pub false_fires: usize,
+    /// Missed must-fire events.
+    pub missed: usize,
+    /// Late must-fire events.
+    pub late: usize,
+    /// The worst must-fire margin, s (`None` when no must-fire event fired).
+    pub worst_must_margin_s: Option<f64>,
 }
 
 /// The calibrated threshold and the grid of an algorithm.
@@ -206,6 +224,22 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
         .collect();
     let runs = results.iter().map(|r| r.2).sum();
     let settings = results.len();
+    let mut ranked: Vec<(_, Tried)> = results
+        .iter()
+        .map(|(a, scores, _)| {
+            let r = rank(scores);
+            let tried = Tried {
+                spec: super::spec_text(a),
+                false_fires: r.0,
+                missed: r.1,
+                late: r.2,
+                worst_must_margin_s: Some(-r.3).filter(|m| m.is_finite()),
+            };
+            (r, tried)
+        })
+        .collect();
+    ranked.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+    let tried = ranked.into_iter().map(|(_, t)| t).collect();
     let best = results
         .into_iter()
         .min_by(|a, b| {
@@ -220,5 +254,6 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
         scores,
         settings,
         runs,
+        tried,
     }
 }
