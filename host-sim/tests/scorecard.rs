@@ -517,3 +517,46 @@ fn a_c_plug_in_scores_the_matrix_as_the_same_built_in_algorithm_does() {
         .code(2)
         .stderr(predicate::str::contains("/nonexistent/libnothing.so"));
 }
+
+/// The scatter's axes run over what it draws: a misuse event's "RTTF"
+/// (the standard matrix's hammer blow reaches 127 mm at 293 ms) no longer
+/// crowds the must-fire points into a corner.
+#[test]
+fn scatter_axes_ignore_unfired_no_fire_events() {
+    use rttf_sim::scorecard::{Class, FireSource, ScoreOptions, plot, run};
+    let dir = tempfile::tempdir().unwrap();
+    let m = dir.path().join("m");
+    Command::cargo_bin("rttf-sim")
+        .unwrap()
+        .arg("matrix")
+        .arg("-o")
+        .arg(&m)
+        .assert()
+        .success();
+    let algorithm =
+        rttf_sim::scorecard::parse_algorithm("window:window=20ms,threshold=1.67m/s").unwrap();
+    let (scores, _) = run::score_matrix(
+        &m.join("matrix.csv"),
+        Some(FireSource::Builtin(Box::new(algorithm))),
+        &ScoreOptions::default(),
+    )
+    .unwrap();
+    let all_rttf = scores
+        .iter()
+        .filter_map(|e| e.rttf_s)
+        .fold(0.0_f64, f64::max);
+    assert!(all_rttf > 0.2, "{all_rttf}");
+    // Every must-fire RTTF and every fire time inside the axes, which stop
+    // short of 100 ms.
+    let (lo, hi) = plot::axis_range_ms(&scores);
+    assert_eq!(lo, -5.0);
+    for e in &scores {
+        if e.class == Class::Must {
+            assert!(e.rttf_s.unwrap() * 1e3 < hi);
+        }
+        if let Some(f) = e.fire_s {
+            assert!(f * 1e3 < hi);
+        }
+    }
+    assert!(hi < 100.0, "{hi}");
+}

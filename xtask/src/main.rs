@@ -5,6 +5,7 @@
 //!   freestanding `no_std`/panic-freedom proof, the firmware (host tests,
 //!   Cortex-M build, QEMU self-test and hardware-in-loop replays) and the C
 //!   interface (host and bare-metal C programs). Installs the cross toolchain
+//!   and the review report's headless browser (`scripts/browser.sh`)
 //!   where it is missing and it can (root, Debian), otherwise says exactly
 //!   what is missing. Ends with a line `N passed, N failed`.
 //! * `cargo xtask test --host-only`: the host workspace and the freestanding
@@ -93,6 +94,10 @@ fn host_steps(root: &Path) -> Vec<Step> {
         Step {
             name: "unused dependencies (cargo machete)",
             command: script(root, "scripts/lint.sh", &["deps"]),
+        },
+        Step {
+            name: "headless browser for the review report's tests (chromium, installed where missing)",
+            command: script(root, "scripts/browser.sh", &["check"]),
         },
         Step {
             name: "host workspace tests",

@@ -339,6 +339,34 @@ struct Listed {
     expected: String,
     /// The file found there (case-insensitive), if any.
     file: Option<String>,
+    /// For a code that is not ISO 13499's 16 characters: the channel
+    /// file's own `Dimension` and `Direction` fields, where it has them.
+    own_axis: Option<(String, String)>,
+}
+
+/// ISO 13499's channel code length.
+const CODE_LEN: usize = 16;
+
+impl Listed {
+    /// Whether its code is malformed (not [`CODE_LEN`] characters).
+    fn malformed(&self) -> bool {
+        self.code.chars().count() != CODE_LEN
+    }
+
+    /// What a list of channels says of a malformed code.
+    fn malformed_note(&self) -> String {
+        let n = self.code.chars().count();
+        match &self.own_axis {
+            Some((dim, dir)) => format!(
+                "malformed code {}: {n} characters, not {CODE_LEN}; its header says Dimension {dim}, Direction {dir}",
+                self.code
+            ),
+            None => format!(
+                "malformed code {}: {n} characters, not {CODE_LEN}, and no Dimension and Direction in its header",
+                self.code
+            ),
+        }
+    }
 }
 
 /// The files of an ISO-MME test being read.
@@ -436,6 +464,7 @@ fn list_channels(bundle: &mut Bundle, chn_rel: &str) -> Result<(PathBuf, Vec<Lis
             line: h.line,
             file: bundle.find(&expected),
             expected,
+            own_axis: None,
         });
     }
     if listed.is_empty() {
@@ -556,7 +585,23 @@ fn read_opened(
     };
 
     // The channel list, and the chosen channel.
-    let (chn_shown, listed) = list_channels(&mut bundle, &chn_rel)?;
+    let (chn_shown, mut listed) = list_channels(&mut bundle, &chn_rel)?;
+    // A malformed code says nothing reliable of what the channel measures:
+    // its own header's dimension and direction stand in for the code's.
+    for l in listed.iter_mut().filter(|l| l.malformed()) {
+        let Some(file) = l.file.clone() else {
+            continue;
+        };
+        let Ok(bytes) = bundle.read(&file) else {
+            continue;
+        };
+        if let Ok(cf) = parse_channel_file(&bundle.display(&file), &bytes) {
+            let field = |k: &str| find(&cf.header, k).map(|h| h.value.trim().to_ascii_uppercase());
+            if let (Some(dim), Some(dir)) = (field("Dimension"), field("Direction")) {
+                l.own_axis = Some((dim, dir));
+            }
+        }
+    }
     let (chosen, place) =
         choose(&listed, options).map_err(|kind| InputError::file(&chn_shown, kind))?;
     let l = &listed[chosen];
@@ -611,8 +656,20 @@ fn read_opened(
         .unwrap_or_else(|| l.description.clone());
     pulse.channel_place = place;
     pulse.vehicle = object.to_digit(10);
+    if l.malformed() {
+        pulse.warnings.push(format!(
+            "channel {}: {}{}",
+            l.number,
+            l.malformed_note(),
+            if l.own_axis.is_some() {
+                ": read as those"
+            } else {
+                ""
+            }
+        ));
+    }
     if options.channel.is_some() {
-        pulse.channel_qualifies = Some(facts(&l.code, &l.description).place().is_some());
+        pulse.channel_qualifies = Some(facts(l).place().is_some());
     }
     Ok(pulse)
 }
@@ -738,15 +795,23 @@ fn channel_number(key: &str) -> Option<String> {
 /// The rule's view of an ISO 13499 code `TPLLLLF1F2F3DDAF` (test object,
 /// position, main location, three fine locations, dimension, direction,
 /// filter class).
-fn facts(code: &str, description: &str) -> ChannelFacts {
-    let c = code.to_ascii_uppercase();
+///
+/// A malformed code (not 16 characters) has its dimension and direction
+/// from the channel file's own `Dimension` and `Direction` fields where it
+/// has them ([`Listed::own_axis`]).
+fn facts(l: &Listed) -> ChannelFacts {
+    let c = l.code.to_ascii_uppercase();
     let part = |a: usize, b: usize| c.get(a..b).unwrap_or("").to_owned();
-    let mut w = words(description);
+    let mut w = words(&l.description);
     w.push(part(2, 6));
     w.push(part(6, 8));
+    let (dimension, direction) = match &l.own_axis {
+        Some((dim, dir)) if l.malformed() => (dim.clone(), dir.clone()),
+        _ => (part(12, 14), part(14, 15)),
+    };
     ChannelFacts {
-        acceleration: part(12, 14) == "AC" && c.starts_with(|ch: char| ch.is_ascii_digit()),
-        x_axis: part(14, 15) == "X",
+        acceleration: dimension == "AC" && c.starts_with(|ch: char| ch.is_ascii_digit()),
+        x_axis: direction == "X",
         occupant: channel_rule::iso_on_dummy(&part(2, 6)),
         redundant: false,
         words: w,
@@ -759,11 +824,17 @@ fn choose(
     options: &ReadOptions,
 ) -> Result<(usize, Option<channel_rule::Place>), InputErrorKind> {
     let listing = |l: &Listed| {
-        if l.description.is_empty() {
+        let mut s = if l.description.is_empty() {
             format!("{} {}", l.number, l.code)
         } else {
             format!("{} {}  {}", l.number, l.code, l.description)
+        };
+        if l.malformed() {
+            s.push_str("  [");
+            s.push_str(&l.malformed_note());
+            s.push(']');
         }
+        s
     };
     if let Some(want) = &options.channel {
         let want = want.trim();
@@ -788,10 +859,7 @@ fn choose(
     let mine: Vec<usize> = (0..listed.len())
         .filter(|&i| listed[i].code.starts_with(object))
         .collect();
-    let facts: Vec<ChannelFacts> = mine
-        .iter()
-        .map(|&i| facts(&listed[i].code, &listed[i].description))
-        .collect();
+    let facts: Vec<ChannelFacts> = mine.iter().map(|&i| facts(&listed[i])).collect();
     if let Some((k, place)) = channel_rule::choose(&facts) {
         return Ok((mine[k], Some(place)));
     }
@@ -800,7 +868,7 @@ fn choose(
         candidates: mine
             .iter()
             .zip(&facts)
-            .filter(|(_, f)| f.is_structure_acceleration())
+            .filter(|(i, f)| f.is_structure_acceleration() || listed[**i].malformed())
             .map(|(&i, _)| listing(&listed[i]))
             .collect(),
     })

@@ -24,15 +24,28 @@ fn colour(c: Class) -> RGBColor {
     }
 }
 
+/// The scatter's axis range, ms (the same on both axes): over what is
+/// drawn, the RTTF and fire time of every event that fired and the RTTF of
+/// every must-fire event. A no-fire event that did not fire is not drawn,
+/// so its "RTTF" (a door slam's can be 221 ms) does not stretch the axes.
+pub fn axis_range_ms(scores: &[EventScore]) -> (f64, f64) {
+    let ms = |v: f64| v * 1e3;
+    let drawn = scores
+        .iter()
+        .filter(|e| e.fire_s.is_some() || e.class == Class::Must)
+        .flat_map(|e| [e.rttf_s, e.fire_s])
+        .flatten()
+        .map(ms);
+    let (lo, hi) = drawn.fold((0.0_f64, 10.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    (lo - 5.0, hi + 10.0)
+}
+
 /// Writes `DIR/scorecard.svg`; returns its path.
 pub fn write_scatter(dir: &Path, scores: &[EventScore], title: &str) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let path = dir.join("scorecard.svg");
     let ms = |v: f64| v * 1e3;
-    let xs: Vec<f64> = scores.iter().filter_map(|e| e.rttf_s).map(ms).collect();
-    let ys: Vec<f64> = scores.iter().filter_map(|e| e.fire_s).map(ms).collect();
-    let lo = xs.iter().chain(&ys).copied().fold(0.0_f64, f64::min) - 5.0;
-    let hi = xs.iter().chain(&ys).copied().fold(10.0_f64, f64::max) + 10.0;
+    let (lo, hi) = axis_range_ms(scores);
     {
         let root = SVGBackend::new(&path, (900, 800)).into_drawing_area();
         root.fill(&WHITE)?;
