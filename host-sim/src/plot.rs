@@ -21,26 +21,56 @@ const ESW: RGBColor = RGBColor(0, 140, 70);
 const SLED: RGBColor = RGBColor(20, 60, 200);
 const CRUSH: RGBColor = RGBColor(120, 120, 120);
 
-/// The SVG's file name for `file`: its stem, made safe, with `.svg`.
-fn svg_name(file: &str, vehicle: Option<u32>) -> String {
-    let stem = Path::new(file)
-        .file_stem()
+/// The SVG's file name for a result: the file's whole name (extension
+/// included, so `v10146.093` and `v10146.094` differ), the channel's first
+/// word and the vehicle, made safe, with `.svg`.
+fn svg_name(file: &str, channel: &str, vehicle: Option<u32>) -> String {
+    let name = Path::new(file)
+        .file_name()
         .and_then(|s| s.to_str())
         .unwrap_or("pulse");
-    let safe: String = stem
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    match vehicle {
-        Some(v) if v > 1 => format!("{safe}_vehicle{v}.svg"),
-        _ => format!("{safe}.svg"),
+    let channel = channel.split_whitespace().next().unwrap_or("");
+    let safe = |s: &str| -> String {
+        s.chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect()
+    };
+    let mut out = safe(name);
+    if !channel.is_empty() {
+        out.push('_');
+        out.push_str(&safe(channel));
     }
+    match vehicle {
+        Some(v) if v > 1 => format!("{out}_vehicle{v}.svg"),
+        _ => format!("{out}.svg"),
+    }
+}
+
+/// The plot paths written by this process: a second result that would
+/// take a path already written (the same file name in two folders) gets
+/// `-2`, `-3`, ... instead of overwriting the first.
+static WRITTEN: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// A path in `dir` for `name` that no earlier plot of this process took.
+pub fn unique_path(dir: &Path, name: &str) -> PathBuf {
+    let mut written = WRITTEN
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let (stem, ext) = name.rsplit_once('.').unwrap_or((name, "svg"));
+    let mut path = dir.join(name);
+    let mut k = 2;
+    while written.contains(&path) {
+        path = dir.join(format!("{stem}-{k}.{ext}"));
+        k += 1;
+    }
+    written.push(path.clone());
+    path
 }
 
 fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
@@ -138,7 +168,7 @@ fn overlay<'a, 'b: 'a>(
 #[allow(clippy::too_many_lines)]
 pub fn write_svg(dir: &Path, e: &Evaluation, tr: &Traces) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let path = dir.join(svg_name(&e.file, e.vehicle));
+    let path = unique_path(dir, &svg_name(&e.file, &e.channel, e.vehicle));
     let t_ms: Vec<f64> = tr.t_s.iter().map(|t| t * 1e3).collect();
     let t_end = t_ms.last().copied().unwrap_or(1.0);
     // Plot up to a little past the last time of interest.
@@ -178,10 +208,27 @@ pub fn write_svg(dir: &Path, e: &Evaluation, tr: &Traces) -> anyhow::Result<Path
             fine.iter()
                 .flat_map(move |&t| [-s.decel(t / 1e3) / G0, -w.decel(t / 1e3) / G0])
         });
-        let (lo, hi) = range(tr.accel_g[..n].iter().copied().chain(model_g), 0.08);
+        // Scaled to the CFC 60 trace (SAE J211 practice) and the models:
+        // an unfiltered record's spikes would swamp both; they are clipped.
+        let cfc60 = (tr.accel_cfc60_g.len() == tr.accel_g.len()).then_some(&tr.accel_cfc60_g);
+        let scale_on = cfc60.unwrap_or(&tr.accel_g);
+        let (lo, hi) = range(scale_on[..n].iter().copied().chain(model_g), 0.08);
+        let clipped = tr.accel_g[..n].iter().any(|&g| g < lo || g > hi);
         let mut chart = panel(
             &panels[0],
-            "Vehicle x acceleration (SAE J211: deceleration negative)",
+            &if clipped {
+                format!(
+                    "Vehicle x acceleration (SAE J211: deceleration negative), scaled to CFC 60; the {} trace is clipped (peak {:.1} g)",
+                    if e.filter == "none" {
+                        "unfiltered"
+                    } else {
+                        &e.filter
+                    },
+                    e.peak_decel_mps2 / G0
+                )
+            } else {
+                "Vehicle x acceleration (SAE J211: deceleration negative)".to_string()
+            },
             "acceleration, g",
             x_max,
             (lo, hi),
@@ -189,8 +236,19 @@ pub fn write_svg(dir: &Path, e: &Evaluation, tr: &Traces) -> anyhow::Result<Path
         let recorded = t_ms[..n]
             .iter()
             .copied()
-            .zip(tr.accel_g[..n].iter().copied());
-        line(&mut chart, recorded, BLACK, 2, Some("recorded"))?;
+            .zip(tr.accel_g[..n].iter().copied().map(|g| g.clamp(lo, hi)));
+        let grey = RGBColor(160, 160, 160);
+        line(
+            &mut chart,
+            recorded,
+            if cfc60.is_some() { grey } else { BLACK },
+            1,
+            Some("as evaluated"),
+        )?;
+        if let Some(f) = cfc60 {
+            let filtered = t_ms[..n].iter().copied().zip(f[..n].iter().copied());
+            line(&mut chart, filtered, BLACK, 2, Some("CFC 60"))?;
+        }
         overlay(&mut chart, models.as_ref(), &fine, true, |m, t| {
             -m.decel(t) / G0
         })?;
@@ -233,24 +291,11 @@ pub fn write_svg(dir: &Path, e: &Evaluation, tr: &Traces) -> anyhow::Result<Path
     // 3. Displacements, mm: sled (occupant travel) and vehicle crush.
     {
         let clear_mm: Vec<f64> = e.clearances.iter().map(|c| c.clearance_m * 1e3).collect();
-        // Up to twice the largest clearance or 1.3 c: the region of interest
-        // (the free-flight travel grows without bound after it).
-        let top = clear_mm
-            .iter()
-            .copied()
-            .fold(0.0, f64::max)
-            .mul_add(2.0, 0.0)
-            .max(e.dynamic_crush_m.unwrap_or(0.0) * 1.3e3);
-        let (lo, hi) = range(
-            tr.travel_m[..n]
-                .iter()
-                .chain(&tr.crush_m[..n])
-                .map(|v| v * 1e3)
-                .filter(|v| *v <= top)
-                .chain(clear_mm.iter().copied())
-                .chain([0.0, top]),
-            0.05,
-        );
+        // Up to 1.6 times the largest clearance: the region of interest
+        // (the free-flight travel grows without bound after it, and the
+        // vehicle's crush runs on past the top, clipped).
+        let top = clear_mm.iter().copied().fold(0.0, f64::max) * 1.6;
+        let (lo, hi) = (0.0, top);
         let mut chart = panel(
             &panels[2],
             "Unbelted occupant travel (sled displacement) and vehicle crush; clearance reached (o), RTTF (|)",
@@ -356,7 +401,7 @@ pub fn write_fit_svg(
     fits: &[crate::fit::Fit],
 ) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let path = dir.join(svg_name(file, None).replace(".svg", "_fit.svg"));
+    let path = unique_path(dir, &svg_name(file, "", None).replace(".svg", "_fit.svg"));
     let h = r.period_s;
     let n = ((1.3 * r.tm / h) as usize + 1).min(r.delta_v.len());
     let t_max = (n.max(2) - 1) as f64 * h * 1e3;

@@ -91,3 +91,119 @@ fn malformed_iso_mme_code_is_named_and_its_own_fields_used() {
     assert!(out.status.success());
     assert!(!String::from_utf8(out.stdout).unwrap().contains("malformed"));
 }
+
+/// The numbers written as text in an SVG by plotters (each `<text ...>`
+/// element's content is on the line after it).
+fn svg_numbers(svg: &str) -> Vec<f64> {
+    let lines: Vec<&str> = svg.lines().collect();
+    lines
+        .windows(2)
+        .filter(|w| w[0].trim_start().starts_with("<text"))
+        .filter_map(|w| w[1].trim().parse::<f64>().ok())
+        .collect()
+}
+
+#[test]
+fn plots_of_files_that_share_a_stem_are_all_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    std::fs::create_dir_all(&a).unwrap();
+    std::fs::create_dir_all(&b).unwrap();
+    for (folder, dv) in [(&a, "14m/s"), (&b, "10m/s")] {
+        for name in ["pulse.csv", "pulse.ev5"] {
+            sim()
+                .args(["synth", "sine", "--delta-v", dv, "--duration", "90ms", "-o"])
+                .arg(folder.join(name))
+                .assert()
+                .success();
+        }
+    }
+    let plots = dir.path().join("plots");
+    // Same stem, two extensions; the same names in two folders.
+    let out = sim()
+        .arg("evaluate")
+        .args([
+            a.join("pulse.csv"),
+            a.join("pulse.ev5"),
+            b.join("pulse.csv"),
+            b.join("pulse.ev5"),
+        ])
+        .arg("--plot")
+        .arg(&plots)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    let mut wrote: Vec<&str> = err.lines().filter(|l| l.contains("wrote")).collect();
+    assert_eq!(wrote.len(), 4, "{err}");
+    wrote.sort_unstable();
+    wrote.dedup();
+    assert_eq!(wrote.len(), 4, "{err}");
+    assert_eq!(std::fs::read_dir(&plots).unwrap().count(), 4);
+    // A batch over both folders writes four more (none overwritten).
+    let batch = dir.path().join("batch");
+    sim()
+        .arg("batch")
+        .arg(&a)
+        .arg(&b)
+        .arg("--plot")
+        .arg(&batch)
+        .assert()
+        .success();
+    assert_eq!(std::fs::read_dir(&batch).unwrap().count(), 4);
+}
+
+#[test]
+fn plot_scales_show_the_clearances_and_the_cfc60_pulse() {
+    let dir = tempfile::tempdir().unwrap();
+    // A 25 g half sine with +-150 g of noise: unfiltered, it swamps the
+    // pulse; its dynamic crush (about 500 mm) would stretch the
+    // displacement panel to 1000 mm.
+    let pulse = dir.path().join("noisy.csv");
+    sim()
+        .args([
+            "synth",
+            "halfsine",
+            "--delta-v",
+            "13m/s",
+            "--duration",
+            "80ms",
+            "--noise",
+            "50g",
+            "--pre",
+            "20ms",
+            "-o",
+        ])
+        .arg(&pulse)
+        .assert()
+        .success();
+    let plots = dir.path().join("plots");
+    sim()
+        .arg("evaluate")
+        .arg(&pulse)
+        .arg("--plot")
+        .arg(&plots)
+        .assert()
+        .success();
+    let only = std::fs::read_dir(&plots)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let svg = std::fs::read_to_string(only).unwrap();
+    let numbers = svg_numbers(&svg);
+    let (lo, hi) = numbers
+        .iter()
+        .fold((0.0_f64, 0.0_f64), |(a, b), &x| (a.min(x), b.max(x)));
+    // The displacement axis stops at 1.6 x 127 mm (ticks to 200); the
+    // time axis at 1.5 tm + 5 ms (under 150 ms).
+    assert!(numbers.contains(&200.0) && hi < 210.0, "{numbers:?}");
+    // The pulse axis is the CFC 60 trace's and the models' (under 60 g),
+    // not the noise's (150 g).
+    assert!(
+        lo >= -60.0 && numbers.iter().take(8).all(|x| x.abs() <= 60.0),
+        "{numbers:?}"
+    );
+    assert!(svg.contains("the unfiltered trace is clipped"));
+}
