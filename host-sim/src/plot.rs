@@ -345,17 +345,20 @@ pub fn write_svg(dir: &Path, e: &Evaluation, tr: &Traces) -> anyhow::Result<Path
     Ok(path.clone())
 }
 
-/// Colours of the fitted models' curves, in turn.
-const PALETTE: [RGBColor; 9] = [
-    RGBColor(200, 80, 0),
-    RGBColor(0, 140, 70),
-    RGBColor(20, 60, 200),
-    RGBColor(170, 0, 170),
-    RGBColor(0, 150, 170),
-    RGBColor(150, 120, 0),
-    RGBColor(220, 0, 60),
-    RGBColor(90, 90, 200),
-    RGBColor(100, 160, 0),
+/// Colours of the fitted models' curves, in turn: the first nine (the fit
+/// plot's nine models beside the record's black) at least 80 apart in RGB
+/// (the former palette had two 64 apart).
+pub const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(188, 189, 34),
+    RGBColor(0, 0, 128),
+    RGBColor(23, 190, 207),
 ];
 
 /// One panel of the fit plot: caption, y label, the record's values, their
@@ -399,6 +402,7 @@ pub fn write_fit_svg(
     file: &str,
     r: &crate::fit::Record,
     fits: &[crate::fit::Fit],
+    clearances: &[f64],
 ) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let path = unique_path(dir, &svg_name(file, "", None).replace(".svg", "_fit.svg"));
@@ -461,6 +465,26 @@ pub fn write_fit_svg(
                 1,
                 Some(fit.model.kind().name()),
             )?;
+        }
+        if i == 1 {
+            // The clearances, where the RTTF is read off.
+            for &c in clearances {
+                let y = c * 1e3;
+                if y > hi {
+                    continue;
+                }
+                chart.draw_series(DashedLineSeries::new(
+                    [(0.0, y), (t_max, y)],
+                    6,
+                    4,
+                    RED.stroke_width(1),
+                ))?;
+                chart.draw_series([Text::new(
+                    format!("clearance {y:.1} mm"),
+                    (t_max * 0.02, y),
+                    ("sans-serif", 13).into_font().color(&RED),
+                )])?;
+            }
         }
         legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     }
@@ -554,6 +578,7 @@ pub fn write_v2v_svg(
     pulses: &[rttf_core::models::V2vPulse],
     clearances: &[f64],
     inflation_s: f64,
+    what: &str,
 ) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let path = dir.join("v2v.svg");
@@ -564,7 +589,10 @@ pub fn write_v2v_svg(
     root.fill(&WHITE)?;
     let (title, body) = root.split_vertically(50);
     title.titled(
-        &format!("Two vehicles head-on: separation {:.1} ms", end * 1e3),
+        &format!(
+            "Two vehicles head-on: {what}; separation {:.1} ms",
+            end * 1e3
+        ),
         ("sans-serif", 20),
     )?;
     let panels = body.split_evenly((3, 1));
@@ -619,6 +647,18 @@ pub fn write_v2v_svg(
                         )])?;
                         let r = (t - inflation_s) * 1e3;
                         line(&mut chart, [(r, lo), (r, hi)], colour, 1, None)?;
+                        chart.draw_series([Text::new(
+                            format!(
+                                "vehicle {} RTTF {r:.1} ms ({y:.0} mm at {:.1} ms)",
+                                j + 1,
+                                t * 1e3
+                            ),
+                            (
+                                r + t_max * 1e3 * 0.005,
+                                hi - (hi - lo) * (0.06 + 0.08 * j as f64),
+                            ),
+                            ("sans-serif", 13).into_font().color(&colour),
+                        )])?;
                     }
                 }
             }

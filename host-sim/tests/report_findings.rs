@@ -207,3 +207,99 @@ fn plot_scales_show_the_clearances_and_the_cfc60_pulse() {
     );
     assert!(svg.contains("the unfiltered trace is clipped"));
 }
+
+/// The text elements of a plotters SVG (content on the line after each).
+fn svg_texts(svg: &str) -> Vec<String> {
+    let lines: Vec<&str> = svg.lines().collect();
+    lines
+        .windows(2)
+        .filter(|w| w[0].trim_start().starts_with("<text"))
+        .map(|w| w[1].trim().to_string())
+        .collect()
+}
+
+#[test]
+fn fit_plot_has_distinct_colours_and_the_clearance() {
+    let dir = tempfile::tempdir().unwrap();
+    let pulse = dir.path().join("k.csv");
+    sim()
+        .args([
+            "synth", "kelvin", "--v0", "35mph", "--crush", "600mm", "--tm", "75ms", "-o",
+        ])
+        .arg(&pulse)
+        .assert()
+        .success();
+    let plots = dir.path().join("plots");
+    sim()
+        .arg("fit")
+        .arg(&pulse)
+        .args(["--clearance", "127mm", "--plot"])
+        .arg(&plots)
+        .assert()
+        .success();
+    let svg = std::fs::read_to_string(plots.join("k_csv_fit.svg")).unwrap();
+    assert!(svg_texts(&svg).iter().any(|t| t == "clearance 127.0 mm"));
+    // Nine fits, each its own colour, any two at least 80 apart (RGB).
+    let mut colours: Vec<(i32, i32, i32)> = rttf_sim::plot::PALETTE
+        .iter()
+        .map(|c| (i32::from(c.0), i32::from(c.1), i32::from(c.2)))
+        .collect();
+    colours.truncate(9);
+    for &(r, g, b) in &colours {
+        assert!(svg.contains(&format!("stroke=\"#{r:02X}{g:02X}{b:02X}\"")));
+    }
+    for (i, a) in colours.iter().enumerate() {
+        for b in &colours[i + 1..] {
+            let d = f64::from((a.0 - b.0).pow(2) + (a.1 - b.1).pow(2) + (a.2 - b.2).pow(2)).sqrt();
+            assert!(d > 80.0, "{a:?} {b:?}: {d}");
+        }
+    }
+}
+
+#[test]
+fn v2v_plot_names_masses_speed_and_rttf_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "v2v",
+        "--mass1",
+        "1500kg",
+        "--mass2",
+        "1000kg",
+        "--closing-speed",
+        "60km/h",
+        "--damping1",
+        "0.2",
+        "--frequency1",
+        "10Hz",
+        "--damping2",
+        "0.2",
+        "--frequency2",
+        "12Hz",
+    ];
+    let out = sim()
+        .args(args)
+        .args(["--format", "json", "--plot"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let svg = std::fs::read_to_string(dir.path().join("v2v.svg")).unwrap();
+    let texts = svg_texts(&svg);
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.contains("m1 1500 kg, m2 1000 kg, closing speed 16.67 m/s (60.0 km/h)")),
+        "{texts:?}"
+    );
+    for (j, v) in json["vehicles"].as_array().unwrap().iter().enumerate() {
+        let c = &v["clearances"][0];
+        let want = format!(
+            "vehicle {} RTTF {:.1} ms (127 mm at {:.1} ms)",
+            j + 1,
+            c["rttf_s"].as_f64().unwrap() * 1e3,
+            c["t_clearance_s"].as_f64().unwrap() * 1e3
+        );
+        assert!(texts.contains(&want), "{want} not in {texts:?}");
+    }
+}

@@ -216,7 +216,13 @@ pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
                     }
                 }
                 if let Some(dir) = &args.plot {
-                    let path = crate::plot::write_fit_svg(dir, &f.report.file, &f.record, &f.fits)?;
+                    let path = crate::plot::write_fit_svg(
+                        dir,
+                        &f.report.file,
+                        &f.record,
+                        &f.fits,
+                        &plan.options.clearances_m,
+                    )?;
                     eprintln!("rttf-sim: wrote {}", path.display());
                 }
                 curves.push((f.report.file.clone(), normalized(&f.record)));

@@ -232,7 +232,14 @@ pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if let Some(dir) = &args.plot {
-        let path = crate::plot::write_v2v_svg(dir, &pulses, clearances, args.inflation_s)?;
+        let what = format!(
+            "m1 {:.0} kg, m2 {:.0} kg, closing speed {:.2} m/s ({:.1} km/h)",
+            args.masses_kg[0],
+            args.masses_kg[1],
+            args.closing_speed_mps,
+            args.closing_speed_mps / rttf_core::units::KMH
+        );
+        let path = crate::plot::write_v2v_svg(dir, &pulses, clearances, args.inflation_s, &what)?;
         eprintln!("rttf-sim: wrote {}", path.display());
     }
     match args.format {

@@ -49,8 +49,7 @@ impl Quantity {
             Quantity::Speed | Quantity::Ratio => format!("{v:.3}"),
             Quantity::Accel => format!("{:.2}", v / rttf_core::units::G0),
             Quantity::AccelG => format!("{v:.2}"),
-            Quantity::Rate => format!("{v:.0}"),
-            Quantity::Count => format!("{v:.0}"),
+            Quantity::Rate | Quantity::Count => format!("{v:.0}"),
         };
         match s.strip_prefix('-') {
             Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),

@@ -282,7 +282,7 @@ impl Chart {
     fn path(&self, points: &[(f64, f64)]) -> String {
         let mut d = String::new();
         let mut pen_down = false;
-        let mut bucket: Option<(i64, (f64, f64), (f64, f64))> = None;
+        let mut bucket: Option<Bucket> = None;
         let clamp = |y: f64| y.clamp(TOP - 20.0, H - BOTTOM + 20.0);
         let mut emit = |d: &mut String, pen: &mut bool, x: f64, y: f64| {
             let _ = write!(d, "{}{x:.1} {:.1}", if *pen { " L" } else { "M" }, clamp(y));
@@ -297,7 +297,7 @@ impl Chart {
                 continue;
             }
             let (px, py) = (self.px(x), self.py(y));
-            if px < LEFT - 1.0 || px > W - RIGHT + 1.0 {
+            if !(LEFT - 1.0..=W - RIGHT + 1.0).contains(&px) {
                 continue;
             }
             let k = (px * 2.0).floor() as i64;
@@ -324,6 +324,10 @@ impl Chart {
         d
     }
 }
+
+/// One half unit of x of a thinned line: its index, and its lowest and
+/// highest points (SVG units).
+type Bucket = (i64, (f64, f64), (f64, f64));
 
 fn flush(
     d: &mut String,
