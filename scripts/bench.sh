@@ -6,6 +6,8 @@
 #   scripts/bench.sh stages     only where rttf-sim's evaluation spends its time
 #   scripts/bench.sh memory     batch's peak memory over 200 and 2000 files
 #                               (GNU time's maximum resident set size)
+#   scripts/bench.sh report     the HTML review report of 100 files: time and
+#                               page size (docs/report.md quotes them)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -43,6 +45,19 @@ if [ "$what" = "all" ] || [ "$what" = "sim" ]; then
         printf "batch --cfc 180:    %.3f s, %.0f MB/s\n", e/1e6, b/e;
         printf "evaluation (CFC 180 filter, summary, core) adds %.1f %% to parsing\n", (e-p)/p*100;
     }'
+fi
+
+if [ "$what" = "all" ] || [ "$what" = "report" ]; then
+    echo "== rttf-sim report over 100 files (6000 samples each, 10 kHz), CFC 180 (median of 3)"
+    files=()
+    for i in $(seq 0 99); do files+=("$data/$(printf 'pulse_%04d.csv' "$i")"); done
+    page="$root/target/bench-report.html"
+    for _ in 1 2 3; do
+        t0=$(ns); "$sim" report "${files[@]}" --cfc 180 -o "$page" 2> /dev/null; t1=$(ns)
+        echo $(( (t1 - t0) / 1000 ))
+    done | median | awk '{printf "report, 100 files: %.2f s wall\n", $1/1e6}'
+    size=$(stat -c %s "$page")
+    echo "page: $((size / 1000)) kB, $((size / 100 / 1000)) kB a test"
 fi
 
 if [ "$what" = "all" ] || [ "$what" = "memory" ]; then

@@ -546,6 +546,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 models: args.model,
                 normalized: args.normalized,
                 plot: args.plot,
+                html: args.html,
                 format: args.format.into(),
             },
             &args.eval.plan()?,
@@ -703,6 +704,9 @@ pub struct V2vCli {
     /// Write `v2v.svg` (both pulses, dv and occupant travel) here.
     #[arg(long, value_name = "DIR")]
     plot: Option<PathBuf>,
+    /// Write the crash's HTML review report (one self-contained page).
+    #[arg(long, value_name = "OUT.html")]
+    html: Option<PathBuf>,
 }
 
 /// The Kelvin front of a recorded barrier test (`v2v --vehicleN-from`).
@@ -792,6 +796,7 @@ impl V2vCli {
             output: self.output.clone(),
             format: self.format.into(),
             plot: self.plot.clone(),
+            html: self.html.clone(),
         })
     }
 }
@@ -876,6 +881,9 @@ pub struct FitCli {
     /// Write `<stem>_fit.svg` per file (and `normalized.svg`) here.
     #[arg(long, value_name = "DIR")]
     plot: Option<PathBuf>,
+    /// Write the fits' HTML review report (one self-contained page).
+    #[arg(long, value_name = "OUT.html")]
+    html: Option<PathBuf>,
     /// Evaluation options (v0, channel, filter, clearances, inflation).
     #[command(flatten)]
     eval: EvalArgs,

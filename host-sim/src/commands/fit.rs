@@ -26,6 +26,8 @@ pub struct FitArgs {
     pub normalized: bool,
     /// Folder for the SVG plots.
     pub plot: Option<PathBuf>,
+    /// The HTML review report to write.
+    pub html: Option<PathBuf>,
     /// Output format.
     pub format: OutputFormat,
 }
@@ -200,6 +202,7 @@ pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     };
     let mut failed = 0usize;
     let mut curves: Vec<(String, Vec<NormalizedPoint>)> = Vec::new();
+    let (mut pages, mut page_failed) = (Vec::new(), Vec::new());
     for (n, (file, read)) in plan.jobs(&args.files).into_iter().enumerate() {
         let result = read
             .map_err(anyhow::Error::from)
@@ -226,12 +229,25 @@ pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
                     eprintln!("rttf-sim: wrote {}", path.display());
                 }
                 curves.push((f.report.file.clone(), normalized(&f.record)));
+                if args.html.is_some() {
+                    pages.push(f);
+                }
             }
             Err(e) => {
                 eprintln!("rttf-sim: {e}");
+                page_failed.push((file.display().to_string(), e.to_string()));
                 failed += 1;
             }
         }
+    }
+    if let Some(path) = &args.html {
+        let command = std::env::args().collect::<Vec<_>>().join(" ");
+        std::fs::write(
+            path,
+            crate::review::fit::page(&pages, &page_failed, &command),
+        )
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        eprintln!("rttf-sim: wrote {}", path.display());
     }
     if args.normalized {
         let only: Vec<Vec<NormalizedPoint>> = curves.iter().map(|(_, c)| c.clone()).collect();

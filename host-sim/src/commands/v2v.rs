@@ -56,6 +56,8 @@ pub struct V2vArgs {
     pub format: OutputFormat,
     /// Folder for `v2v.svg`.
     pub plot: Option<PathBuf>,
+    /// The HTML review report to write.
+    pub html: Option<PathBuf>,
 }
 
 /// One clearance of one vehicle.
@@ -240,6 +242,13 @@ pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
             args.closing_speed_mps / rttf_core::units::KMH
         );
         let path = crate::plot::write_v2v_svg(dir, &pulses, clearances, args.inflation_s, &what)?;
+        eprintln!("rttf-sim: wrote {}", path.display());
+    }
+    if let Some(path) = &args.html {
+        let command = std::env::args().collect::<Vec<_>>().join(" ");
+        let html = crate::review::v2v::page(&report, &pulses, args.inflation_s, &command);
+        std::fs::write(path, html)
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         eprintln!("rttf-sim: wrote {}", path.display());
     }
     match args.format {

@@ -6,14 +6,18 @@
 //!   data-quality flags, the RTTF table, the plots) and the page over many
 //!   tests (`rttf-sim report`);
 //! * [`scorecard`]: the scorecard's page (`score --html`, `calibrate --html`);
+//! * [`fit`]: the fits' page (`fit --html`); the v2v page is in
+//!   [`v2v`] (`v2v --html`);
 //! * [`svg`]: the inline charts; [`format`]: how each quantity is written,
 //!   one function per kind, shared with the tests that find every number of
 //!   the JSON output on the page.
 
+pub mod fit;
 pub mod format;
 pub mod scorecard;
 pub mod svg;
 pub mod test;
+pub mod v2v;
 
 use std::fmt::Write as _;
 

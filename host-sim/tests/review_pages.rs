@@ -1,0 +1,106 @@
+//! `fit --html` and `v2v --html`: one self-contained page each, holding the
+//! numbers of the same run's JSON output as the page formats them. (The
+//! test report and the scorecard page are checked in a real browser in
+//! `browser.rs`.)
+
+use assert_cmd::Command;
+use rttf_sim::review::format::Quantity;
+use serde_json::Value;
+
+mod common;
+use common::repo;
+
+fn sim() -> Command {
+    Command::cargo_bin("rttf-sim").unwrap()
+}
+
+fn self_contained(html: &str) {
+    for bad in ["http:", "https:", "<script", "<link", "src=", "@import"] {
+        assert!(!html.contains(bad), "{bad} in the page");
+    }
+}
+
+#[test]
+fn fit_page_holds_each_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let pulse = repo().join("examples/pulses/kelvin_35mph_c600mm_tm75ms.csv");
+    let page = dir.path().join("fit.html");
+    sim()
+        .arg("fit")
+        .arg(&pulse)
+        .arg("--html")
+        .arg(&page)
+        .assert()
+        .success();
+    let out = sim()
+        .arg("fit")
+        .arg(&pulse)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    let json: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let html = std::fs::read_to_string(&page).unwrap();
+    self_contained(&html);
+    let fits = json["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 9);
+    for f in fits {
+        let model = f["model"].as_str().unwrap();
+        assert!(html.contains(&format!("<td>{model}</td>")), "{model}");
+        for (key, q) in [
+            ("rms_delta_v_mps", Quantity::Speed),
+            ("rms_sled_m", Quantity::Length),
+        ] {
+            let text = q.text(f[key].as_f64().unwrap());
+            assert!(html.contains(&format!(">{text}<")), "{model} {key} {text}");
+        }
+        let rttf = Quantity::Time.text(f["clearances"][0]["rttf_s"].as_f64().unwrap());
+        assert!(html.contains(&format!(">{rttf}<")), "{model} RTTF {rttf}");
+    }
+    assert_eq!(html.matches("<svg").count(), 2);
+}
+
+#[test]
+fn v2v_page_holds_both_vehicles() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "v2v",
+        "--mass1",
+        "1500kg",
+        "--mass2",
+        "1000kg",
+        "--closing-speed",
+        "60km/h",
+        "--damping1",
+        "0.2",
+        "--frequency1",
+        "10Hz",
+        "--damping2",
+        "0.2",
+        "--frequency2",
+        "12Hz",
+    ];
+    let page = dir.path().join("v2v.html");
+    sim().args(args).arg("--html").arg(&page).assert().success();
+    let out = sim()
+        .args(args)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    let json: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let html = std::fs::read_to_string(&page).unwrap();
+    self_contained(&html);
+    assert!(html.contains("1500 kg and 1000 kg at 16.667 m/s closing"));
+    for v in json["vehicles"].as_array().unwrap() {
+        for (key, q) in [
+            ("delta_v_mps", Quantity::Speed),
+            ("peak_decel_mps2", Quantity::Accel),
+            ("crush_m", Quantity::Length),
+        ] {
+            let text = q.text(v[key].as_f64().unwrap());
+            assert!(html.contains(&format!(">{text}<")), "{key} {text}");
+        }
+        let rttf = Quantity::Time.text(v["clearances"][0]["rttf_s"].as_f64().unwrap());
+        assert!(html.contains(&format!("RTTF {rttf}")), "RTTF {rttf}");
+    }
+    assert_eq!(html.matches("<svg").count(), 3);
+}
