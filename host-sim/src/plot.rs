@@ -405,7 +405,12 @@ pub fn write_fit_svg(
     clearances: &[f64],
 ) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let path = unique_path(dir, &svg_name(file, "", None).replace(".svg", "_fit.svg"));
+    // `<stem>_fit.svg` (a second file of the same stem gets `-2`, ...).
+    let stem = Path::new(file)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("pulse");
+    let path = unique_path(dir, &svg_name(stem, "", None).replace(".svg", "_fit.svg"));
     let h = r.period_s;
     let n = ((1.3 * r.tm / h) as usize + 1).min(r.delta_v.len());
     let t_max = (n.max(2) - 1) as f64 * h * 1e3;

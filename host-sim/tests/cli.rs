@@ -474,7 +474,10 @@ fn plot_writes_an_svg_with_the_three_views() {
         .arg(dir.path())
         .assert()
         .success();
-    let svg = std::fs::read_to_string(dir.path().join("barrier_14mph_c10in_sine.svg")).unwrap();
+    // Named by the whole file name and the channel (files that share a stem
+    // each get their own).
+    let svg = std::fs::read_to_string(dir.path().join("barrier_14mph_c10in_sine_csv_accel_g.svg"))
+        .unwrap();
     for text in [
         "<svg",
         "Vehicle x acceleration",

@@ -237,7 +237,7 @@ fn fit_plot_has_distinct_colours_and_the_clearance() {
         .arg(&plots)
         .assert()
         .success();
-    let svg = std::fs::read_to_string(plots.join("k_csv_fit.svg")).unwrap();
+    let svg = std::fs::read_to_string(plots.join("k_fit.svg")).unwrap();
     assert!(svg_texts(&svg).iter().any(|t| t == "clearance 127.0 mm"));
     // Nine fits, each its own colour, any two at least 80 apart (RGB).
     let mut colours: Vec<(i32, i32, i32)> = rttf_sim::plot::PALETTE
