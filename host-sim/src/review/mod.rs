@@ -2,13 +2,13 @@
 //! script, no external reference) for a review meeting, printable to PDF
 //! with one test or scorecard per page group.
 //!
-//! * [`test`]: a test's section (provenance, summary with units, the
+//! * [`test`](mod@test): a test's section (provenance, summary with units, the
 //!   data-quality flags, the RTTF table, the plots) and the page over many
 //!   tests (`rttf-sim report`);
 //! * [`scorecard`]: the scorecard's page (`score --html`, `calibrate --html`);
 //! * [`fit`]: the fits' page (`fit --html`); the v2v page is in
 //!   [`v2v`] (`v2v --html`);
-//! * [`svg`]: the inline charts; [`format`]: how each quantity is written,
+//! * [`svg`]: the inline charts; [`format`](mod@format): how each quantity is written,
 //!   one function per kind, shared with the tests that find every number of
 //!   the JSON output on the page.
 
