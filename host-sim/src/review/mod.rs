@@ -96,6 +96,7 @@ nav.toc a { color: #1f4e9c; text-decoration: none; }
   table { font-size: 9.5px; }
   h2 { font-size: 14px; }
   section { break-before: page; margin-top: 0; }
+  section.first { break-before: auto; }
   section .page2 { break-before: page; }
   details > summary::marker { content: ""; }
   .plots { gap: 2px 12px; }

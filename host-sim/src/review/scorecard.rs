@@ -49,7 +49,7 @@ fn verdict_class(e: &EventScore) -> &'static str {
     }
 }
 
-const CSS: &str = "<style>td.f { white-space: nowrap; } tr.v-fail td { background: #fbe3e1; } tr.v-fail td.verdict { color: #b3261e; font-weight: 700; } tr.v-ok td.verdict { color: #2e7d32; font-weight: 700; } tr.v-quiet td.verdict { color: #555; } .events { display: grid; grid-template-columns: repeat(4, 1fr); gap: 4px 10px; } .events figcaption { font-size: 11px; } @media print { .events { grid-template-columns: repeat(4, 1fr); } .events figure { break-inside: avoid; } }</style>";
+const CSS: &str = "<style>td.f, td.cl { white-space: nowrap; } table.matrix .fine { font-size: inherit; } @media print { table.matrix { font-size: 8px; } table.matrix td, table.matrix th { padding: 1px 3px; } } tr.v-fail td { background: #fbe3e1; } tr.v-fail td.verdict { color: #b3261e; font-weight: 700; } tr.v-ok td.verdict { color: #2e7d32; font-weight: 700; } tr.v-quiet td.verdict { color: #555; } .events { display: grid; grid-template-columns: repeat(4, 1fr); gap: 4px 10px; } .events figcaption { font-size: 11px; } @media print { .events { grid-template-columns: repeat(4, 1fr); } .events figure { break-inside: avoid; } }</style>";
 
 fn summary_table(s: &Summary) -> String {
     let mut h = String::from("<table><tr><th>count</th><th class=\"n\">events</th></tr>");
@@ -99,7 +99,7 @@ fn summary_table(s: &Summary) -> String {
 
 fn matrix_table(scores: &[EventScore]) -> String {
     let mut h = String::from(
-        "<table><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th></tr>",
+        "<table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th></tr>",
     );
     for e in scores {
         let name = Path::new(&e.file)
@@ -107,7 +107,7 @@ fn matrix_table(scores: &[EventScore]) -> String {
             .map_or_else(|| e.file.clone(), |n| n.to_string_lossy().into_owned());
         let _ = write!(
             h,
-            "<tr class=\"{}\"><td class=\"n\">{}</td><td class=\"f\">{}</td><td>{}</td>{}<td>{} <span class=\"fine\">({})</span></td>{}{}{}{}{}<td class=\"verdict\">{}</td>{}<td class=\"w\">{}</td><td class=\"n\">{}</td></tr>",
+            "<tr class=\"{}\"><td class=\"n\">{}</td><td class=\"f\">{}</td><td>{}</td>{}<td class=\"cl\">{} <span class=\"fine\">({})</span></td>{}{}{}{}{}<td class=\"verdict\">{}</td>{}<td class=\"w\">{}</td><td class=\"n\">{}</td></tr>",
             verdict_class(e),
             Q::Count.text(e.line as f64),
             esc(&name),
@@ -343,7 +343,7 @@ pub fn page(card: &Scorecard<'_>) -> String {
     toc.push_str("<li><a href=\"#events\">One panel per event</a></li></ul></nav>");
     page.toc(format!("{CSS}{toc}"));
     let mut s = String::from(
-        "<section id=\"summary\"><details open><summary><h2>Summary and matrix</h2></summary>",
+        "<section id=\"summary\" class=\"first\"><details open><summary><h2>Summary and matrix</h2></summary>",
     );
     if let Some(c) = card.calibration {
         let _ = write!(
