@@ -241,7 +241,7 @@ pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
         }
     }
     if let Some(path) = &args.html {
-        let command = std::env::args().collect::<Vec<_>>().join(" ");
+        let command = crate::review::command_line();
         std::fs::write(
             path,
             crate::review::fit::page(&pages, &page_failed, &command),

@@ -50,10 +50,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
             }
         });
     }
-    let command: Vec<String> = std::env::args()
-        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
-        .collect();
-    let html = page(&outcomes, &plan.options, &command.join(" "));
+    let html = page(&outcomes, &plan.options, &crate::review::command_line());
     std::fs::write(&args.output, html)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     let failed = outcomes

@@ -59,7 +59,7 @@ pub fn print(
         eprintln!("rttf-sim: wrote {}", path.display());
     }
     if let (Some(path), Some(options)) = (extras.html, extras.options) {
-        let command = std::env::args().collect::<Vec<_>>().join(" ");
+        let command = crate::review::command_line();
         let html = crate::review::scorecard::page(&crate::review::scorecard::Scorecard {
             matrix,
             scores,

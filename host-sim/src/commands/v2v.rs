@@ -245,7 +245,7 @@ pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
         eprintln!("rttf-sim: wrote {}", path.display());
     }
     if let Some(path) = &args.html {
-        let command = std::env::args().collect::<Vec<_>>().join(" ");
+        let command = crate::review::command_line();
         let html = crate::review::v2v::page(&report, &pulses, args.inflation_s, &command);
         std::fs::write(path, html)
             .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;

@@ -163,6 +163,21 @@ impl Page {
     }
 }
 
+/// The command line of this process as a page shows it: arguments with a
+/// space quoted, and a long line (a report of 100 files) cut after 400
+/// characters with the count of arguments it had.
+pub fn command_line() -> String {
+    let args: Vec<String> = std::env::args()
+        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+        .collect();
+    let line = args.join(" ");
+    if line.chars().count() <= 400 {
+        return line;
+    }
+    let head: String = line.chars().take(400).collect();
+    format!("{head} … ({} arguments in all)", args.len())
+}
+
 /// The line every page carries: the tool and its version.
 pub fn generator() -> String {
     format!(
