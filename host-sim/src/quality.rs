@@ -279,13 +279,19 @@ impl Peak {
     /// The largest deceleration of SAE J211 samples `accel` (m/s^2) whose
     /// first sample is at time zero, period `h`.
     pub fn of(accel: &[f64], h: f64) -> Self {
+        Self::of_biased(accel, h, 0.0)
+    }
+
+    /// [`Peak::of`] the samples minus `bias` (m/s^2).
+    pub fn of_biased(accel: &[f64], h: f64, bias: f64) -> Self {
         accel
             .iter()
             .enumerate()
             .fold(Self::default(), |best, (i, &a)| {
-                if -a > best.decel_mps2 {
+                let d = bias - a;
+                if d > best.decel_mps2 {
                     Self {
-                        decel_mps2: -a,
+                        decel_mps2: d,
                         t_s: i as f64 * h,
                     }
                 } else {
@@ -346,12 +352,13 @@ impl RawFacts {
         let h = pulse.sample_period_s;
         let (unfiltered, cfc60) = match pulse.index_of_time_zero() {
             Some(zero) => {
-                let stream: Vec<f64> = x.iter().map(|v| v - bias).collect();
+                // No copy but the filter's: the bias is taken off the
+                // peaks (the filter passes a constant unchanged).
                 let filter = crate::filter::CfcFilter::j211(rttf_core::cfc::CfcClass::Cfc60);
-                let cfc60 = crate::filter::filter_phaseless(&stream, h, filter)
+                let cfc60 = crate::filter::filter_phaseless(x, h, filter)
                     .ok()
-                    .map(|f| Peak::of(&f[zero..], h));
-                (Peak::of(&stream[zero..], h), cfc60)
+                    .map(|f| Peak::of_biased(&f[zero..], h, bias));
+                (Peak::of_biased(&x[zero..], h, bias), cfc60)
             }
             None => (Peak::default(), None),
         };
@@ -374,26 +381,24 @@ impl RawFacts {
 /// period `h`), integrated as the core does (first-order hold).
 pub fn largest_velocity_drop(accel: &[f64], h: f64) -> (f64, f64, f64) {
     let w = ((VELOCITY_DROP_WINDOW_S / h).round() as usize).max(1);
-    let mut dv = Vec::with_capacity(accel.len());
-    let mut v = 0.0;
-    dv.push(0.0);
-    for p in accel.windows(2) {
-        v -= 0.5 * h * (p[0] + p[1]);
-        dv.push(v);
-    }
-    // Sliding-window maximum (monotone deque of indices).
-    let mut window = std::collections::VecDeque::new();
+    // Sliding-window maximum of dv, no dv vector: a monotone deque of
+    // (index, dv).
+    let mut window: std::collections::VecDeque<(usize, f64)> = std::collections::VecDeque::new();
     let mut best = (0.0, 0.0, 0.0);
-    for (i, &d) in dv.iter().enumerate() {
-        while window.back().is_some_and(|&j: &usize| dv[j] <= d) {
+    let mut d = 0.0;
+    for i in 0..accel.len() {
+        if i > 0 {
+            d -= 0.5 * h * (accel[i - 1] + accel[i]);
+        }
+        while window.back().is_some_and(|&(_, v)| v <= d) {
             window.pop_back();
         }
-        window.push_back(i);
-        while window.front().is_some_and(|&j| j + w < i) {
+        window.push_back((i, d));
+        while window.front().is_some_and(|&(j, _)| j + w < i) {
             window.pop_front();
         }
-        let top = window.front().copied().unwrap_or(i);
-        let fall = dv[top] - d;
+        let (top, v) = window.front().copied().unwrap_or((i, d));
+        let fall = v - d;
         if fall > best.0 {
             best = (fall, top as f64 * h, i as f64 * h);
         }
