@@ -204,6 +204,9 @@ pub struct ScorecardArgs {
     /// Write the scatter of fire time against RTTF as DIR/scorecard.svg.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    /// Write the scorecard's HTML review report (one self-contained page).
+    #[arg(long, value_name = "OUT.html")]
+    pub html: Option<PathBuf>,
 }
 
 impl ScorecardArgs {

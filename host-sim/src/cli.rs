@@ -42,6 +42,10 @@ pub enum Command {
     Batch(BatchCli),
     /// The restrained occupant under an ESW pulse (docs/method.md section 5).
     Ridedown(RidedownCli),
+    /// Write the HTML review report of pulse files: one self-contained page
+    /// (provenance, summary with units, data-quality flags, RTTF table,
+    /// plots), one section per test.
+    Report(crate::commands::report::ReportArgs),
     /// Stream recorded pulses to a device (QEMU, serial port or TCP) and
     /// compare its results with the host's, step for step.
     Replay(ReplayCli),
@@ -79,6 +83,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Batch(c) => c.run(),
         Command::Ridedown(c) => c.run(),
         Command::Replay(c) => c.run(),
+        Command::Report(args) => crate::commands::report::run(&args),
         Command::V2v(c) => c.run(),
         Command::Fit(c) => c.run(),
         Command::Sensitivity(c) => c.run(),

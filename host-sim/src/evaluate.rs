@@ -265,6 +265,31 @@ pub struct Evaluation {
     pub degraded: bool,
     /// Things the user should know (`v0` guessed, bias, ...).
     pub warnings: Vec<String>,
+    /// The test's number or name, where the file says (EV5 and TSV: the
+    /// NHTSA test number; CSV: a `# test:` line).
+    pub test: Option<String>,
+    /// The test's title, where the file says (EV5 `TITLE`).
+    pub title: Option<String>,
+    /// The peak deceleration of the record before the evaluation's filter
+    /// (as recorded, bias removed when asked), from time zero.
+    pub peak_decel_unfiltered: crate::quality::Peak,
+    /// The peak deceleration at CFC 60 (SAE J211 practice), whatever filter
+    /// the evaluation used; `None` when CFC 60 cannot run at the rate.
+    pub peak_decel_cfc60: Option<crate::quality::Peak>,
+    /// The filter the file says was applied before (`none` when it says
+    /// nothing).
+    pub file_filter: String,
+    /// Pre-trigger samples (`t < 0`), the bias window of `--remove-bias`.
+    pub pre_trigger_samples: usize,
+    /// Whether their mean was subtracted (`--remove-bias`).
+    pub bias_removed: bool,
+    /// The trailing zero padding the reader cut.
+    pub padding_cut: Option<crate::pulse::PaddingCut>,
+    /// The redundant partner of the channel (its `--channel` selector),
+    /// which [`evaluate_file`] compares with it.
+    pub redundant_channel: Option<String>,
+    /// Data-quality flags ([`crate::quality`]).
+    pub quality: Vec<crate::quality::Flag>,
 }
 
 /// Kinematic traces from time zero, for plots (SI units).
@@ -283,6 +308,9 @@ pub struct Traces {
     pub travel_m: Vec<f64>,
     /// Vehicle displacement (crush), m.
     pub crush_m: Vec<f64>,
+    /// The samples as evaluated, filtered at CFC 60 (SAE J211 practice for
+    /// a vehicle pulse), g; empty where CFC 60 cannot run at the rate.
+    pub accel_cfc60_g: Vec<f64>,
 }
 
 /// The name of a filter choice as reports print it: `none`, `CFC 180`,
@@ -344,6 +372,8 @@ pub struct Prepared {
     pub config: Config<MAX_CLEARANCES>,
     /// Step of `--fire-at`.
     pub fire_step: Option<usize>,
+    /// What was measured on the record as read (quality flags, peaks).
+    pub raw: crate::quality::RawFacts,
 }
 
 impl Prepared {
@@ -360,6 +390,7 @@ impl Prepared {
 pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepared, EvalError> {
     let file = pulse.source.display().to_string();
     let mut warnings = std::mem::take(&mut pulse.warnings);
+    let raw = crate::quality::RawFacts::measure(&pulse, options.remove_bias);
     if options.remove_bias {
         match pulse.remove_bias_pre_trigger() {
             BiasRemoval::Removed { bias_mps2, samples } => warnings.push(format!(
@@ -454,6 +485,7 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
         summary,
         config,
         fire_step,
+        raw,
     })
 }
 
@@ -473,12 +505,19 @@ pub fn evaluate_with_traces(
         summary,
         config,
         fire_step,
+        raw,
     } = prepare(pulse, options)?;
     let period = pulse.sample_period_s;
     let stream = &pulse.samples_mps2[zero..];
     let clearances = config.clearances().to_vec();
-    let mut ev = Evaluator::new(&config).map_err(|e| config_error(&file, e.to_string()))?;
     let mut tr = Traces::default();
+    if traces {
+        let cfc60 = CfcFilter::j211(rttf_core::cfc::CfcClass::Cfc60);
+        if let Ok(f) = crate::filter::filter_phaseless(&pulse.samples_mps2, period, cfc60) {
+            tr.accel_cfc60_g = f[zero..].iter().map(|a| a / rttf_core::units::G0).collect();
+        }
+    }
+    let mut ev = Evaluator::new(&config).map_err(|e| config_error(&file, e.to_string()))?;
     if traces {
         for (i, &a) in stream.iter().enumerate() {
             ev.step(a as f32);
@@ -601,6 +640,50 @@ pub fn evaluate_with_traces(
         faults: *ev.faults(),
         degraded: ev.degraded(),
         warnings,
+        test: pulse.meta("test").map(str::to_owned),
+        title: pulse.meta("TEST.TITLE").map(str::to_owned),
+        peak_decel_unfiltered: raw.unfiltered,
+        peak_decel_cfc60: raw.cfc60,
+        file_filter: raw
+            .file_cfc
+            .map_or_else(|| "none".to_string(), |c| c.to_string()),
+        pre_trigger_samples: raw.pre_trigger_samples,
+        bias_removed: options.remove_bias && raw.pre_trigger_samples > 0,
+        padding_cut: pulse.padding_cut,
+        redundant_channel: pulse.redundant_channel.clone(),
+        quality: Vec::new(),
     };
+    let mut evaluation = evaluation;
+    evaluation.quality =
+        crate::quality::flags(&raw, &pulse, zero, &evaluation, options.remove_bias);
     Ok((evaluation, tr))
+}
+
+/// Reads and evaluates `path` as [`load`] and [`evaluate_with_traces`] do,
+/// then compares a primary channel the rule chose with its redundant
+/// partner (the quality flags of [`crate::quality::redundant`]); a partner
+/// that cannot be read or evaluated is a warning, not a failure.
+pub fn evaluate_file(
+    path: &std::path::Path,
+    read: &crate::input::ReadOptions,
+    options: &EvalOptions,
+    traces: bool,
+) -> anyhow::Result<(Evaluation, Traces)> {
+    let (mut e, tr) = evaluate_with_traces(load(path, read)?, options, traces)?;
+    if let Some(partner) = e.redundant_channel.clone() {
+        let read = crate::input::ReadOptions {
+            channel: Some(partner.clone()),
+            ..read.clone()
+        };
+        let other = load(path, &read)
+            .map_err(anyhow::Error::from)
+            .and_then(|p| Ok(evaluate(p, options)?));
+        match other {
+            Ok(r) => e.quality.extend(crate::quality::redundant(&e, &r)),
+            Err(err) => e.warnings.push(format!(
+                "the redundant channel {partner} could not be compared: {err}"
+            )),
+        }
+    }
+    Ok((e, tr))
 }

@@ -24,6 +24,8 @@ pub struct CalibrateArgs {
     pub format: OutputFormat,
     /// Folder for the SVG scatter.
     pub plot: Option<PathBuf>,
+    /// The HTML review report to write.
+    pub html: Option<PathBuf>,
 }
 
 /// `rttf-sim calibrate`: a built-in algorithm's thresholds chosen over a
@@ -48,6 +50,7 @@ impl CalibrateCli {
             algorithm: self.algorithm,
             format: self.card.format.into(),
             plot: self.card.plot,
+            html: self.card.html,
         })
     }
 }
@@ -85,6 +88,11 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<ExitCode> {
         &c.scores,
         &summary,
         args.format,
-        args.plot.as_deref(),
+        &crate::commands::score::Extras {
+            plot: args.plot.as_deref(),
+            html: args.html.as_deref(),
+            options: Some(&args.options),
+            calibration: Some(&c),
+        },
     )
 }

@@ -30,6 +30,8 @@ pub struct FitArgs {
     pub normalized: bool,
     /// Folder for the SVG plots.
     pub plot: Option<PathBuf>,
+    /// The HTML review report to write.
+    pub html: Option<PathBuf>,
     /// Output format.
     pub format: OutputFormat,
 }
@@ -173,6 +175,9 @@ pub struct FitCli {
     /// Write `<stem>_fit.svg` per file (and `normalized.svg`) here.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    /// Write the fits' HTML review report (one self-contained page).
+    #[arg(long, value_name = "OUT.html")]
+    pub html: Option<PathBuf>,
     /// Clearances and inflation time.
     #[command(flatten)]
     pub criterion: CriterionArgs,
@@ -194,6 +199,7 @@ impl FitCli {
                 models: self.model,
                 normalized: self.normalized,
                 plot: self.plot,
+                html: self.html,
                 format: self.format.into(),
             },
             &plan,
@@ -211,6 +217,7 @@ pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     };
     let mut failed = 0usize;
     let mut curves: Vec<(String, Vec<NormalizedPoint>)> = Vec::new();
+    let (mut pages, mut page_failed) = (Vec::new(), Vec::new());
     for (n, (file, read)) in plan.jobs(&args.files).into_iter().enumerate() {
         let result = read
             .map_err(anyhow::Error::from)
@@ -227,16 +234,35 @@ pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
                     }
                 }
                 if let Some(dir) = &args.plot {
-                    let path = crate::plot::write_fit_svg(dir, &f.report.file, &f.record, &f.fits)?;
+                    let path = crate::plot::write_fit_svg(
+                        dir,
+                        &f.report.file,
+                        &f.record,
+                        &f.fits,
+                        &plan.options.clearances_m,
+                    )?;
                     eprintln!("rttf-sim: wrote {}", path.display());
                 }
                 curves.push((f.report.file.clone(), normalized(&f.record)));
+                if args.html.is_some() {
+                    pages.push(f);
+                }
             }
             Err(e) => {
                 eprintln!("rttf-sim: {e}");
+                page_failed.push((file.display().to_string(), e.to_string()));
                 failed += 1;
             }
         }
+    }
+    if let Some(path) = &args.html {
+        let command = crate::review::command_line();
+        std::fs::write(
+            path,
+            crate::review::fit::page(&pages, &page_failed, &command),
+        )
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        eprintln!("rttf-sim: wrote {}", path.display());
     }
     if args.normalized {
         let only: Vec<Vec<NormalizedPoint>> = curves.iter().map(|(_, c)| c.clone()).collect();

@@ -59,6 +59,8 @@ pub struct V2vArgs {
     pub format: OutputFormat,
     /// Folder for `v2v.svg`.
     pub plot: Option<PathBuf>,
+    /// The HTML review report to write.
+    pub html: Option<PathBuf>,
 }
 
 /// One clearance of one vehicle.
@@ -244,6 +246,9 @@ pub struct V2vCli {
     /// Write `v2v.svg` (both pulses, dv and occupant travel) here.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    /// Write the crash's HTML review report (one self-contained page).
+    #[arg(long, value_name = "OUT.html")]
+    pub html: Option<PathBuf>,
 }
 
 /// The Kelvin front of a recorded barrier test (`v2v --vehicleN-from`).
@@ -330,6 +335,7 @@ impl V2vCli {
             output: self.output.clone(),
             format: self.format.into(),
             plot: self.plot.clone(),
+            html: self.html.clone(),
         })
     }
 }
@@ -417,7 +423,21 @@ pub fn run(args: &V2vArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if let Some(dir) = &args.plot {
-        let path = crate::plot::write_v2v_svg(dir, &pulses, clearances, args.inflation_s)?;
+        let what = format!(
+            "m1 {:.0} kg, m2 {:.0} kg, closing speed {:.2} m/s ({:.1} km/h)",
+            args.masses_kg[0],
+            args.masses_kg[1],
+            args.closing_speed_mps,
+            args.closing_speed_mps / rttf_core::units::KMH
+        );
+        let path = crate::plot::write_v2v_svg(dir, &pulses, clearances, args.inflation_s, &what)?;
+        eprintln!("rttf-sim: wrote {}", path.display());
+    }
+    if let Some(path) = &args.html {
+        let command = crate::review::command_line();
+        let html = crate::review::v2v::page(&report, &pulses, args.inflation_s, &command);
+        std::fs::write(path, html)
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         eprintln!("rttf-sim: wrote {}", path.display());
     }
     match args.format {
