@@ -1,4 +1,5 @@
-//! The fire line: one pulse per event.
+//! The fire line on a pin: one pulse per event. The cycle is core's
+//! `rttf_core::sensing::FireLine`; this module drives the pin from it.
 //!
 //! ```text
 //!            fire()                 hold samples elapsed
@@ -26,31 +27,17 @@
 //! sample until the line is low.
 
 use embedded_hal::digital::OutputPin;
+pub use rttf_core::sensing::FireState;
+use rttf_core::sensing::{FireLine, FireOutput};
 
-/// Where the fire line is in its cycle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub enum FireState {
-    /// Low, ready to fire.
-    Armed,
-    /// High for this many more sample periods.
-    Holding {
-        /// Sample periods left.
-        remaining: u32,
-    },
-    /// Low; fired in this event, waiting for its end.
-    Spent,
-}
-
-/// The fire line and its arming logic.
+/// The fire line on a pin: core's [`FireLine`] cycle (the one the link's
+/// software device and the host's mirror run) driving `pin`, with the
+/// pin's errors counted and a failed release retried.
 #[derive(Debug)]
 pub struct FireControl<P> {
     pin: P,
-    state: FireState,
-    hold: u32,
-    rearm_after_hold: bool,
+    line: FireLine,
     release_pending: bool,
-    pulses: u32,
     pin_errors: u32,
 }
 
@@ -61,28 +48,25 @@ impl<P: OutputPin> FireControl<P> {
         let pin_errors = u32::from(pin.set_low().is_err());
         Self {
             pin,
-            state: FireState::Armed,
-            hold: hold_samples.max(1),
-            rearm_after_hold: false,
+            line: FireLine::new(hold_samples),
             release_pending: false,
-            pulses: 0,
             pin_errors,
         }
     }
 
     /// The state.
     pub fn state(&self) -> FireState {
-        self.state
+        self.line.state()
     }
 
     /// Whether the line is driven (or being released after a failed write).
     pub fn active(&self) -> bool {
-        matches!(self.state, FireState::Holding { .. }) || self.release_pending
+        self.line.is_high() || self.release_pending
     }
 
     /// Pulses driven since construction.
     pub fn pulses(&self) -> u32 {
-        self.pulses
+        self.line.pulses()
     }
 
     /// Pin writes that failed.
@@ -102,17 +86,12 @@ impl<P: OutputPin> FireControl<P> {
 
     /// Fires if armed: drives the line high. Returns whether it fired.
     pub fn fire(&mut self) -> bool {
-        if self.state != FireState::Armed {
+        if !self.line.fire() {
             return false;
         }
         if self.pin.set_high().is_err() {
             self.pin_errors = self.pin_errors.saturating_add(1);
         }
-        self.pulses = self.pulses.saturating_add(1);
-        self.state = FireState::Holding {
-            remaining: self.hold,
-        };
-        self.rearm_after_hold = false;
         true
     }
 
@@ -122,42 +101,22 @@ impl<P: OutputPin> FireControl<P> {
         if self.release_pending {
             self.drive_low();
         }
-        match self.state {
-            FireState::Armed => {}
-            FireState::Holding { remaining } => {
-                self.rearm_after_hold |= event_ended;
-                let left = remaining.saturating_sub(elapsed);
-                if left == 0 {
-                    self.drive_low();
-                    self.state = if self.rearm_after_hold {
-                        FireState::Armed
-                    } else {
-                        FireState::Spent
-                    };
-                } else {
-                    self.state = FireState::Holding { remaining: left };
-                }
-            }
-            FireState::Spent => {
-                if event_ended {
-                    self.state = FireState::Armed;
-                }
-            }
+        let was_high = self.line.is_high();
+        self.line.tick(elapsed, event_ended);
+        if was_high && !self.line.is_high() {
+            self.drive_low();
         }
     }
 
     /// Sets the pulse length for the next pulses, sample periods (at least 1).
     pub fn set_hold(&mut self, hold_samples: u32) {
-        self.hold = hold_samples.max(1);
+        self.line.set_hold(hold_samples);
     }
 
     /// Re-arms after a reset or reconfiguration of the evaluator: at once
     /// when the line is low, at the end of a pulse being held.
     pub fn rearm(&mut self) {
-        match self.state {
-            FireState::Holding { .. } => self.rearm_after_hold = true,
-            FireState::Armed | FireState::Spent => self.state = FireState::Armed,
-        }
+        self.line.rearm();
     }
 
     fn drive_low(&mut self) {
@@ -167,5 +126,17 @@ impl<P: OutputPin> FireControl<P> {
             self.pin_errors = self.pin_errors.saturating_add(1);
             self.release_pending = true;
         }
+    }
+}
+
+impl<P: OutputPin> FireOutput for FireControl<P> {
+    fn state(&self) -> FireState {
+        FireControl::state(self)
+    }
+    fn fire(&mut self) -> bool {
+        FireControl::fire(self)
+    }
+    fn tick(&mut self, elapsed: u32, event_ended: bool) {
+        FireControl::tick(self, elapsed, event_ended);
     }
 }

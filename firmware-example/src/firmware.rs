@@ -2,11 +2,11 @@
 
 use embedded_hal::digital::OutputPin;
 use heapless::spsc::Consumer;
-use rttf_core::sensing::{Algorithm, Sensor};
-use rttf_core::{Config, ConfigError, Evaluator, Phase, StepOutcome};
-use rttf_link::{Application, FirePolicy, LinkConfig, LinkPhase, Refusal, Status};
+use rttf_core::sensing::{Algorithm, DEFAULT_FIRE_HOLD_S, FireLine, FireLogic, FirePolicy, Sensor};
+use rttf_core::{Config, ConfigError, Evaluator, StepOutcome};
+use rttf_link::{Application, LinkConfig, LinkPhase, Refusal, Status};
 
-use crate::fire::{FireControl, FireState};
+use crate::fire::FireControl;
 use crate::sampler::Sample;
 
 /// Fire-line settings.
@@ -19,10 +19,11 @@ pub struct FireSettings {
 }
 
 impl Default for FireSettings {
-    /// A 2 ms pulse (a typical squib firing time), on the predictor or a command.
+    /// A [`DEFAULT_FIRE_HOLD_S`] (2 ms) pulse, a typical squib firing
+    /// time, on the predictor or a command.
     fn default() -> Self {
         Self {
-            hold_s: 2.0e-3,
+            hold_s: DEFAULT_FIRE_HOLD_S,
             policy: FirePolicy::default(),
         }
     }
@@ -39,40 +40,18 @@ pub struct FirmwareCounters {
     pub fire_ignored: u32,
 }
 
-fn hold_samples(hold_s: f32, period_s: f32) -> u32 {
-    let n = hold_s / period_s;
-    if !(n.is_finite() && n > 0.0) {
-        return 1;
-    }
-    if n >= u32::MAX as f32 {
-        return u32::MAX;
-    }
-    // Round up (the pulse is at least the hold time), but not for the
-    // rounding error of the division: 2 ms / 0.1 ms is 20.000002 in f32.
-    let nearest = (n + 0.5) as u32;
-    if (nearest as f32 - n).abs() <= 1.0e-4 * n {
-        return nearest.max(1);
-    }
-    let whole = n as u32;
-    if (whole as f32) < n {
-        whole.saturating_add(1)
-    } else {
-        whole.max(1)
-    }
-}
-
 /// The firmware: evaluator, fire algorithm, fire line, policy, counters.
 ///
 /// When a fire algorithm is set ([`Firmware::set_algorithm`]), it runs as
-/// a latched [`Sensor`] beside the evaluator on every sample and gap (fed
-/// [`Evaluator::sensing_input`], so only inside an event), and its first
-/// fire decision of an event drives the fire line, beside the predictor and
-/// the link's command as the [`FirePolicy`] says; the line is driven once
-/// per event whichever comes first.
+/// a latched [`Sensor`] beside the evaluator. What drives the fire line is
+/// core's [`FireLogic`] (the rule the link's software device and the host's
+/// mirror run too): the sensor fed only inside an event, the predictor and
+/// the link's command as the [`FirePolicy`] says, the line driven once per
+/// event whichever comes first, and held for [`FireSettings::hold_s`].
 pub struct Firmware<const N: usize, P> {
     ev: Evaluator<N>,
     sensor: Option<Sensor<Algorithm>>,
-    fire: FireControl<P>,
+    fire: FireLogic<FireControl<P>>,
     settings: FireSettings,
     counters: FirmwareCounters,
 }
@@ -81,11 +60,11 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
     /// Builds the evaluator from `config` and arms the fire line on `pin`.
     pub fn new(config: &Config<N>, pin: P, settings: FireSettings) -> Result<Self, ConfigError> {
         let ev = Evaluator::new(config)?;
-        let hold = hold_samples(settings.hold_s, config.sample_period_s);
+        let hold = FireLine::hold_steps(settings.hold_s, config.sample_period_s);
         Ok(Self {
             ev,
             sensor: None,
-            fire: FireControl::new(pin, hold),
+            fire: FireLogic::new(settings.policy, FireControl::new(pin, hold)),
             settings,
             counters: FirmwareCounters::default(),
         })
@@ -103,11 +82,13 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
             s.reset();
         }
         self.settings.policy = policy;
+        self.fire.set_policy(policy);
+        self.fire.clear_ignored();
         self.counters = FirmwareCounters::default();
         // The hold time is kept in seconds: recount it at the new rate.
-        let pin_hold = hold_samples(self.settings.hold_s, config.sample_period_s);
-        self.fire.set_hold(pin_hold);
-        self.fire.rearm();
+        let pin_hold = FireLine::hold_steps(self.settings.hold_s, config.sample_period_s);
+        self.fire.line_mut().set_hold(pin_hold);
+        self.fire.line_mut().rearm();
         Ok(())
     }
 
@@ -130,7 +111,8 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
             s.reset();
         }
         self.counters = FirmwareCounters::default();
-        self.fire.rearm();
+        self.fire.clear_ignored();
+        self.fire.line_mut().rearm();
     }
 
     /// Runs one dequeued sample: its gap first, then the sample.
@@ -180,39 +162,23 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
 
     #[inline]
     fn after(&mut self, out: StepOutcome, elapsed: u32) {
-        self.fire.tick(elapsed, out.event_ended);
-        // The sensor sees only in-event steps (`sensing_input`), so it is
-        // fed only then; outside an event it would only report its latch.
-        let sensed = match self.sensor.as_mut() {
-            Some(s) if self.ev.phase() == Phase::InEvent => s.update(&self.ev),
-            _ => false,
-        };
-        let predicted = self.settings.policy.on_predictor && self.ev.fire_required();
-        if (sensed || predicted) && self.fire.state() == FireState::Armed {
-            self.try_fire();
+        if self
+            .fire
+            .after(&mut self.ev, self.sensor.as_mut(), out, elapsed)
+        {
+            info!("fire at step {=u32}", self.ev.step_index());
         }
-    }
-
-    /// Once per event at most: out of line, off the per-sample path.
-    #[cold]
-    #[inline(never)]
-    fn try_fire(&mut self) -> bool {
-        if self.ev.phase() != Phase::InEvent || !self.fire.fire() {
-            return false;
-        }
-        self.ev.command_fire();
-        info!("fire at step {=u32}", self.ev.step_index());
-        true
     }
 
     /// The sensing algorithm's fire command (from the replay link): fires
     /// now if the policy allows commands, an event is on and the line is
     /// armed; otherwise counted as ignored.
     pub fn command_fire(&mut self) -> bool {
-        let fired = self.settings.policy.on_command && self.try_fire();
-        if !fired {
-            self.counters.fire_ignored = self.counters.fire_ignored.saturating_add(1);
+        let fired = self.fire.command(&mut self.ev);
+        if fired {
+            info!("fire at step {=u32}", self.ev.step_index());
         }
+        self.counters.fire_ignored = self.fire.commands_ignored();
         fired
     }
 
@@ -223,7 +189,7 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
 
     /// The fire line.
     pub fn fire_line(&self) -> &FireControl<P> {
-        &self.fire
+        self.fire.line()
     }
 
     /// The firmware's counters.
@@ -234,9 +200,9 @@ impl<const N: usize, P: OutputPin> Firmware<N, P> {
     /// The state as a link status (the link fills its own fields).
     pub fn status(&self) -> Status {
         let mut s = Status::from_evaluator(&self.ev);
-        s.fire_line_active = self.fire.active();
+        s.fire_line_active = self.fire.line().active();
         s.fired = self.ev.fire_step().is_some();
-        s.fire_pulses = self.fire.pulses();
+        s.fire_pulses = self.fire.line().pulses();
         s.fire_ignored = self.counters.fire_ignored;
         s.set_sensor(self.sensor.as_ref());
         s

@@ -122,3 +122,51 @@ fn configured_algorithm_drives_the_fire_line() {
         Err(SessionError::Refused(e)) if e.code == ErrorCode::AlgorithmRejected && e.detail == 1
     ));
 }
+
+/// The firmware and the link's software device (`EvaluatorApp`) apply one
+/// fire policy (core's `FireLogic`): for every policy, with and without an
+/// algorithm and a `Fire` command, their statuses are equal, the fire line's
+/// pulses, hold and ignored commands included (link counters aside).
+#[test]
+fn firmware_and_software_device_fire_alike() {
+    use rttf_core::sensing::{Algorithm, AlgorithmKind};
+    use rttf_link::EvaluatorApp;
+    let samples = spring_mass(14.0 * 0.447_04, 0.254, 1600);
+    let core = Config::<2>::new(1.0e-4).with_clearances(&[0.127, 0.1524]);
+    let mut fired = 0;
+    for (on_predictor, on_command) in [(true, true), (true, false), (false, true), (false, false)] {
+        for algorithm in [None, Some(Algorithm::new(AlgorithmKind::ALL[1]))] {
+            for fire_after in [None, Some(300)] {
+                let mut config =
+                    LinkConfig::from_config(&core)
+                        .unwrap()
+                        .with_fire_policy(FirePolicy {
+                            on_predictor,
+                            on_command,
+                        });
+                if let Some(a) = &algorithm {
+                    config = config.with_algorithm(a);
+                }
+                let options = ReplayOptions {
+                    block_len: 16,
+                    fire_after,
+                };
+                let log = LogPin::default();
+                let mut fw = HostSession::new(device(&log), SessionPolicy::default(), 9);
+                let mut sw = HostSession::new(
+                    Loopback::new(EvaluatorApp::<8>::new()),
+                    SessionPolicy::default(),
+                    9,
+                );
+                let mut a = fw.replay(&config, &samples, &options, |_, _| {}).unwrap();
+                let b = sw.replay(&config, &samples, &options, |_, _| {}).unwrap();
+                a.link = b.link;
+                let case = (on_predictor, on_command, algorithm.is_some(), fire_after);
+                assert_eq!(a, b, "{case:?}");
+                fired += usize::from(a.fired);
+            }
+        }
+    }
+    // The cases are not all "no fire".
+    assert!(fired >= 8, "{fired}");
+}

@@ -32,8 +32,10 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
-use rttf_core::sensing::{Algorithm, Param, ParamError, Sensor, Unit};
-use rttf_core::{Evaluator, Phase};
+use rttf_core::Evaluator;
+use rttf_core::sensing::{
+    Algorithm, DEFAULT_FIRE_HOLD_S, FireLine, FireLogic, Param, ParamError, Sensor, Unit,
+};
 use rttf_link::{
     FirePolicy, HostSession, IoTransport, LinkConfig, ReplayOptions, SampleDigest, SessionPolicy,
     Status, Transport,
@@ -71,14 +73,16 @@ pub struct HilOptions {
     pub block: usize,
     /// Pace the frames at the file's sample rate.
     pub realtime: bool,
-    /// Whether the device has a fire line driven by the reference
-    /// predictor when neither an algorithm nor `--fire-at` is under test
-    /// (the firmware; not the software device).
+    /// Whether the `Configure` asks the device to fire on the reference
+    /// predictor when neither an algorithm nor `--fire-at` is under test.
+    /// Every device obeys the flag (core's `FireLogic`); `replay --loopback`
+    /// asks the software device not to, so that its report is the
+    /// evaluator's alone.
     pub fires_on_predictor: bool,
 }
 
 impl Default for HilOptions {
-    /// Frames of 16, lockstep, the firmware's fire line.
+    /// Frames of 16, lockstep, firing on the predictor.
     fn default() -> Self {
         Self {
             block: 16,
@@ -208,24 +212,23 @@ impl<T: Transport> Transport for Paced<T> {
     }
 }
 
-/// The host's mirror of a device: the evaluator, the sensor and the
-/// firmware's fire logic over the samples the host sent, and the digest of
-/// those samples ([`SampleDigest`]), which a device's `Status` must equal.
-///
-/// It follows the firmware's fire line as long as a new event does not start
-/// within the line's 2 ms hold of a fire (the mirror does not hold the line).
+/// The host's mirror of a device: the evaluator, the sensor and the fire
+/// policy (core's [`FireLogic`], the very rule the firmware and the link's
+/// software device run, with the firmware's default hold,
+/// [`DEFAULT_FIRE_HOLD_S`]) over the samples the host sent, and the digest
+/// of those samples ([`SampleDigest`]), which a device's `Status` must equal.
 pub struct DeviceMirror {
     ev: Evaluator<REPLAY_CLEARANCES>,
     sensor: Option<Sensor<Algorithm>>,
-    on_predictor: bool,
+    fire: FireLogic,
     next_sample: u32,
     digest: SampleDigest,
 }
 
 impl DeviceMirror {
     /// The mirror of a device configured with `link` (its clearances, at
-    /// most [`REPLAY_CLEARANCES`], and its fire policy's predictor flag) and
-    /// running `algorithm`.
+    /// most [`REPLAY_CLEARANCES`], and its fire policy) and running
+    /// `algorithm`.
     pub fn new(link: &LinkConfig, algorithm: Option<&Algorithm>) -> anyhow::Result<Self> {
         if usize::from(link.clearance_count) > REPLAY_CLEARANCES {
             anyhow::bail!(
@@ -233,10 +236,11 @@ impl DeviceMirror {
             );
         }
         let core = link.to_config::<REPLAY_CLEARANCES>();
+        let hold = FireLine::hold_steps(DEFAULT_FIRE_HOLD_S, core.sample_period_s);
         Ok(Self {
             ev: Evaluator::new(&core).map_err(|e| anyhow::anyhow!("{e}"))?,
             sensor: algorithm.cloned().map(Sensor::new),
-            on_predictor: link.fire_policy.on_predictor,
+            fire: FireLogic::new(link.fire_policy, FireLine::new(hold)),
             next_sample: 0,
             digest: SampleDigest::new(),
         })
@@ -244,31 +248,33 @@ impl DeviceMirror {
 
     /// One sample, as the device applies it.
     pub fn step(&mut self, x: f32) {
-        self.ev.step(x);
+        let out = self.ev.step(x);
         self.digest.push(self.next_sample, x);
         self.next_sample = self.next_sample.saturating_add(1);
-        self.sense();
+        self.fire.after(&mut self.ev, self.sensor.as_mut(), out, 1);
     }
 
     /// A gap of `missing` samples (a `Samples` frame that skips ahead).
     pub fn gap(&mut self, missing: u32) {
         if missing > 0 {
-            self.ev.report_gap(missing);
+            let out = self.ev.report_gap(missing);
             self.next_sample = self.next_sample.saturating_add(missing);
-            self.sense();
+            self.fire
+                .after(&mut self.ev, self.sensor.as_mut(), out, missing);
         }
     }
 
-    /// The `Fire` command.
+    /// The `Fire` command, as the device's policy takes it.
     pub fn fire(&mut self) {
-        if self.ev.phase() == Phase::InEvent {
-            self.ev.command_fire();
-        }
+        self.fire.command(&mut self.ev);
     }
 
-    /// `Reset`: the evaluator and the sensor start over, sample index 0.
+    /// `Reset`: the evaluator and the sensor start over, the line re-arms,
+    /// sample index 0.
     pub fn reset(&mut self) {
         self.ev.reset();
+        self.fire.clear_ignored();
+        self.fire.line_mut().rearm();
         if let Some(s) = self.sensor.as_mut() {
             s.reset();
         }
@@ -279,20 +285,6 @@ impl DeviceMirror {
     /// The sample index the device should expect next.
     pub fn next_sample(&self) -> u32 {
         self.next_sample
-    }
-
-    fn sense(&mut self) {
-        let in_event = self.ev.phase() == Phase::InEvent;
-        // Fed only inside an event, as the firmware does.
-        let sensed = match self.sensor.as_mut() {
-            Some(s) if in_event => s.update(&self.ev),
-            _ => false,
-        };
-        let predicted = self.on_predictor && self.ev.fire_required();
-        // The firmware's fire line: the first decision of an event, once.
-        if (sensed || predicted) && in_event && self.ev.fire_step().is_none() {
-            self.ev.command_fire();
-        }
     }
 
     /// What the device's status should say (the link's counters and the
@@ -329,9 +321,9 @@ where
 {
     let samples = prepared.stream();
     let period = prepared.pulse.sample_period_s;
-    // The firmware drives its fire line on the predictor's flag unless an
-    // algorithm or the `--fire-at` command is under test; the software
-    // device has no fire line.
+    // The device drives its fire line on the predictor's flag unless an
+    // algorithm or the `--fire-at` command is under test (or the caller
+    // asks it not to).
     let on_predictor =
         options.fires_on_predictor && prepared.fire_step.is_none() && algorithm.is_none();
     let mut link = LinkConfig::from_config(&prepared.config)
@@ -530,4 +522,75 @@ pub fn replay_loopback(prepared: &Prepared, algorithm: &Algorithm) -> anyhow::Re
         agree: report.agree,
         report,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    //! The mirror and the link's software device run one fire rule (core's
+    //! `FireLogic`): with the predictor in the policy both fire at the step
+    //! the core alone flags, and agree after every frame.
+
+    use super::*;
+    use rttf_core::Config;
+    use rttf_link::{EvaluatorApp, Loopback};
+
+    fn replay(policy: FirePolicy, algorithm: Option<&Algorithm>) -> (Status, DeviceMirror, bool) {
+        let samples = vec![-20.0_f32; 800]; // 20 g, 80 ms at 10 kHz
+        let mut link = LinkConfig::from_config(&Config::<2>::new(1.0e-4))
+            .expect("carried")
+            .with_fire_policy(policy);
+        if let Some(a) = algorithm {
+            link = link.with_algorithm(a);
+        }
+        let mut mirror = DeviceMirror::new(&link, algorithm).expect("mirror");
+        let app = EvaluatorApp::<REPLAY_CLEARANCES>::new();
+        let mut session = HostSession::new(Loopback::new(app), SessionPolicy::default(), 3);
+        let (mut applied, mut agree) = (0usize, true);
+        let last = session
+            .replay(&link, &samples, &ReplayOptions::default(), |_, status| {
+                for &x in &samples[applied..status.next_sample as usize] {
+                    mirror.step(x);
+                }
+                applied = status.next_sample as usize;
+                agree &= mirror.agrees(status);
+            })
+            .expect("replay");
+        (last, mirror, agree)
+    }
+
+    fn predictor_step() -> u32 {
+        let mut ev = Evaluator::new(&Config::<1>::new(1.0e-4)).expect("config");
+        for _ in 0..800 {
+            ev.step(-20.0);
+        }
+        ev.clearance(0)
+            .and_then(|c| c.fire_required_step)
+            .expect("flags")
+    }
+
+    #[test]
+    fn mirror_and_software_device_fire_on_the_predictor_alike() {
+        let (device, mirror, agree) = replay(FirePolicy::default(), None);
+        assert!(agree);
+        assert_eq!(device.fire_step, Some(predictor_step()));
+        assert_eq!(mirror.status().fire_step, device.fire_step);
+        assert_eq!(device.fire_pulses, 1);
+    }
+
+    #[test]
+    fn mirror_and_software_device_leave_the_predictor_out_alike() {
+        let policy = FirePolicy {
+            on_predictor: false,
+            on_command: true,
+        };
+        let (device, mirror, agree) = replay(policy, None);
+        assert!(agree);
+        assert_eq!(device.fire_step, None);
+        assert_eq!(mirror.status().fire_step, None);
+        // With an algorithm: its step (dv = 1.0 m/s at 20 g: step 51).
+        let a: Algorithm = "window:window=0.01,threshold=1.0".parse().expect("spec");
+        let (device, _, agree) = replay(policy, Some(&a));
+        assert!(agree);
+        assert_eq!(device.fire_step, Some(51));
+    }
 }

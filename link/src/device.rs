@@ -13,8 +13,8 @@
 //! }
 //! ```
 
-use rttf_core::sensing::{Algorithm, Sensor};
-use rttf_core::{ConfigError, Evaluator, Phase};
+use rttf_core::sensing::{Algorithm, DEFAULT_FIRE_HOLD_S, FireLine, FireLogic, Sensor};
+use rttf_core::{ConfigError, Evaluator};
 
 use crate::digest::SampleDigest;
 use crate::frame::{FrameDecoder, MAX_WIRE_LEN};
@@ -334,16 +334,25 @@ impl DeviceLink {
     }
 }
 
-/// The reference device application: an evaluator and, when the
-/// `Configure` names one, a fire algorithm (`Sensor<Algorithm>`, updated
-/// after every step and gap), and nothing else. There is no fire line: the
-/// algorithm's first fire in an event and a `Fire` command are recorded
-/// with [`Evaluator::command_fire`] (the first one counts). Run it behind a
-/// [`crate::Loopback`] to replay without hardware.
+/// The reference device application: an evaluator, and, when the
+/// `Configure` names one, a fire algorithm (`Sensor<Algorithm>`), with the
+/// fire policy the `Configure` carries applied by core's [`FireLogic`],
+/// the very rule the firmware and the host's mirror run.
+///
+/// **It applies the reference predictor** when the policy says
+/// `on_predictor`, as the firmware does: the policy is part of the
+/// protocol, so a device that ignored the flag would answer the same
+/// `Configure` differently from the firmware, and a replay to it would
+/// prove nothing about the firmware's fire step. The fire line is virtual
+/// (no pin): it is held for [`DEFAULT_FIRE_HOLD_S`] at the configured
+/// sample rate, the firmware's default, and the `Status` reports its
+/// pulses, whether it is held and the commands ignored, as the firmware's
+/// does. Run it behind a [`crate::Loopback`] to replay without hardware.
 #[derive(Clone, Debug, Default)]
 pub struct EvaluatorApp<const N: usize> {
     ev: Option<Evaluator<N>>,
     sensor: Option<Sensor<Algorithm>>,
+    fire: Option<FireLogic>,
 }
 
 impl<const N: usize> EvaluatorApp<N> {
@@ -352,6 +361,7 @@ impl<const N: usize> EvaluatorApp<N> {
         Self {
             ev: None,
             sensor: None,
+            fire: None,
         }
     }
 
@@ -365,15 +375,26 @@ impl<const N: usize> EvaluatorApp<N> {
         self.sensor.as_ref()
     }
 
-    fn sense(ev: &mut Evaluator<N>, sensor: Option<&mut Sensor<Algorithm>>) {
-        // As the firmware: the sensor is fed only inside an event, and its
-        // decision fires once (the evaluator keeps the first fire step).
-        if let Some(sensor) = sensor
-            && ev.phase() == Phase::InEvent
-            && sensor.update(ev)
-            && ev.fire_step().is_none()
-        {
-            ev.command_fire();
+    /// The fire policy applied and its line, once configured.
+    pub fn fire_logic(&self) -> Option<&FireLogic> {
+        self.fire.as_ref()
+    }
+
+    /// The evaluator, the fire logic and the sensor, once configured.
+    #[allow(clippy::type_complexity)]
+    fn parts(
+        &mut self,
+    ) -> Result<
+        (
+            &mut Evaluator<N>,
+            &mut FireLogic,
+            Option<&mut Sensor<Algorithm>>,
+        ),
+        Refusal,
+    > {
+        match (self.ev.as_mut(), self.fire.as_mut()) {
+            (Some(ev), Some(fire)) => Ok((ev, fire, self.sensor.as_mut())),
+            _ => Err(Refusal::NOT_CONFIGURED),
         }
     }
 }
@@ -382,50 +403,58 @@ impl<const N: usize> Application for EvaluatorApp<N> {
     fn configure(&mut self, config: &LinkConfig) -> Result<(), Refusal> {
         self.ev = None;
         self.sensor = None;
-        let ev = Evaluator::new(&config.to_config::<N>()).map_err(Refusal::config_rejected)?;
+        self.fire = None;
+        let core = config.to_config::<N>();
+        let ev = Evaluator::new(&core).map_err(Refusal::config_rejected)?;
         self.sensor = Refusal::algorithm_of(config)?.map(Sensor::new);
+        let hold = FireLine::hold_steps(DEFAULT_FIRE_HOLD_S, core.sample_period_s);
+        self.fire = Some(FireLogic::new(config.fire_policy, FireLine::new(hold)));
         self.ev = Some(ev);
         Ok(())
     }
 
     fn samples(&mut self, missing_before: u32, samples: &[f32]) -> Result<(), Refusal> {
-        let ev = self.ev.as_mut().ok_or(Refusal::NOT_CONFIGURED)?;
+        let (ev, fire, mut sensor) = self.parts()?;
         if missing_before > 0 {
-            ev.report_gap(missing_before);
-            Self::sense(ev, self.sensor.as_mut());
+            let out = ev.report_gap(missing_before);
+            fire.after(ev, sensor.as_deref_mut(), out, missing_before);
         }
         for &x in samples {
-            ev.step(x);
-            Self::sense(ev, self.sensor.as_mut());
+            let out = ev.step(x);
+            fire.after(ev, sensor.as_deref_mut(), out, 1);
         }
         Ok(())
     }
 
     fn fire(&mut self) -> Result<(), Refusal> {
-        self.ev
-            .as_mut()
-            .ok_or(Refusal::NOT_CONFIGURED)?
-            .command_fire();
+        let (ev, fire, _) = self.parts()?;
+        fire.command(ev);
         Ok(())
     }
 
     fn reset(&mut self) -> Result<(), Refusal> {
-        self.ev.as_mut().ok_or(Refusal::NOT_CONFIGURED)?.reset();
-        if let Some(s) = self.sensor.as_mut() {
+        let (ev, fire, sensor) = self.parts()?;
+        ev.reset();
+        fire.clear_ignored();
+        fire.line_mut().rearm();
+        if let Some(s) = sensor {
             s.reset();
         }
         Ok(())
     }
 
     fn status(&self) -> Status {
-        match &self.ev {
-            Some(ev) => {
+        match (&self.ev, &self.fire) {
+            (Some(ev), Some(fire)) => {
                 let mut s = Status::from_evaluator(ev);
                 s.fired = ev.fire_step().is_some();
+                s.fire_line_active = fire.line().is_high();
+                s.fire_pulses = fire.line().pulses();
+                s.fire_ignored = fire.commands_ignored();
                 s.set_sensor(self.sensor.as_ref());
                 s
             }
-            None => Status {
+            _ => Status {
                 phase: LinkPhase::NotConfigured,
                 ..Status::default()
             },

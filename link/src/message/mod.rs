@@ -4,6 +4,7 @@
 //! `Configure` carries (`config.rs`: [`LinkConfig`], the mirror of core's
 //! [`rttf_core::Config`], and [`LinkAlgorithm`]).
 
+pub use rttf_core::sensing::FirePolicy;
 use rttf_core::sensing::{Algorithm, AlgorithmKind};
 use rttf_core::{ConfigError, Evaluator, FaultCounters, Phase};
 
@@ -112,24 +113,6 @@ impl core::fmt::Display for MessageError {
 }
 
 impl core::error::Error for MessageError {}
-
-/// Which decisions drive the device's fire line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct FirePolicy {
-    /// Fire when the reference predictor requires fire.
-    pub on_predictor: bool,
-    /// Fire on a `Fire` command from the host.
-    pub on_command: bool,
-}
-
-impl Default for FirePolicy {
-    fn default() -> Self {
-        Self {
-            on_predictor: true,
-            on_command: true,
-        }
-    }
-}
 
 /// One to [`MAX_SAMPLES_PER_FRAME`] consecutive samples (`Samples`).
 #[derive(Clone, Copy, Debug)]
