@@ -10,6 +10,12 @@ use crate::units::G0_F32;
 pub const MIN_SAMPLE_RATE_HZ: f32 = 1_000.0;
 /// Highest accepted sample rate, Hz.
 pub const MAX_SAMPLE_RATE_HZ: f32 = 100_000.0;
+/// Most clearances an evaluator holds (its capacity `N`): 8, one bit each
+/// in the `u8` masks of [`crate::StepOutcome`] and
+/// [`crate::Evaluator::reached_mask`]. The one definition; narrower limits
+/// (the C interface's 4, a replay's 2) are defined from it where they are
+/// needed, with their reasons.
+pub const MAX_CLEARANCES: usize = 8;
 /// Default clearance (free travel to the deployed bag): 5 in = 127 mm.
 pub const DEFAULT_CLEARANCE_M: f32 = 0.127;
 /// Default bag inflation time: 30 ms.
@@ -116,12 +122,20 @@ impl ConfigError {
     }
 }
 
-impl core::fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        let s = match self {
+impl ConfigError {
+    /// What is wrong, in words: the one text of each error, which
+    /// [`Display`](core::fmt::Display) writes and the C interface's
+    /// `rttf_status_message` returns (a `const fn`, so that a C library can
+    /// hold the texts as static NUL-terminated strings).
+    pub const fn message(self) -> &'static str {
+        match self {
             ConfigError::SamplePeriod => "sample period must be 10 us to 1 ms (100 kHz to 1 kHz)",
-            ConfigError::Clearance => "each clearance must be finite, positive and at most 10 m",
-            ConfigError::TooManyClearances => "more clearances than the evaluator can hold",
+            ConfigError::Clearance => {
+                "at least one clearance, each finite, positive and at most 10 m"
+            }
+            ConfigError::TooManyClearances => {
+                "more clearances than the evaluator's capacity (at most 8 for any evaluator)"
+            }
             ConfigError::InflationTime => "inflation time must be 0 to 1 s",
             ConfigError::FullScale => "sensor full scale must be positive",
             ConfigError::ImpactSpeed => "impact speed must be 0 to 100 m/s",
@@ -130,8 +144,13 @@ impl core::fmt::Display for ConfigError {
                 "debounce must be 0 to 0.5 s, end-quiet time and maximum event length 0 to 60 s, in order"
             }
             ConfigError::FireGate => "fire gate velocity change must be finite and non-negative",
-        };
-        f.write_str(s)
+        }
+    }
+}
+
+impl core::fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.message())
     }
 }
 
@@ -229,8 +248,77 @@ impl<const N: usize> Config<N> {
     pub fn with_clearances(mut self, clearances_m: &[f32]) -> Self {
         let n = clearances_m.len().min(N);
         self.clearances_m[..n].copy_from_slice(&clearances_m[..n]);
-        self.clearance_count = if clearances_m.len() > N { N + 1 } else { n };
+        self.with_clearance_count(clearances_m.len())
+    }
+
+    /// Sets how many of `clearances_m` are in use. A count over `N` is
+    /// kept as `N + 1`, which [`Config::validate`] reports as
+    /// [`ConfigError::TooManyClearances`] (and 0 as
+    /// [`ConfigError::Clearance`]): the count is checked there, once.
+    #[must_use]
+    pub const fn with_clearance_count(mut self, count: usize) -> Self {
+        self.clearance_count = if count > N { N + 1 } else { count };
         self
+    }
+
+    /// The same configuration for an evaluator of capacity `M`: every
+    /// field, the clearances in use copied. A count that does not fit
+    /// `min(N, M)` becomes `M + 1`, so validation reports it as too many.
+    ///
+    /// This is the one conversion between capacities (the replay link's
+    /// `LinkConfig` carries a `Config<MAX_CLEARANCES>` through it). It
+    /// names every field with no `..`: a new field does not compile here
+    /// until it is carried, and the wire codec and the C conversion, which
+    /// build a `Config` field by field, do not compile either.
+    ///
+    /// ```
+    /// use rttf_core::{Config, ConfigError};
+    /// let wide = Config::<8>::new(1.0e-4).with_clearances(&[0.127, 0.2, 0.3]);
+    /// assert_eq!(wide.resized::<4>().clearances(), &[0.127, 0.2, 0.3]);
+    /// assert_eq!(wide.resized::<2>().validate(), Err(ConfigError::TooManyClearances));
+    /// ```
+    #[must_use]
+    pub fn resized<const M: usize>(&self) -> Config<M> {
+        let Config {
+            sample_period_s,
+            unit,
+            sign,
+            clearances_m: _,
+            clearance_count,
+            inflation_s,
+            full_scale,
+            impact_speed_mps,
+            origin,
+            event_threshold_mps2,
+            debounce_s,
+            end_quiet_s,
+            max_event_s,
+            fire_gate_mps,
+        } = *self;
+        let mut clearances_m = [0.0; M];
+        for (d, s) in clearances_m.iter_mut().zip(self.clearances()) {
+            *d = *s;
+        }
+        Config {
+            sample_period_s,
+            unit,
+            sign,
+            clearances_m,
+            clearance_count: if clearance_count > N.min(M) {
+                M + 1
+            } else {
+                clearance_count
+            },
+            inflation_s,
+            full_scale,
+            impact_speed_mps,
+            origin,
+            event_threshold_mps2,
+            debounce_s,
+            end_quiet_s,
+            max_event_s,
+            fire_gate_mps,
+        }
     }
 
     /// Sets the input unit.
@@ -358,5 +446,44 @@ impl<const N: usize> Config<N> {
             SignConvention::SaeJ211 => -unit,
             SignConvention::DecelerationPositive => unit,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_capacity_text_states_max_clearances() {
+        let text = ConfigError::TooManyClearances.to_string();
+        assert!(
+            text.contains(&format!("at most {MAX_CLEARANCES}")),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn the_clearance_count_is_checked_by_validate() {
+        let c = Config::<2>::new(1.0e-4);
+        assert_eq!(
+            c.with_clearance_count(0).validate(),
+            Err(ConfigError::Clearance)
+        );
+        assert_eq!(c.with_clearance_count(3).clearance_count, 3);
+        assert_eq!(
+            c.with_clearance_count(usize::MAX).validate(),
+            Err(ConfigError::TooManyClearances)
+        );
+        // Through a narrower capacity and back: too many stays too many.
+        let three = Config::<4>::new(1.0e-4).with_clearances(&[0.1, 0.2, 0.3]);
+        let narrow = three.resized::<2>();
+        assert_eq!(narrow.validate(), Err(ConfigError::TooManyClearances));
+        assert_eq!(
+            narrow.resized::<8>().validate(),
+            Err(ConfigError::TooManyClearances)
+        );
+        // Every other field survives.
+        let back = three.resized::<8>().resized::<4>();
+        assert_eq!(back, three);
     }
 }

@@ -189,7 +189,10 @@ fn steps(duration_s: f32, period_s: f32) -> u32 {
 }
 
 impl<const N: usize> Evaluator<N> {
-    const CAPACITY_OK: () = assert!(N >= 1 && N <= 8, "an evaluator holds 1 to 8 clearances");
+    const CAPACITY_OK: () = assert!(
+        N >= 1 && N <= crate::config::MAX_CLEARANCES,
+        "an evaluator holds 1 to MAX_CLEARANCES (8) clearances"
+    );
 
     /// Validates `config` and builds an evaluator waiting for its first sample.
     ///

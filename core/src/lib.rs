@@ -62,7 +62,7 @@ pub mod solve;
 pub mod summary;
 pub mod units;
 
-pub use config::{AccelUnit, Config, ConfigError, SignConvention, TimeOrigin};
+pub use config::{AccelUnit, Config, ConfigError, MAX_CLEARANCES, SignConvention, TimeOrigin};
 pub use evaluator::{ClearanceResult, Evaluator, Phase, StepOutcome};
 pub use faults::{FaultCounters, SampleFault};
 pub use kinematics::Kinematics;

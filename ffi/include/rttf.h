@@ -34,7 +34,11 @@
 #include <stdint.h>
 
 /**
- * Clearances one evaluator can hold.
+ * Clearances one evaluator can hold: 4, fewer than core's
+ * `MAX_CLEARANCES` (8; checked at compile time) so that a C evaluator fits
+ * `RTTF_EVALUATOR_SIZE` (256 bytes) and a status its fixed arrays; an
+ * ECU has a full-size bag and a face bag, a few more for a sled. (A
+ * literal, for the header's `#define`.)
  */
 #define RTTF_MAX_CLEARANCES 4
 

@@ -32,8 +32,14 @@ impl From<ConfigError> for rttf_status {
 
 /// The C default configuration: `rttf-core`'s defaults for `rate_hz`.
 pub(crate) fn default_config(rate_hz: f32) -> rttf_config {
-    // Every core field by name, no `..`: a new one does not compile here
-    // until the C struct carries it.
+    c_config(&CoreConfig::from_rate_hz(rate_hz))
+}
+
+/// Core's configuration as C's: the one conversion to the C struct. Every
+/// core field by name, no `..` (and in [`core_config`], the way back, a
+/// struct literal with no `..`): a new core field does not compile in
+/// either until the C struct carries it.
+pub(crate) fn c_config(config: &CoreConfig) -> rttf_config {
     let CoreConfig {
         sample_period_s,
         unit,
@@ -49,7 +55,7 @@ pub(crate) fn default_config(rate_hz: f32) -> rttf_config {
         end_quiet_s,
         max_event_s,
         fire_gate_mps,
-    } = CoreConfig::from_rate_hz(rate_hz);
+    } = *config;
     rttf_config {
         sample_period_s,
         unit: match unit {
@@ -101,17 +107,23 @@ pub(crate) fn core_config(c: &rttf_config) -> Result<CoreConfig, rttf_status> {
         1 => Some(c.impact_speed_mps),
         _ => return Err(rttf_status::RTTF_E_IMPACT_SPEED),
     };
-    // The clearances as the builder records them; every other field by
-    // name, with no `..`: a new core field does not compile here.
+    // Every field by name, with no `..`: a new core field does not compile
+    // here. The count is core's to check (`with_clearance_count`, then
+    // `validate`); the entries past it are not carried.
     let count = c.clearance_count as usize;
-    let with = CoreConfig::new(c.sample_period_s)
-        .with_clearances(&c.clearances_m[..count.min(RTTF_MAX_CLEARANCES)]);
-    let mut config = CoreConfig {
+    let mut clearances_m = [0.0; RTTF_MAX_CLEARANCES];
+    for (d, s) in clearances_m
+        .iter_mut()
+        .zip(c.clearances_m.iter().take(count))
+    {
+        *d = *s;
+    }
+    let config = CoreConfig {
         sample_period_s: c.sample_period_s,
         unit,
         sign,
-        clearances_m: with.clearances_m,
-        clearance_count: with.clearance_count,
+        clearances_m,
+        clearance_count: 0,
         inflation_s: c.inflation_s,
         full_scale: c.full_scale,
         impact_speed_mps,
@@ -121,12 +133,8 @@ pub(crate) fn core_config(c: &rttf_config) -> Result<CoreConfig, rttf_status> {
         end_quiet_s: c.end_quiet_s,
         max_event_s: c.max_event_s,
         fire_gate_mps: c.fire_gate_mps,
-    };
-    if count > RTTF_MAX_CLEARANCES {
-        // What `with_clearances` records for a longer list: validation then
-        // reports too many clearances, after the sample period.
-        config.clearance_count = RTTF_MAX_CLEARANCES + 1;
     }
+    .with_clearance_count(count);
     config.validate()?;
     Ok(config)
 }

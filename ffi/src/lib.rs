@@ -47,7 +47,11 @@ pub use types::*;
 
 use core::mem::{align_of, size_of};
 
-/// Clearances one evaluator can hold.
+/// Clearances one evaluator can hold: 4, fewer than core's
+/// `MAX_CLEARANCES` (8; checked at compile time) so that a C evaluator fits
+/// `RTTF_EVALUATOR_SIZE` (256 bytes) and a status its fixed arrays; an
+/// ECU has a full-size bag and a face bag, a few more for a sled. (A
+/// literal, for the header's `#define`.)
 pub const RTTF_MAX_CLEARANCES: usize = 4;
 
 /// Bytes to reserve for one evaluator (see `rttf_evaluator_storage`).
@@ -145,7 +149,7 @@ const _: () = assert!(size_of::<rttf_evaluator_storage>() == RTTF_EVALUATOR_SIZE
 const _: () = assert!(align_of::<rttf_evaluator_storage>() == RTTF_EVALUATOR_ALIGN);
 const _: () = assert!(RTTF_DEFAULT_CLEARANCE_M == rttf_core::config::DEFAULT_CLEARANCE_M);
 const _: () = assert!(RTTF_DEFAULT_INFLATION_S == rttf_core::config::DEFAULT_INFLATION_S);
-const _: () = assert!(RTTF_MAX_CLEARANCES <= 8);
+const _: () = assert!(RTTF_MAX_CLEARANCES <= rttf_core::MAX_CLEARANCES);
 const _: () = assert!(size_of::<rttf_sensor>() <= RTTF_SENSOR_SIZE);
 const _: () = assert!(align_of::<rttf_sensor>() <= RTTF_SENSOR_ALIGN);
 const _: () = assert!(size_of::<rttf_sensor_storage>() == RTTF_SENSOR_SIZE);

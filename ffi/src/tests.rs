@@ -893,3 +893,14 @@ fn impact_model_errors() {
         S::RTTF_E_RANGE
     );
 }
+
+/// The C texts of the configuration errors are core's `Display`, one each.
+#[test]
+fn config_error_texts_are_cores() {
+    for e in rttf_core::ConfigError::ALL {
+        let status = rttf_status::from(e);
+        let p = rttf_status_message(status as i32);
+        let s = unsafe { core::ffi::CStr::from_ptr(p) };
+        assert_eq!(s.to_str().unwrap(), e.to_string(), "{e:?}");
+    }
+}

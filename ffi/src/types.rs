@@ -297,6 +297,50 @@ pub struct rttf_evaluator_status {
     pub clearances: [rttf_clearance; RTTF_MAX_CLEARANCES],
 }
 
+/// Longest configuration error text, with its NUL (checked at compile time).
+const CONFIG_TEXT_LEN: usize = 128;
+
+/// `text` as a NUL-terminated C string in a fixed array (compile time: a
+/// text too long or holding a NUL does not compile).
+const fn c_text(text: &str) -> [u8; CONFIG_TEXT_LEN] {
+    let bytes = text.as_bytes();
+    assert!(
+        bytes.len() < CONFIG_TEXT_LEN,
+        "a config error text is too long"
+    );
+    let mut out = [0u8; CONFIG_TEXT_LEN];
+    let mut i = 0;
+    while i < bytes.len() {
+        assert!(bytes[i] != 0, "a config error text holds a NUL");
+        out[i] = bytes[i];
+        i += 1;
+    }
+    out
+}
+
+/// Core's texts of every `ConfigError`, by code, as C strings: the one
+/// table of configuration error texts is core's
+/// ([`rttf_core::ConfigError::message`]).
+static CONFIG_TEXTS: [[u8; CONFIG_TEXT_LEN]; rttf_core::ConfigError::ALL.len()] = {
+    let mut t = [[0u8; CONFIG_TEXT_LEN]; rttf_core::ConfigError::ALL.len()];
+    let mut i = 0;
+    while i < t.len() {
+        t[i] = c_text(rttf_core::ConfigError::ALL[i].message());
+        i += 1;
+    }
+    t
+};
+
+/// Core's text of the configuration error a status stands for (the
+/// mapping is the one `From<ConfigError> for rttf_status`).
+fn config_error_text(status: rttf_status) -> Option<&'static core::ffi::CStr> {
+    let (i, _) = rttf_core::ConfigError::ALL
+        .iter()
+        .enumerate()
+        .find(|(_, e)| rttf_status::from(**e) == status)?;
+    core::ffi::CStr::from_bytes_until_nul(CONFIG_TEXTS.get(i)?).ok()
+}
+
 /// The description of a status code, for `rttf_status_message`.
 pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
     use rttf_status as S;
@@ -334,6 +378,10 @@ pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
     let Some(code) = CODES.into_iter().find(|c| *c as i32 == status) else {
         return c"unknown status code";
     };
+    // A configuration error's text is core's (`ConfigError::message`).
+    if let Some(text) = config_error_text(code) {
+        return text;
+    }
     match code {
         S::RTTF_OK => c"ok",
         S::RTTF_W_NON_FINITE => c"warning: non-finite sample held and counted",
@@ -347,17 +395,6 @@ pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
         S::RTTF_E_UNIT => c"unknown sample unit",
         S::RTTF_E_SIGN => c"unknown sign convention",
         S::RTTF_E_ORIGIN => c"unknown time origin",
-        S::RTTF_E_SAMPLE_PERIOD => c"sample period must be 10 us to 1 ms (100 kHz to 1 kHz)",
-        S::RTTF_E_CLEARANCE => c"each clearance must be finite, positive and at most 10 m",
-        S::RTTF_E_TOO_MANY_CLEARANCES => c"more clearances than RTTF_MAX_CLEARANCES",
-        S::RTTF_E_INFLATION_TIME => c"inflation time must be 0 to 1 s",
-        S::RTTF_E_FULL_SCALE => c"sensor full scale must be positive",
-        S::RTTF_E_IMPACT_SPEED => c"impact speed must be 0 to 100 m/s, has_impact_speed 0 or 1",
-        S::RTTF_E_EVENT_THRESHOLD => c"event threshold must be finite and positive",
-        S::RTTF_E_EVENT_TIMING => {
-            c"debounce must be 0 to 0.5 s, end-quiet time and maximum event length 0 to 60 s, in order"
-        }
-        S::RTTF_E_FIRE_GATE => c"fire gate velocity change must be finite and non-negative",
         S::RTTF_E_MODEL_KIND => c"unknown closed-form model kind",
         S::RTTF_E_MODEL_SPEED => c"model speed must be finite, 1e-6 to 1e3 m/s",
         S::RTTF_E_MODEL_CRUSH => c"model crush must be finite, 1e-6 to 1e3 m",
@@ -367,9 +404,17 @@ pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
         S::RTTF_E_ALGORITHM_PARAM => {
             c"no such fire algorithm parameter, or a parameter count other than 0 or the table's"
         }
-        S::RTTF_E_ALGORITHM_RANGE => {
-            c"fire algorithm parameter not finite or outside its range"
-        }
+        S::RTTF_E_ALGORITHM_RANGE => c"fire algorithm parameter not finite or outside its range",
+        // Answered above, from core's texts.
+        S::RTTF_E_SAMPLE_PERIOD
+        | S::RTTF_E_CLEARANCE
+        | S::RTTF_E_TOO_MANY_CLEARANCES
+        | S::RTTF_E_INFLATION_TIME
+        | S::RTTF_E_FULL_SCALE
+        | S::RTTF_E_IMPACT_SPEED
+        | S::RTTF_E_EVENT_THRESHOLD
+        | S::RTTF_E_EVENT_TIMING
+        | S::RTTF_E_FIRE_GATE => c"configuration rejected",
     }
 }
 

@@ -62,10 +62,8 @@ fn replay_matches_the_core_and_fires_on_command() {
     assert_eq!(got.link.faults(), 0);
     assert_eq!(got.next_sample as usize, samples.len());
     // A rejected configuration is reported with the core's reason.
-    let bad = LinkConfig {
-        sample_period_s: 1.0,
-        ..config
-    };
+    let mut bad = config;
+    bad.core.sample_period_s = 1.0;
     assert!(matches!(
         session.configure(&bad),
         Err(SessionError::Refused(e)) if e.code == ErrorCode::ConfigRejected

@@ -10,13 +10,13 @@ use serde::Serialize;
 
 use rttf_core::models::{Esw, PulseModel, SpringMass};
 use rttf_core::summary::{ImpactSpeed, PulseSummary, summarize_signed};
-use rttf_core::{AccelUnit, Config, Evaluator, FaultCounters, SignConvention};
+use rttf_core::{AccelUnit, Config, ConfigError, Evaluator, FaultCounters, SignConvention};
 
 use crate::filter::{CfcFilter, filter_pulse};
 use crate::pulse::{BiasRemoval, RecordedPulse};
 
-/// Most clearances evaluated in one pass.
-pub const MAX_CLEARANCES: usize = 8;
+/// Most clearances evaluated in one pass: all an evaluator holds (core's).
+pub use rttf_core::MAX_CLEARANCES;
 
 /// How a file is evaluated: the options `evaluate`, `batch`, `check` and
 /// `replay` share.
@@ -357,15 +357,6 @@ impl Prepared {
 pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepared, EvalError> {
     let file = pulse.source.display().to_string();
     let mut warnings = std::mem::take(&mut pulse.warnings);
-    if options.clearances_m.is_empty() || options.clearances_m.len() > MAX_CLEARANCES {
-        return Err(config_error(
-            &file,
-            format!(
-                "1 to {MAX_CLEARANCES} clearances, not {}",
-                options.clearances_m.len()
-            ),
-        ));
-    }
     if options.remove_bias {
         match pulse.remove_bias_pre_trigger() {
             BiasRemoval::Removed { bias_mps2, samples } => warnings.push(format!(
@@ -426,9 +417,16 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     if v0 > 0.0 {
         config = config.with_impact_speed(v0 as f32);
     }
-    config
-        .validate()
-        .map_err(|e| config_error(&file, e.to_string()))?;
+    // The clearance count is checked here, by core, with every other field.
+    config.validate().map_err(|e| {
+        let what = match e {
+            ConfigError::Clearance | ConfigError::TooManyClearances => {
+                format!("{e}; {} given", options.clearances_m.len())
+            }
+            _ => e.to_string(),
+        };
+        config_error(&file, what)
+    })?;
     let fire_step = options
         .fire_at_s
         .map(|t| (t / period - 1e-9).ceil().max(0.0) as usize);

@@ -32,10 +32,10 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
-use rttf_core::Evaluator;
 use rttf_core::sensing::{
     Algorithm, DEFAULT_FIRE_HOLD_S, FireLine, FireLogic, Param, ParamError, Sensor, Unit,
 };
+use rttf_core::{ConfigError, Evaluator};
 use rttf_link::{
     FirePolicy, HostSession, IoTransport, LinkConfig, ReplayOptions, SampleDigest, SessionPolicy,
     Status, Transport,
@@ -45,9 +45,11 @@ use serde::Serialize;
 use crate::evaluate::Prepared;
 use crate::quantity::{Duration as Dur, Length, Speed};
 
-/// Clearances a replay carries: what the board firmware's self-test holds
-/// (the replay firmware holds the link's 8).
+/// Clearances a replay carries: 2, what the board firmware's self-test
+/// holds (the replay firmware holds all of core's [`rttf_core::MAX_CLEARANCES`]),
+/// so that one replay runs on either board binary.
 pub const REPLAY_CLEARANCES: usize = 2;
+const _: () = assert!(REPLAY_CLEARANCES <= rttf_core::MAX_CLEARANCES);
 
 /// A fire algorithm from `NAME[:k=v,...]` with units on the values, as
 /// everywhere on the command line (`window:window=10ms,threshold=1.5m/s`);
@@ -230,15 +232,18 @@ impl DeviceMirror {
     /// most [`REPLAY_CLEARANCES`], and its fire policy) and running
     /// `algorithm`.
     pub fn new(link: &LinkConfig, algorithm: Option<&Algorithm>) -> anyhow::Result<Self> {
-        if usize::from(link.clearance_count) > REPLAY_CLEARANCES {
-            anyhow::bail!(
-                "replay carries at most {REPLAY_CLEARANCES} clearances (what the firmware holds)"
-            );
-        }
         let core = link.to_config::<REPLAY_CLEARANCES>();
         let hold = FireLine::hold_steps(DEFAULT_FIRE_HOLD_S, core.sample_period_s);
+        // The count is checked by core's validation, once.
+        let ev = Evaluator::new(&core).map_err(|e| match e {
+            ConfigError::TooManyClearances => anyhow::anyhow!(
+                "a replay carries at most {REPLAY_CLEARANCES} clearances (what the firmware holds), not {}",
+                link.clearances().len()
+            ),
+            _ => anyhow::anyhow!("{e}"),
+        })?;
         Ok(Self {
-            ev: Evaluator::new(&core).map_err(|e| anyhow::anyhow!("{e}"))?,
+            ev,
             sensor: algorithm.cloned().map(Sensor::new),
             fire: FireLogic::new(link.fire_policy, FireLine::new(hold)),
             next_sample: 0,

@@ -136,7 +136,7 @@ pub use host::{
 };
 pub use message::{
     AlgorithmRejected, ClearanceStatus, ErrorCode, ErrorReport, FirePolicy, Kind, LinkAlgorithm,
-    LinkConfig, LinkConfigError, LinkPhase, MAX_ALGORITHM_PARAMS, MAX_CLEARANCES,
-    MAX_SAMPLES_PER_FRAME, Message, MessageError, SampleBlock, Status, WireError, decode_wire,
+    LinkConfig, LinkPhase, MAX_ALGORITHM_PARAMS, MAX_CLEARANCES, MAX_SAMPLES_PER_FRAME, Message,
+    MessageError, SampleBlock, Status, WireError, decode_wire,
 };
 pub use stats::{LinkStats, SeqCheck, SeqTracker};

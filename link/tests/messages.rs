@@ -65,10 +65,12 @@ prop_compose! {
         let mut clearances_m = [0.0; MAX_CLEARANCES];
         clearances_m[..count as usize].copy_from_slice(&cl[..count as usize]);
         LinkConfig {
-            sample_period_s: f[0], unit, sign, origin, clearance_count: count, clearances_m,
-            inflation_s: f[1], full_scale: f[2], impact_speed_mps: v0,
-            event_threshold_mps2: f[3], debounce_s: f[4], end_quiet_s: f[5], max_event_s: f[6],
-            fire_gate_mps: f[7],
+            core: Config {
+                sample_period_s: f[0], unit, sign, origin, clearance_count: count as usize,
+                clearances_m, inflation_s: f[1], full_scale: f[2], impact_speed_mps: v0,
+                event_threshold_mps2: f[3], debounce_s: f[4], end_quiet_s: f[5],
+                max_event_s: f[6], fire_gate_mps: f[7],
+            },
             fire_policy: FirePolicy { on_predictor, on_command },
             algorithm,
         }
@@ -238,6 +240,13 @@ fn config_survives_the_link() {
     assert_eq!(wide.clearances(), config.clearances());
     // A narrower one is refused by validation, not truncated.
     assert!(Evaluator::new(&back.to_config::<2>()).is_err());
+    // More clearances than the link carries: core's own error, from core's
+    // validation (the one check of the count).
+    let nine = Config::<9>::new(1.0e-4).with_clearances(&[0.1; 9]);
+    assert_eq!(
+        LinkConfig::from_config(&nine),
+        Err(rttf_core::ConfigError::TooManyClearances)
+    );
     // Defaults survive too.
     let d = Config::<1>::new(1.0e-4);
     assert_eq!(LinkConfig::from_config(&d).unwrap().to_config::<1>(), d);

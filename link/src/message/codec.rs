@@ -4,7 +4,7 @@
 //! `read` are here, beside the frame's size budget they must fit.
 
 use rttf_core::sensing::AlgorithmKind;
-use rttf_core::{AccelUnit, FaultCounters, SignConvention, TimeOrigin};
+use rttf_core::{AccelUnit, Config, FaultCounters, SignConvention, TimeOrigin};
 
 use super::{
     ClearanceStatus, ErrorCode, ErrorReport, FirePolicy, Kind, LinkAlgorithm, LinkConfig,
@@ -139,33 +139,52 @@ impl LinkAlgorithm {
 }
 
 impl LinkConfig {
+    /// Every core field by name, no `..`, here and in [`LinkConfig::read`]:
+    /// a new field of core's `Config` does not compile until the wire
+    /// carries it.
     fn write(&self, w: &mut Writer<'_>) {
+        let Config {
+            sample_period_s,
+            unit,
+            sign,
+            clearances_m: _,
+            clearance_count: _,
+            inflation_s,
+            full_scale,
+            impact_speed_mps,
+            origin,
+            event_threshold_mps2,
+            debounce_s,
+            end_quiet_s,
+            max_event_s,
+            fire_gate_mps,
+        } = self.core;
         for v in [
-            self.sample_period_s,
-            self.inflation_s,
-            self.full_scale,
-            self.impact_speed_mps.unwrap_or(0.0),
-            self.event_threshold_mps2,
-            self.debounce_s,
-            self.end_quiet_s,
-            self.max_event_s,
-            self.fire_gate_mps,
+            sample_period_s,
+            inflation_s,
+            full_scale,
+            impact_speed_mps.unwrap_or(0.0),
+            event_threshold_mps2,
+            debounce_s,
+            end_quiet_s,
+            max_event_s,
+            fire_gate_mps,
         ] {
             w.f32(v);
         }
-        w.u8(match self.unit {
+        w.u8(match unit {
             AccelUnit::G => 0,
             AccelUnit::MetrePerSecondSquared => 1,
         });
-        w.u8(match self.sign {
+        w.u8(match sign {
             SignConvention::SaeJ211 => 0,
             SignConvention::DecelerationPositive => 1,
         });
-        w.u8(match self.origin {
+        w.u8(match origin {
             TimeOrigin::FirstSample => 0,
             TimeOrigin::Threshold => 1,
         });
-        w.u8(u8::from(self.impact_speed_mps.is_some())
+        w.u8(u8::from(impact_speed_mps.is_some())
             | (u8::from(self.fire_policy.on_predictor) << 1)
             | (u8::from(self.fire_policy.on_command) << 2));
         let used = self.clearances();
@@ -211,6 +230,8 @@ impl LinkConfig {
         if flags & !0b111 != 0 {
             return Err(MessageError::InvalidField);
         }
+        // The format's bound (the frame holds 1 to 8 clearances), not the
+        // evaluator's rule, which the device's `Config::validate` applies.
         let count = r.u8()?;
         if count == 0 || count as usize > MAX_CLEARANCES {
             return Err(MessageError::InvalidField);
@@ -221,20 +242,22 @@ impl LinkConfig {
         }
         let algorithm = LinkAlgorithm::read(r)?;
         Ok(Self {
-            sample_period_s,
-            unit,
-            sign,
-            origin,
-            clearance_count: count,
-            clearances_m,
-            inflation_s,
-            full_scale,
-            impact_speed_mps: (flags & 1 != 0).then_some(v0),
-            event_threshold_mps2,
-            debounce_s,
-            end_quiet_s,
-            max_event_s,
-            fire_gate_mps,
+            core: Config {
+                sample_period_s,
+                unit,
+                sign,
+                clearances_m,
+                clearance_count: count as usize,
+                inflation_s,
+                full_scale,
+                impact_speed_mps: (flags & 1 != 0).then_some(v0),
+                origin,
+                event_threshold_mps2,
+                debounce_s,
+                end_quiet_s,
+                max_event_s,
+                fire_gate_mps,
+            },
             fire_policy: FirePolicy {
                 on_predictor: flags & 0b10 != 0,
                 on_command: flags & 0b100 != 0,
@@ -517,7 +540,6 @@ mod tests {
     //! fixed (the wire format must not move under a refactoring).
 
     use super::*;
-    use rttf_core::Config;
     use rttf_core::sensing::Algorithm;
 
     fn round_trip(seq: u16, msg: &Message) -> (Vec<u8>, u16, Message) {

@@ -16,10 +16,11 @@ mod config;
 
 pub use crate::frame::MAX_PAYLOAD_LEN;
 pub use codec::{WireError, decode_wire};
-pub use config::{AlgorithmRejected, LinkAlgorithm, LinkConfig, LinkConfigError};
+pub use config::{AlgorithmRejected, LinkAlgorithm, LinkConfig};
 
-/// Most clearances a `Configure` or `Status` carries (the evaluator's limit).
-pub const MAX_CLEARANCES: usize = 8;
+/// Most clearances a `Configure` or `Status` carries: core's
+/// [`rttf_core::MAX_CLEARANCES`], all an evaluator holds.
+pub use rttf_core::MAX_CLEARANCES;
 /// Most samples in one `Samples` frame.
 pub const MAX_SAMPLES_PER_FRAME: usize = 32;
 /// Most fire-algorithm parameters a `Configure` carries (at least the
