@@ -323,10 +323,17 @@ pub(crate) fn model(
     Ok(Model::from_delta_v_crush(kind, v0_mps, crush_m)?)
 }
 
-/// rttf-core's `SensingInput` as C sees it. Destructured without `..`: a
-/// field added to `SensingInput` breaks the build here until the C struct
-/// (and so the header and the plug-in ABI) has it too.
-pub(crate) fn sensing_input(i: &rttf_core::sensing::SensingInput) -> crate::rttf_sensing_input {
+/// rttf-core's `SensingInput` as C sees it: the one conversion, which the
+/// host's plug-in loader (`rttf-sim`'s `plugin.rs`) calls too. Destructured
+/// without `..`: a field added to `SensingInput` breaks the build here until
+/// the C struct (and so the header and the plug-in ABI) has it too.
+impl From<&rttf_core::sensing::SensingInput> for crate::rttf_sensing_input {
+    fn from(i: &rttf_core::sensing::SensingInput) -> Self {
+        sensing_input(i)
+    }
+}
+
+fn sensing_input(i: &rttf_core::sensing::SensingInput) -> crate::rttf_sensing_input {
     let rttf_core::sensing::SensingInput {
         step,
         t_s,
@@ -351,9 +358,13 @@ pub(crate) fn sensing_input(i: &rttf_core::sensing::SensingInput) -> crate::rttf
 
 /// The C struct back, for `rttf_sensor_observe` (any bytes C left in it
 /// are a valid value: `degraded` is non-zero or not).
-pub(crate) fn core_sensing_input(
-    i: &crate::rttf_sensing_input,
-) -> rttf_core::sensing::SensingInput {
+impl From<&crate::rttf_sensing_input> for rttf_core::sensing::SensingInput {
+    fn from(i: &crate::rttf_sensing_input) -> Self {
+        core_sensing_input(i)
+    }
+}
+
+fn core_sensing_input(i: &crate::rttf_sensing_input) -> rttf_core::sensing::SensingInput {
     let crate::rttf_sensing_input {
         step,
         t_s,

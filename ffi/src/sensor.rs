@@ -314,7 +314,7 @@ pub unsafe extern "C" fn rttf_sensor_observe(
     let s = tri!(unsafe { sensor_mut(sensor) });
     // SAFETY: non-null and aligned (checked), readable (the contract);
     // every field is an integer or a float: any bytes are a valid value.
-    let input = convert::core_sensing_input(&unsafe { input.read() });
+    let input = rttf_core::sensing::SensingInput::from(&unsafe { input.read() });
     let fired = s.observe(&input);
     // SAFETY: `out` checked, writable (the contract).
     unsafe { write_optional(out, fired) };
@@ -363,6 +363,6 @@ pub unsafe extern "C" fn rttf_sensing_input_get(
         return rttf_status::RTTF_E_NO_EVENT;
     };
     // SAFETY: checked, writable (the contract).
-    unsafe { out.write(convert::sensing_input(&input)) };
+    unsafe { out.write(rttf_sensing_input::from(&input)) };
     rttf_status::RTTF_OK
 }

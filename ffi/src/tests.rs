@@ -682,7 +682,7 @@ fn sensor_in_c_storage_matches_the_core_sensor() {
         match core_ev.sensing_input() {
             Some(i) => {
                 assert_eq!(st, S::RTTF_OK);
-                assert_eq!(convert::core_sensing_input(&input), i);
+                assert_eq!(rttf_core::sensing::SensingInput::from(&input), i);
             }
             None => assert_eq!(st, S::RTTF_E_NO_EVENT),
         }
