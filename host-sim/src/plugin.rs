@@ -32,10 +32,66 @@ pub const ABI_VERSION: u32 = 1;
 /// The exported symbol (`RTTF_ALGORITHM_ENTRY_SYMBOL`).
 pub const ENTRY_SYMBOL: &str = "rttf_algorithm_entry";
 
-/// The C mirror of [`SensingInput`] that `decide` receives: the C
-/// interface's own type (`rttf-ffi`, `rttf_sensing_input` in `rttf.h` and
-/// `rttf_algorithm.h`, whose layout both assert), and its one conversion.
-pub use rttf_ffi::rttf_sensing_input as CSensingInput;
+/// `rttf_sensing_input`: rttf-core's [`SensingInput`] field for field,
+/// `#[repr(C)]`, as `ffi/include/rttf.h` declares it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CSensingInput {
+    /// Sample index from time zero.
+    pub step: u32,
+    /// Time from time zero, s.
+    pub t_s: f32,
+    /// Sample period, s.
+    pub period_s: f32,
+    /// Conditioned deceleration, m/s^2 (positive when slowing).
+    pub decel_mps2: f32,
+    /// Velocity change since time zero, m/s.
+    pub delta_v_mps: f32,
+    /// Occupant travel since time zero, m.
+    pub travel_m: f32,
+    /// Events started.
+    pub event: u32,
+    /// 1 when a fault touched the event.
+    pub degraded: u8,
+}
+
+// The layout of the header (ffi/include/rttf_algorithm.h asserts the same).
+const _: () = {
+    use std::mem::{align_of, offset_of, size_of};
+    type I = CSensingInput;
+    assert!(size_of::<I>() == 32 && align_of::<I>() == 4);
+    assert!(offset_of!(I, step) == 0 && offset_of!(I, t_s) == 4 && offset_of!(I, period_s) == 8);
+    assert!(offset_of!(I, decel_mps2) == 12 && offset_of!(I, delta_v_mps) == 16);
+    assert!(offset_of!(I, travel_m) == 20 && offset_of!(I, event) == 24);
+    assert!(offset_of!(I, degraded) == 28);
+};
+
+impl From<&SensingInput> for CSensingInput {
+    /// Destructured without `..`: a field added to [`SensingInput`] breaks
+    /// the build here until the ABI has it too (and its version is bumped).
+    fn from(i: &SensingInput) -> Self {
+        let SensingInput {
+            step,
+            t_s,
+            period_s,
+            decel_mps2,
+            delta_v_mps,
+            travel_m,
+            event,
+            degraded,
+        } = *i;
+        Self {
+            step,
+            t_s,
+            period_s,
+            decel_mps2,
+            delta_v_mps,
+            travel_m,
+            event,
+            degraded: u8::from(degraded),
+        }
+    }
+}
 
 type InitFn = unsafe extern "C" fn(*const f32, usize) -> *mut c_void;
 type ResetFn = unsafe extern "C" fn(*mut c_void);
