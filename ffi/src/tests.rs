@@ -682,7 +682,7 @@ fn sensor_in_c_storage_matches_the_core_sensor() {
         match core_ev.sensing_input() {
             Some(i) => {
                 assert_eq!(st, S::RTTF_OK);
-                assert_eq!(convert::core_sensing_input(&input), i);
+                assert_eq!(rttf_core::sensing::SensingInput::from(&input), i);
             }
             None => assert_eq!(st, S::RTTF_E_NO_EVENT),
         }
@@ -892,4 +892,15 @@ fn impact_model_errors() {
         unsafe { rttf_model_v2v(-1.0, 0.3, 3.0, 1000.0, 0.3, 3.0, 20.0, 0.127, 0.03, &mut r) },
         S::RTTF_E_RANGE
     );
+}
+
+/// The C texts of the configuration errors are core's `Display`, one each.
+#[test]
+fn config_error_texts_are_cores() {
+    for e in rttf_core::ConfigError::ALL {
+        let status = rttf_status::from(e);
+        let p = rttf_status_message(status as i32);
+        let s = unsafe { core::ffi::CStr::from_ptr(p) };
+        assert_eq!(s.to_str().unwrap(), e.to_string(), "{e:?}");
+    }
 }

@@ -10,13 +10,13 @@ use serde::Serialize;
 
 use rttf_core::models::{Esw, PulseModel, SpringMass};
 use rttf_core::summary::{ImpactSpeed, PulseSummary, summarize_signed};
-use rttf_core::{AccelUnit, Config, Evaluator, FaultCounters, SignConvention};
+use rttf_core::{AccelUnit, Config, ConfigError, Evaluator, FaultCounters, SignConvention};
 
 use crate::filter::{CfcFilter, filter_pulse};
 use crate::pulse::{BiasRemoval, RecordedPulse};
 
-/// Most clearances evaluated in one pass.
-pub const MAX_CLEARANCES: usize = 8;
+/// Most clearances evaluated in one pass: all an evaluator holds (core's).
+pub use rttf_core::MAX_CLEARANCES;
 
 /// How a file is evaluated: the options `evaluate`, `batch`, `check` and
 /// `replay` share.
@@ -460,17 +460,15 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     if v0 > 0.0 {
         config = config.with_impact_speed(v0 as f32);
     }
-    // The core's check is the one check of the clearances (their count
-    // included); the message adds what was asked.
+    // The clearance count is checked here, by core, with every other field.
     config.validate().map_err(|e| {
-        let text = match e {
-            rttf_core::ConfigError::TooManyClearances => format!(
-                "{e}: at most {MAX_CLEARANCES}, not {}",
-                options.clearances_m.len()
-            ),
-            e => e.to_string(),
+        let what = match e {
+            ConfigError::Clearance | ConfigError::TooManyClearances => {
+                format!("{e}; {} given", options.clearances_m.len())
+            }
+            _ => e.to_string(),
         };
-        config_error(&file, text)
+        config_error(&file, what)
     })?;
     let fire_step = options
         .fire_at_s

@@ -376,7 +376,9 @@ fn the_clearance_count_is_checked_by_the_core_and_named() {
     let (code, err) = stderr_of(&args);
     assert_eq!(code, Some(2));
     assert!(
-        err.contains("more clearances than the evaluator can hold: at most 8, not 9"),
+        err.contains(
+            "more clearances than the evaluator's capacity (at most 8 for any evaluator); 9 given"
+        ),
         "{err}"
     );
 }

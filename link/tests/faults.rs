@@ -239,9 +239,20 @@ proptest! {
         let missing: u64 = r.app.gaps.iter().map(|&g| u64::from(g)).sum();
         prop_assert_eq!(r.app.accepted.len() as u64 + missing, bits.len() as u64);
         prop_assert_eq!(r.link.next_sample() as usize, bits.len());
-        // Detection: a changed stream is always noticed.
+        // Detection: a changed stream is always noticed. An empty frame (a
+        // lone delimiter, as a frame cut to nothing or a zero byte inserted
+        // at a frame's start leaves) is skipped by a receiver by design (it
+        // is what a host sends after a silence), so the streams are compared
+        // as the frames between delimiters, empty ones left out.
         let s = r.link.stats();
-        if frames.concat() != clean {
+        let nonempty = |bytes: &[u8]| -> Vec<Vec<u8>> {
+            bytes
+                .split(|&b| b == 0)
+                .filter(|f| !f.is_empty())
+                .map(<[u8]>::to_vec)
+                .collect()
+        };
+        if nonempty(&frames.concat()) != nonempty(&clean) {
             prop_assert!(s.faults() > 0, "undetected fault: {:?}", s);
         }
         // Every gap handed to the application is a counted sample gap.
