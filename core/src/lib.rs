@@ -55,6 +55,7 @@ pub mod evaluator;
 pub mod faults;
 pub mod kinematics;
 pub mod models;
+pub mod occupant;
 mod predictor;
 pub mod ridedown;
 pub mod sensing;
