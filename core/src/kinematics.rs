@@ -79,6 +79,10 @@ impl Segment {
         };
         for _ in 0..CROSSING_ITERATIONS {
             let f = self.travel_at(tau, slope) - target;
+            if f == 0.0 {
+                // The root itself: a bisection from here would leave it.
+                break;
+            }
             if f < 0.0 {
                 lo = tau;
             } else {
@@ -86,7 +90,9 @@ impl Segment {
             }
             let fp = self.rate_at(tau, slope);
             let newton = tau - f / fp;
-            tau = if newton > lo && newton < hi {
+            // The closed bracket: near the root, rounding can put the
+            // Newton step exactly on an end, which is still the best value.
+            tau = if newton >= lo && newton <= hi {
                 newton
             } else {
                 0.5 * (lo + hi)
@@ -135,5 +141,31 @@ impl Kinematics {
         self.delta_v = dv_a + (d_a + d_b) * (0.5 * h);
         self.decel = d_b;
         seg
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A segment whose linear first guess is the root to the last bit: the
+    /// solve kept bisecting away from it (to 1.6 us off, `h / 64`) before
+    /// it stopped at an exact zero.
+    #[test]
+    fn crossing_keeps_an_exact_first_guess() {
+        let seg = Segment {
+            s_a: 0.248_760_9,
+            dv_a: 19.229_49,
+            d_a: 800.983_8,
+            d_b: 1_428.530_6,
+            h: 1.0e-4,
+        };
+        let (target, s_b) = (0.250_684_98_f32, 0.250_688_88_f32);
+        let tau = seg.crossing(target, s_b);
+        let slope = (seg.d_b - seg.d_a) / seg.h;
+        // Travel at the solved time within a few ulps of the target (the
+        // rate is 19.3 m/s, so 1e-6 m is 5e-8 s).
+        assert!((seg.travel_at(tau, slope) - target).abs() < 1.0e-6, "{tau}");
+        assert!((tau - 9.979_75e-5).abs() < 1.0e-9, "{tau}");
     }
 }
