@@ -15,6 +15,11 @@
 //!   of a recorded pulse) from opaque inputs, bad ones included, and checks
 //!   docs/method.md's Kelvin time to 127 mm (36.56 ms) and V2V restitution
 //!   (0.4569).
+//! * It streams the restrained occupant ([`rttf_core::occupant`]) with an
+//!   opaque restraint (damped, with slack) through a 20 g square wave, a
+//!   NaN and, after it, a huge sample, and checks the slack's take-up at
+//!   `sqrt(2 delta / A)` = 22.58 ms, and that building it from bad inputs
+//!   fails.
 //!
 //! Build with `cargo build --release` only: a debug build keeps panic paths
 //! (and the host's precompiled `core` wants an unwinder), so it cannot link.
@@ -24,6 +29,7 @@
 use core::hint::black_box;
 use rttf_core::models::scaling::scale_pulse;
 use rttf_core::models::{Kelvin, Maxwell, Model, ModelKind, PulseModel, StandardSolid, V2v};
+use rttf_core::occupant::{RestrainedOccupant, Restraint};
 use rttf_core::sensing::{Algorithm, AlgorithmKind, Sensor};
 use rttf_core::{Config, Evaluator};
 
@@ -172,10 +178,57 @@ fn impact_models() -> bool {
     kelvin_ok && v2v_ok && acc.is_finite() && scaled == Ok(6)
 }
 
+/// The restrained occupant: every entry point and query, contact, unloading
+/// and clearance solves, with opaque parameters.
+fn occupant() -> bool {
+    if Restraint::new(black_box(-1.0), black_box(8.0), black_box(0.0)).is_ok()
+        || Restraint::new(black_box(0.0), black_box(8.0), black_box(f32::NAN)).is_ok()
+    {
+        return false;
+    }
+    let Ok(r) = Restraint::new(black_box(0.05), black_box(8.0), black_box(0.3)) else {
+        return false;
+    };
+    let Ok(mut occ) = RestrainedOccupant::<2>::new(
+        &r,
+        black_box(1.0e-4),
+        black_box(&[0.127, 0.1524]),
+        black_box(Some(15.0)),
+    ) else {
+        return false;
+    };
+    let a = 20.0 * 9.806_65;
+    occ.reset(black_box(a));
+    let mut i = 0u32;
+    while i < 3000 {
+        let x = match i {
+            100 => f32::NAN,
+            2500 => 1.0e30,
+            i if i > 1500 => 0.0,
+            _ => a,
+        };
+        occ.step(black_box(x));
+        i += 1;
+    }
+    let contact_ok = occ
+        .contact()
+        .is_some_and(|c| (c.t_s - 0.022_58).abs() < 1.0e-5);
+    let mut acc = occ.travel() + occ.velocity() + occ.deflection() + occ.occupant_decel();
+    acc += occ.peak_decel().value + occ.peak_decel().t_s + occ.time_s() + occ.vehicle_delta_v();
+    acc += occ.release_s().unwrap_or(0.0) + occ.ridedown_efficiency().unwrap_or(0.0);
+    for i in 0..occ.clearance_count() {
+        if let Some(c) = occ.crossing(black_box(i)) {
+            acc += c.t_s.unwrap_or(0.0) + c.velocity_mps.unwrap_or(0.0);
+        }
+    }
+    acc += f32::from(u8::from(occ.in_contact()));
+    contact_ok && acc.is_finite()
+}
+
 /// Entry point, called by the C start files (there is no Rust runtime).
 #[unsafe(no_mangle)]
 pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
-    if evaluate() && sense() && impact_models() {
+    if evaluate() && sense() && impact_models() && occupant() {
         0
     } else {
         1
