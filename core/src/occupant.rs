@@ -56,6 +56,12 @@
 //! (`dv >= v0`, as `ridedown.rs` integrates to `tm`), is accumulated by the
 //! trapezoid rule over every sub-step (error `O(h^2)`), when `v0` is known.
 //!
+//! **Gaps.** [`RestrainedOccupant::hold`] advances over lost samples with
+//! the last deceleration held, one segment as the evaluator integrates a
+//! reported gap, switches and crossings solved inside it as in a step (the
+//! transition of a gap's length is computed in `f64`, whose squarings stay
+//! bounded however long the gap).
+//!
 //! **Faults.** The type never panics and its state stays finite for any
 //! number of steps of any input: a non-finite deceleration is held as the
 //! last one and a finite one is clipped to [`MAX_DECEL_MPS2`], as the
@@ -150,7 +156,7 @@ impl Restraint {
         {
             return Err(OccupantError::Frequency);
         }
-        if !(damping.is_finite() && damping >= 0.0 && damping < MAX_DAMPING) {
+        if !(0.0..MAX_DAMPING).contains(&damping) {
             return Err(OccupantError::Damping);
         }
         Ok(Self {
@@ -472,9 +478,83 @@ impl<const N: usize> RestrainedOccupant<N> {
 
     /// Advances one sample period to the vehicle deceleration `decel`
     /// (m/s^2, positive slowing; non-finite held, clipped: module docs).
+    #[inline]
     pub fn step(&mut self, decel: f32) {
         let d_b = condition(decel, self.kin.decel);
+        if !self.step_in_mode(d_b) {
+            self.advance(d_b, self.period, 1);
+        }
+    }
+
+    /// The common step: one period that stays in its mode (free flight
+    /// that does not reach the restraint, or a contact that stays loaded).
+    /// Returns `false`, having changed nothing, when the step switches:
+    /// then [`Self::advance`] solves it. The same arithmetic as `advance`
+    /// on such a step.
+    #[inline(always)]
+    fn step_in_mode(&mut self, d_b: f32) -> bool {
         let h = self.period;
+        let d_a = self.kin.decel;
+        let t_a = self.step as f32 * h;
+        let (s_b, u_b, a_b, seg) = if self.in_contact {
+            let z0 = Vector2::new(self.kin.travel - self.slack, self.kin.delta_v);
+            let zb = self.full.apply(z0, d_a, d_b);
+            let pull_b = self.pull(zb.x, zb.y);
+            if !(pull_b > 0.0) {
+                return false;
+            }
+            let s_b = zb.x + self.slack;
+            if s_b >= self.next_clearance {
+                self.contact_crossings(z0, d_a, d_b, h, s_b, 0.0, t_a);
+            }
+            (s_b, zb.y, pull_b, None)
+        } else {
+            let mut kin = self.kin;
+            let seg = kin.advance(d_b, h);
+            let x_a = seg.s_a - self.slack;
+            let x_b = kin.travel - self.slack;
+            if x_b > 0.0 && (x_a <= 0.0 || self.pull(x_b, kin.delta_v) > 0.0) {
+                return false;
+            }
+            (kin.travel, kin.delta_v, 0.0, Some(seg))
+        };
+        if let Some(seg) = seg
+            && s_b >= self.next_clearance
+        {
+            self.free_crossings(&seg, s_b, 0.0, t_a);
+        }
+        let dv_b = self.vehicle_dv + (d_a + d_b) * (0.5 * h);
+        if self.has_v0 {
+            let (v_a, v_b) = (
+                self.vehicle_speed(self.vehicle_dv),
+                self.vehicle_speed(dv_b),
+            );
+            self.energy += 0.5 * (self.decel * v_a + a_b * v_b) * h;
+        }
+        self.note_peak(a_b, t_a + h);
+        self.kin.travel = s_b;
+        self.kin.delta_v = u_b;
+        self.kin.decel = d_b;
+        self.decel = a_b;
+        self.vehicle_dv = dv_b;
+        self.step = self.step.saturating_add(1);
+        true
+    }
+
+    /// Advances over `missing` lost samples with the last deceleration
+    /// held, as the evaluator does over a reported gap: one segment of
+    /// `missing` periods, solved as a step is (contact, unloading and
+    /// crossings inside it; the transition of the gap's length in `f64`).
+    pub fn hold(&mut self, missing: u32) {
+        if missing == 0 {
+            return;
+        }
+        let d = self.kin.decel;
+        self.advance(d, self.period * missing as f32, missing);
+    }
+
+    /// Advances `n` periods (`h` s) to the deceleration `d_b`.
+    fn advance(&mut self, d_b: f32, h: f32, n: u32) {
         let d_a = self.kin.decel;
         let slope = (d_b - d_a) / h;
         let t_a = self.step as f32 * self.period;
@@ -508,7 +588,24 @@ impl<const N: usize> RestrainedOccupant<N> {
         }
         self.kin.decel = d_b;
         self.vehicle_dv = dv_a + (d_a + d_b) * (0.5 * h);
-        self.step = self.step.saturating_add(1);
+        self.step = if n == 1 {
+            // In an event the evaluator's step count stays below u32::MAX.
+            self.step.saturating_add(1)
+        } else {
+            self.step.saturating_add(n)
+        };
+    }
+
+    /// The contact transition over `len` s: the configuration's for a whole
+    /// period, else the series in `f32` within a period, in `f64` beyond
+    /// (a gap: many squarings, which `f32` would not keep bounded).
+    fn transition(&self, len: f32) -> Transition<f32> {
+        if len <= self.period {
+            Transition::series(self.w2, self.c, len, DEGREE_F32)
+        } else {
+            let (w2, c) = (f64::from(self.w2), f64::from(self.c));
+            Transition::series(w2, c, f64::from(len), DEGREE_F64).to_f32()
+        }
     }
 
     /// Vehicle speed `max(v0 - dv, 0)` when `v0` is known, else 0.
@@ -643,10 +740,10 @@ impl<const N: usize> RestrainedOccupant<N> {
         t_a: f32,
         can_switch: bool,
     ) -> PhaseEnd {
-        let tr = if tau == 0.0 {
+        let tr = if tau == 0.0 && len == self.period {
             self.full
         } else {
-            Transition::series(self.w2, self.c, len, DEGREE_F32)
+            self.transition(len)
         };
         let z0 = Vector2::new(self.kin.travel - self.slack, self.kin.delta_v);
         let zb = tr.apply(z0, da, d_b);
@@ -658,7 +755,7 @@ impl<const N: usize> RestrainedOccupant<N> {
             return PhaseEnd::stay(tau + len, pull_b.max(0.0));
         }
         let (w2, c, slope) = (self.w2, self.c, (d_b - da) / len);
-        let at = |t: f32| Transition::series(w2, c, t, DEGREE_F32).apply(z0, da, da + slope * t);
+        let at = |t: f32| self.transition(t).apply(z0, da, da + slope * t);
         let tu = root(
             |t| {
                 let z = at(t as f32);
@@ -696,13 +793,13 @@ impl<const N: usize> RestrainedOccupant<N> {
         if s_b < self.next_clearance {
             return;
         }
-        let (w2, c, slack) = (self.w2, self.c, self.slack);
+        let slack = self.slack;
         let slope = if len > 0.0 { (db - da) / len } else { 0.0 };
-        let at = |t: f32| Transition::series(w2, c, t, DEGREE_F32).apply(z0, da, da + slope * t);
         for i in 0..self.count.min(N) {
             let bit = 1u8 << i;
             let delta = self.clearances[i];
             if self.reached & bit == 0 && s_b >= delta {
+                let at = |t: f32| self.transition(t).apply(z0, da, da + slope * t);
                 let t = if z0.x + slack >= delta {
                     0.0
                 } else {
@@ -711,8 +808,9 @@ impl<const N: usize> RestrainedOccupant<N> {
                         f64::from(len),
                     )
                 };
+                let v = at(t).y;
                 self.t_cross[i] = t_a + (tau + t);
-                self.v_cross[i] = at(t).y;
+                self.v_cross[i] = v;
                 self.reached |= bit;
             }
         }
@@ -839,6 +937,8 @@ impl PhaseEnd {
 /// The input rule: non-finite held as `last`, else clipped to
 /// `±`[`MAX_DECEL_MPS2`].
 #[inline(always)]
+// `max`/`min`, not `clamp`: `clamp` keeps a panic path for its bounds.
+#[allow(clippy::manual_clamp)]
 fn condition(d: f32, last: f32) -> f32 {
     if d.is_finite() {
         d.max(-MAX_DECEL_MPS2).min(MAX_DECEL_MPS2)
@@ -996,6 +1096,8 @@ mod tests {
         }
     }
 
+    type O = RestrainedOccupant<2>;
+
     #[test]
     fn restraint_validation() {
         assert!(Restraint::new(f32::INFINITY, 8.0, 0.0).is_ok());
@@ -1012,7 +1114,6 @@ mod tests {
         assert_eq!(Restraint::new(0.0, 8.0, 2.0), Err(OccupantError::Damping));
         assert_eq!(Restraint::new(0.0, 8.0, -0.1), Err(OccupantError::Damping));
         let r = Restraint::new(0.0, 8.0, 0.0).unwrap();
-        type O = RestrainedOccupant<2>;
         assert_eq!(
             O::new(&r, 1.0e-2, &[0.127], None).err(),
             Some(OccupantError::SamplePeriod)

@@ -492,7 +492,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
     /// No panic and a finite state on any input (non-finite samples held,
-    /// huge ones clipped), with a tension-only pull (`a_o >= 0`), a
+    /// huge ones clipped, a gap of any length), with a tension-only pull (`a_o >= 0`), a
     /// non-negative efficiency, a peak that bounds every sample, and
     /// crossing times in the order of the clearances.
     #[test]
@@ -502,11 +502,15 @@ proptest! {
         f in 0.5f32..100.0,
         zeta in prop_oneof![Just(0.0f32), 0.0f32..1.99],
         period in prop_oneof![Just(1.0e-4f32), 1.0e-5f32..1.0e-3],
+        gap in prop_oneof![Just(0u32), 1u32..5000, Just(u32::MAX)],
     ) {
         let r = Restraint::new(slack, f, zeta).unwrap();
         let mut occ = RestrainedOccupant::<3>::new(&r, period, &[0.05, 0.127, 0.3], Some(15.0)).unwrap();
         occ.reset(samples[0]);
-        for &x in &samples {
+        for (i, &x) in samples.iter().enumerate() {
+            if i == samples.len() / 2 {
+                occ.hold(gap);
+            }
             occ.step(x);
             prop_assert!(occ.travel().is_finite() && occ.velocity().is_finite());
             prop_assert!(occ.occupant_decel().is_finite() && occ.occupant_decel() >= 0.0);
@@ -556,4 +560,54 @@ proptest! {
             prop_assert!(tb >= tf - 1.0e-6, "{} {}", tb, tf);
         }
     }
+}
+
+/// A reported gap held at the last deceleration, as one long segment
+/// (`hold`), equals stepping the held value sample by sample: in free
+/// flight, in contact, and with the slack taken up inside the gap; the
+/// step count and time advance by the gap. A gap of `u32::MAX` samples
+/// stays finite.
+#[test]
+fn a_gap_is_the_held_deceleration_stepped() {
+    let a = (20.0 * 9.806_65) as f32;
+    for &(slack, zeta, before, gap) in &[
+        (f32::INFINITY, 0.0, 100, 37),
+        (0.0, 0.3, 200, 50),
+        (0.0, 0.0, 200, 50),
+        (0.05, 0.3, 100, 200),
+    ] {
+        let mut long = occupant::<1>(slack, 8.0, zeta, &[0.127], Some(15.0));
+        let mut steps = long.clone();
+        for o in [&mut long, &mut steps] {
+            o.reset(a);
+            for _ in 0..before {
+                o.step(a);
+            }
+        }
+        long.hold(gap);
+        for _ in 0..gap {
+            steps.step(f32::NAN); // a NaN is held: the same deceleration
+        }
+        let tag = format!("slack {slack} zeta {zeta}");
+        assert_eq!(long.time_s(), steps.time_s(), "{tag}");
+        assert!(
+            (long.travel() - steps.travel()).abs() < 2.0e-6,
+            "{tag}: {} {}",
+            long.travel(),
+            steps.travel()
+        );
+        assert!((long.velocity() - steps.velocity()).abs() < 1.0e-4, "{tag}");
+        assert_eq!(long.in_contact(), steps.in_contact(), "{tag}");
+        match (long.contact(), steps.contact()) {
+            (Some(x), Some(y)) => assert!((x.t_s - y.t_s).abs() < 1.0e-6, "{tag}: {x:?} {y:?}"),
+            (None, None) => {}
+            other => panic!("{tag}: {other:?}"),
+        }
+    }
+    let mut occ = occupant::<1>(0.0, 100.0, 0.0, &[0.127], Some(15.0));
+    occ.reset(a);
+    occ.step(a);
+    occ.hold(u32::MAX);
+    occ.step(a);
+    assert!(occ.travel().is_finite() && occ.velocity().is_finite() && occ.time_s().is_finite());
 }
