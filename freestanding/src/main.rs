@@ -17,7 +17,7 @@
 //!   (0.4569).
 //! * It streams the restrained occupant ([`rttf_core::occupant`]) with an
 //!   opaque restraint (damped, with slack) through a 20 g square wave, a
-//!   NaN and, after it, a huge sample, and checks the slack's take-up at
+//!   NaN, a gap and a huge sample, and checks the slack's take-up at
 //!   `sqrt(2 delta / A)` = 22.58 ms, and that building it from bad inputs
 //!   fails.
 //!
@@ -208,6 +208,9 @@ fn occupant() -> bool {
             _ => a,
         };
         occ.step(black_box(x));
+        if i == 2000 {
+            occ.hold(black_box(7));
+        }
         i += 1;
     }
     let contact_ok = occ
