@@ -23,8 +23,8 @@
 //!
 //! **Exact step.** Between samples the core holds `d` linear in time (the
 //! first-order hold of [`crate::kinematics`]). Free flight is the core's
-//! exact cubic ([`Kinematics::advance`]). In contact, with `z = [x, u]`,
-//! `A = [[0, 1], [-w^2, -2 zeta w]]`, `b = [0, 1]` and `d` going from `d_a`
+//! exact cubic (`Kinematics::advance`, the same code). In contact, with
+//! `z = [x, u]`, `A = [[0, 1], [-w^2, -2 zeta w]]`, `b = [0, 1]` and `d` going from `d_a`
 //! to `d_b` over a length `tau`:
 //!
 //! ```text
@@ -35,14 +35,14 @@
 //! ```
 //!
 //! [`Transition::over`] computes the three by scaling and squaring the
-//! Taylor series of the augmented exponential (module docs of
+//! Taylor series of the augmented exponential (the docs of
 //! [`Transition`]); [`RestrainedOccupant::new`] does it once, in `f64`, for
 //! the sample period, and rounds to `f32`. A step that stays in one mode is
 //! then one 2x2 product and two scaled vectors.
 //!
 //! **Switches inside a step.** The instant the slack is taken up is the free
-//! flight cubic's crossing of `delta` ([`Segment::crossing`], as the core
-//! solves a clearance); the instant of unloading is the root of `a_o` on the
+//! flight cubic's crossing of `delta` (the crossing solve of
+//! [`crate::kinematics`], as the core solves a clearance); the instant of unloading is the root of `a_o` on the
 //! exact contact motion, by [`bracketed_root`]; a re-contact at `x > 0` the
 //! root of `a_o` on the cubic. The rest of the step is integrated in the new
 //! mode from that instant with the transition of the remaining length,
