@@ -545,6 +545,10 @@ impl<const N: usize> RestrainedOccupant<N> {
     /// held, as the evaluator does over a reported gap: one segment of
     /// `missing` periods, solved as a step is (contact, unloading and
     /// crossings inside it; the transition of the gap's length in `f64`).
+    /// A gap is a fault: over one longer than about half the restraint's
+    /// period the travel can cross a level more than once, and the solve
+    /// then finds a crossing, not always the first (it is bracketed to the
+    /// gap's length `2^-20`, and the state stays finite).
     pub fn hold(&mut self, missing: u32) {
         if missing == 0 {
             return;

@@ -524,9 +524,14 @@ proptest! {
             let c = occ.crossing(i).unwrap();
             if let Some(t) = c.t_s {
                 prop_assert!(t.is_finite() && c.velocity_mps.unwrap().is_finite());
-                // First passage of a higher level comes no earlier (to the
-                // solve's tolerance, a few f32 ulps of the time).
-                prop_assert!(t >= last - 1.0e-6, "{} after {}", t, last);
+                // First passage of a higher level comes no earlier, to the
+                // solves' tolerance (a few f32 ulps of the time). Not
+                // through a held gap: over a segment that long the travel
+                // may cross a level more than once, and the solve finds a
+                // crossing, not always the first (`hold`'s docs).
+                if gap == 0 {
+                    prop_assert!(t >= last - 1.0e-6, "{} after {}", t, last);
+                }
                 last = t;
             } else {
                 last = f32::INFINITY;
