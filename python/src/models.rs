@@ -10,8 +10,8 @@ use pyo3::prelude::*;
 
 use rttf_core::models::{ModelKind, PulseModel};
 use rttf_sim::commands::synth::sample;
-use rttf_sim::output::ModelSpec;
 use rttf_sim::commands::v2v::{Front, V2vArgs, solve};
+use rttf_sim::output::ModelSpec;
 use rttf_sim::report::OutputFormat;
 use rttf_sim::{RecordedPulse, RecordedUnit};
 
