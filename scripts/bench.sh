@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The benchmarks whose figures the README quotes. Medians of repeated runs
+# The benchmarks whose figures docs/performance.md quotes. Medians of repeated runs
 # in one go (the machines are shared and noisy: compare ratios, not runs).
 #   scripts/bench.sh            all
 #   scripts/bench.sh sim        only the rttf-sim wall-clock figures

@@ -22,7 +22,7 @@
 //! a pulse whose total velocity change is at or below the gate never flags,
 //! since `dv` only grows while the vehicle decelerates. It is also what makes
 //! the flag late for mild must-fire pulses, whose RTTF comes before their
-//! velocity change reaches the gate: the README's timing table measures it.
+//! velocity change reaches the gate: docs/core.md's timing table measures it.
 
 /// The two terms of the projection, multiplied by `t^2`: fire is required
 /// for a clearance `delta` when `base + rise >= t2 * delta`.

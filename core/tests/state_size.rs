@@ -1,4 +1,4 @@
-//! The evaluator's state size (the README quotes it; the target is 128 bytes
+//! The evaluator's state size (docs/performance.md quotes it; the target is 128 bytes
 //! for one clearance on the host).
 
 #[test]

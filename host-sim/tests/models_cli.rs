@@ -521,7 +521,7 @@ fn fit_on_the_real_camry_and_neon() {
             f(&r["dynamic_crush_m"]),
             f(&r["t_dynamic_crush_s"]),
         );
-        // The record's own RTTF: README's "Validated on real tests" table.
+        // The record's own RTTF: docs/verification.md's "Validated on real tests" table.
         let rec = f(&r["recorded"][0][1]) * 1e3;
         assert!((rec - rttf_ms).abs() <= 0.005, "{rec}");
         // Sine: w = v0/C; its RTTF tc p(delta/c) - 30 ms by hand.

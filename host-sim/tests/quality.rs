@@ -160,7 +160,7 @@ fn neon_padding_cut_and_clean_records() {
     let neon = evaluate(&[dir.join(NEON).to_str().unwrap(), "--cfc", "60"]);
     let fl = flag(&neon, "padding_cut");
     assert_eq!(fl["severity"], "info");
-    // The README: zero padding from 0.30992 s, i.e. the sample after the
+    // The shared data folder's README: zero padding from 0.30992 s, i.e. the sample after the
     // last one kept (12.5 kHz).
     let at = f(&fl["value"]);
     assert!((at - 0.31).abs() < 1e-4, "{at}");

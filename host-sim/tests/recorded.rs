@@ -6,7 +6,7 @@
 //! test skips with a printed reason; with `RTTF_REQUIRE_SHARED_DATA` set (CI
 //! sets it) a missing folder fails the run.
 //!
-//! Every figure is held against an independent value: the README's
+//! Every figure is held against an independent value: docs/verification.md's
 //! "Validated on real tests" table (so the table cannot go stale), a plain
 //! trapezoid integration of the curve file's own columns written here, and
 //! the figures `crashmetrics` (Python) computes for the Neon curve.
@@ -74,7 +74,7 @@ fn trapezoid(points: &[(f64, f64)], end: f64, delta: f64) -> (Option<f64>, f64) 
     (hit, max_dv)
 }
 
-/// One row of the README's "Validated on real tests" table.
+/// One row of docs/verification.md's "Validated on real tests" table.
 struct Row {
     file: &'static str,
     args: &'static [&'static str],
@@ -88,7 +88,7 @@ struct Row {
     e: f64,
 }
 
-/// The README table's rows (`rttf-sim evaluate FILE ARGS`), to the digits
+/// The docs/verification.md table's rows (`rttf-sim evaluate FILE ARGS`), to the digits
 /// it prints.
 const TABLE: [Row; 3] = [
     Row {
@@ -132,7 +132,7 @@ const TABLE: [Row; 3] = [
 fn near(got: f64, want: f64, digits: f64, what: &str) {
     assert!(
         (got - want).abs() <= 0.5 * digits + 1e-12,
-        "{what}: {got} is not the README's {want}"
+        "{what}: {got} is not docs/verification.md's {want}"
     );
 }
 
@@ -478,7 +478,7 @@ fn iihs_cep1705_reads_and_filters() {
     assert!((p.t_end_s() - 0.5).abs() < 1e-9);
     assert_eq!(p.channel, "accel_x_g");
     assert_eq!(p.index_of_time_zero(), Some(999));
-    // Pre-trigger mean about +0.003 g (README).
+    // Pre-trigger mean about +0.003 g (the shared data folder's README).
     let BiasRemoval::Removed { bias_mps2, samples } = p.remove_bias_pre_trigger() else {
         panic!("the record has pre-trigger data");
     };

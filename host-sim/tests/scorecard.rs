@@ -370,7 +370,7 @@ fn the_standard_matrix_scores_and_calibrates() {
     assert!(svg.contains("<svg") && svg.contains("fire = RTTF"));
 }
 
-/// The README's claim: `combined` with its defaults (the perturbed
+/// docs/scorecard.md's claim: `combined` with its defaults (the perturbed
 /// calibration with margin towards the no-fire events) meets both goals on
 /// the default vehicle's standard matrix: nominal, 0 false fires and every
 /// must-fire event on time; under a gain of 0.9 to 1.1 and 0.5 g of noise

@@ -1,5 +1,5 @@
 //! The reference predictor's timing over the closed-form grid: what the
-//! README's timing table claims, held as a regression test.
+//! docs/core.md's timing table claims, held as a regression test.
 
 use rttf_core::config::DEFAULT_FIRE_GATE_MPS;
 use rttf_core::models::ModelKind;

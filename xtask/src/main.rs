@@ -12,7 +12,7 @@
 //!   what is missing. Ends with a line `N passed, N failed`.
 //! * `cargo xtask test --host-only`: the host workspace and the freestanding
 //!   proof only (no cross toolchain needed).
-//! * `cargo xtask bench`: the benchmarks whose figures the README quotes.
+//! * `cargo xtask bench`: the benchmarks whose figures docs/performance.md quotes.
 //! * `cargo xtask soak [--samples N]`: 10^10 samples (11.6 days of 10 kHz)
 //!   through one evaluator, events spread through it, every result and
 //!   counter checked (`tests/src/bin/soak.rs`); the test command runs a
@@ -252,7 +252,7 @@ fn main() -> ExitCode {
         }
         _ => {
             eprintln!(
-                "usage: cargo xtask test [--host-only]   build and test everything\n       cargo xtask bench                 run the benchmarks the README quotes\n       cargo xtask soak [--samples N]    the soak (default 1e10 samples)\n       cargo xtask soak --firmware [--seconds N]  the firmware in QEMU under link faults (default 1800 s)\n       cargo xtask fuzz [SECONDS]        every fuzz target for SECONDS each (default 60)"
+                "usage: cargo xtask test [--host-only]   build and test everything\n       cargo xtask bench                 run the benchmarks docs/performance.md quotes\n       cargo xtask soak [--samples N]    the soak (default 1e10 samples)\n       cargo xtask soak --firmware [--seconds N]  the firmware in QEMU under link faults (default 1800 s)\n       cargo xtask fuzz [SECONDS]        every fuzz target for SECONDS each (default 60)"
             );
             ExitCode::from(2)
         }

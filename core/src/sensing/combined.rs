@@ -34,7 +34,7 @@ fire_algorithm! {
     /// The defaults are an illustration: the calibration on the default
     /// vehicle's standard matrix (`rttf-sim calibrate --algorithm combined
     /// --perturb gain=0.9..1.1,noise=0.5g,seeds=3`) with margin added by hand
-    /// towards the no-fire events (README, the scorecard). The start in
+    /// towards the no-fire events (docs/scorecard.md). The start in
     /// particular is that vehicle's: a stiff vehicle whose fast barriers must
     /// fire before 17 ms needs another one, and then another way to reject
     /// the curb strike.

@@ -80,7 +80,7 @@ pub fn recorded_model(pulse: &RecordedPulse) -> anyhow::Result<Option<Model>> {
 
 /// Tolerance of the `f32` stream against the `f64` closed form of a
 /// recorded pulse's own samples, s (`check --closed-form`). Measured on the
-/// real tests in the README's table (CFC none, 60 and 180; 50 to 200 mm):
+/// real tests in docs/verification.md's table (CFC none, 60 and 180; 50 to 200 mm):
 /// at most 0.13 us.
 pub const RECORD_TOLERANCE_S: f64 = 1.0e-6;
 

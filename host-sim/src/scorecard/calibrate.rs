@@ -109,7 +109,7 @@ fn plan(kind: AlgorithmKind) -> (&'static str, Vec<(&'static str, Vec<f32>)>) {
         ),
         // The start and the severity reject the short misuse pulses (the
         // curb strike), the knee the slow barriers: their grid is fine
-        // where the default vehicle's calibration lies (README).
+        // where the default vehicle's calibration lies (docs/scorecard.md).
         AlgorithmKind::Combined => (
             "floor",
             vec![

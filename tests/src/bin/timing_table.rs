@@ -1,4 +1,4 @@
-//! Prints the reference predictor's timing table (README): for every pulse
+//! Prints the reference predictor's timing table (docs/core.md): for every pulse
 //! family, how late its fire-required flag comes against the true RTTF over
 //! the grid of velocity changes, durations and clearances.
 //!
