@@ -10,7 +10,8 @@
 //!   and the review report's headless browser (`scripts/browser.sh`)
 //!   where it is missing and it can (root, Debian), otherwise says exactly
 //!   what is missing. Ends with a line `N passed, N failed`.
-//! * `cargo xtask test --host-only`: the host workspace and the freestanding
+//! * `cargo xtask test --host-only`: the host workspace (the browser and the
+//!   Python package included) and the freestanding
 //!   proof only (no cross toolchain needed).
 //! * `cargo xtask bench`: the benchmarks whose figures docs/performance.md quotes.
 //! * `cargo xtask soak [--samples N]`: 10^10 samples (11.6 days of 10 kHz)
