@@ -145,6 +145,7 @@ pub fn v2v(
         output: None,
         format: OutputFormat::Json,
         plot: None,
+        html: None,
     };
     let (report, _) = solve(&args).map_err(|e| config_error(format!("{e:#}")))?;
     serde_json::to_string(&report).map_err(|e| config_error(e.to_string()))
