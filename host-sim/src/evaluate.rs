@@ -668,6 +668,23 @@ pub fn evaluate_file(
     traces: bool,
 ) -> anyhow::Result<(Evaluation, Traces)> {
     let (mut e, tr) = evaluate_with_traces(load(path, read)?, options, traces)?;
+    compare_redundant(&mut e, path, read, options);
+    Ok((e, tr))
+}
+
+/// Adds the primary/redundant channel comparison to `e`, the evaluation of
+/// the channel that `read` chose in the test at `path`, where the test has
+/// a redundant partner (`e.redundant_channel`): the partner is read with
+/// the same options, evaluated, and compared (`quality::redundant`). A
+/// partner that cannot be read or evaluated is a warning, never an error.
+/// `evaluate_file` calls it; so does the Python package for a pulse read
+/// from a file, so that both carry the same flags.
+pub fn compare_redundant(
+    e: &mut Evaluation,
+    path: &std::path::Path,
+    read: &crate::input::ReadOptions,
+    options: &EvalOptions,
+) {
     if let Some(partner) = e.redundant_channel.clone() {
         let read = crate::input::ReadOptions {
             channel: Some(partner.clone()),
@@ -677,11 +694,10 @@ pub fn evaluate_file(
             .map_err(anyhow::Error::from)
             .and_then(|p| Ok(evaluate(p, options)?));
         match other {
-            Ok(r) => e.quality.extend(crate::quality::redundant(&e, &r)),
+            Ok(r) => e.quality.extend(crate::quality::redundant(e, &r)),
             Err(err) => e.warnings.push(format!(
                 "the redundant channel {partner} could not be compared: {err}"
             )),
         }
     }
-    Ok((e, tr))
 }

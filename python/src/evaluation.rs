@@ -139,10 +139,17 @@ pub fn evaluate_pulse(
 ) -> PyResult<NativeEvaluation> {
     let options = eval_options(&clearances, inflation, cfc, v0, remove_bias, fire_at)?;
     let inner = Arc::clone(&pulse.inner);
+    let origin = pulse.origin.clone();
     let json = py
         .detach(|| {
-            evaluate(RecordedPulse::clone(&inner), &options)
-                .map(|e| rttf_sim::report::json_line(&e))
+            evaluate(RecordedPulse::clone(&inner), &options).map(|mut e| {
+                // A pulse read from a file is compared with the test's
+                // redundant channel, as `rttf-sim evaluate` compares it.
+                if let Some(origin) = &origin {
+                    rttf_sim::evaluate::compare_redundant(&mut e, &origin.0, &origin.1, &options);
+                }
+                rttf_sim::report::json_line(&e)
+            })
         })
         .map_err(|e| Failure::from(e).to_err(py))?;
     Ok(NativeEvaluation {
@@ -198,7 +205,8 @@ pub fn batch(
                 .map(|(file, walked)| {
                     let result = walked.and_then(|()| {
                         let pulse = rttf_sim::evaluate::load(&file, &read)?;
-                        let e = evaluate(pulse, &options)?;
+                        let mut e = evaluate(pulse, &options)?;
+                        rttf_sim::evaluate::compare_redundant(&mut e, &file, &read, &options);
                         Ok(rttf_sim::report::json_line(&e))
                     });
                     (file, result)

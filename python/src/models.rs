@@ -96,7 +96,10 @@ pub fn synth(
         p.metadata
             .push(("model_t_dynamic_crush_s".into(), t.to_string()));
     }
-    Ok(Pulse { inner: Arc::new(p) })
+    Ok(Pulse {
+        inner: Arc::new(p),
+        origin: None,
+    })
 }
 
 /// One vehicle's front for `v2v`: its barrier test `(speed, crush, tm)`, or

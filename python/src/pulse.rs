@@ -25,6 +25,10 @@ use crate::errors::{Failure, config_error};
 #[pyclass(frozen, module = "rttf")]
 pub struct Pulse {
     pub(crate) inner: Arc<RecordedPulse>,
+    /// Where `rttf.read` read it (the path and the reader options), so that
+    /// an evaluation can compare the test's redundant channel as the CLI
+    /// does; None for a pulse made from arrays or a model.
+    pub(crate) origin: Option<Arc<(PathBuf, ReadOptions)>>,
 }
 
 /// Reader options as the CLI takes them: vehicle 1 is the default vehicle.
@@ -145,6 +149,7 @@ impl Pulse {
         pulse.v0_mps = v0;
         Ok(Self {
             inner: Arc::new(pulse),
+            origin: None,
         })
     }
 
@@ -292,5 +297,6 @@ pub fn read(
         .map_err(|e| Failure::from(e).to_err(py))?;
     Ok(Pulse {
         inner: Arc::new(pulse),
+        origin: Some(Arc::new((path, options))),
     })
 }
