@@ -178,6 +178,23 @@ pub enum InputErrorKind {
         /// with its description.
         candidates: Vec<String>,
     },
+    /// No channel is the seat's dummy segment x acceleration by
+    /// [`super::dummy_rule`].
+    #[error(
+        "no {seat} {segment} x acceleration by the dummy rule ({rule}). {}",
+        dummy_list(.candidates)
+    )]
+    NoDummyChannel {
+        /// The seat asked for (`driver`, `passenger`).
+        seat: &'static str,
+        /// The body segment asked for (`chest`, `pelvis`, `head`).
+        segment: &'static str,
+        /// The rule, in one line.
+        rule: &'static str,
+        /// The dummy channels the test has, one line each with its
+        /// description.
+        candidates: Vec<String>,
+    },
     /// `--vehicle N` for a vehicle the test does not have.
     #[error("no vehicle {vehicle} in this test (its vehicles: {})", list_numbers(.vehicles))]
     NoSuchVehicle {
@@ -326,6 +343,13 @@ fn candidate_list(c: &[String]) -> String {
         s.push_str(l);
     }
     s
+}
+
+fn dummy_list(c: &[String]) -> String {
+    if c.is_empty() {
+        return "The test has no dummy channel.".into();
+    }
+    format!("The test's dummy channels:{}", one_a_line(c))
 }
 
 /// Each item on its own indented line.

@@ -587,6 +587,64 @@ pub fn vehicles(path: &Path) -> Result<Vec<u32>, InputError> {
     Ok(v)
 }
 
+/// One channel of an EV5 test as its `INSTRUMENTATION` record gives it:
+/// the raw fields a rule outside the reader (the dummy rule,
+/// [`super::dummy_rule`]) decides on.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ChannelRecord {
+    /// `VEHNO`, when a number.
+    pub vehicle: Option<u32>,
+    /// `CURNO`: the channel's `--channel` selector.
+    pub curve: u32,
+    /// `SENTYP` (`AC` an accelerometer), trimmed.
+    pub sensor_type: String,
+    /// `SENLOC`: a seat position (`01`, `02`, ...) on a dummy, `NA` on the
+    /// vehicle.
+    pub location: String,
+    /// `SENATT`, the attachment (`CHST`, `PVCN`, `HDCG`, `FLLR`, ...).
+    pub attachment: String,
+    /// `AXIS` (`XL` a dummy's local x, `XG` the vehicle's x).
+    pub axis: String,
+    /// `CHSTAT` `R`: a redundant sensor.
+    pub redundant: bool,
+    /// Whether the curve file is there (NHTSA lets a user download some
+    /// curves only).
+    pub present: bool,
+    /// `013 AC 01 CHST XL  DRIVER CHEST X`, for lists.
+    pub listed: String,
+}
+
+/// The channels of the EV5 test at `path` (the `.EV5` file, its folder, a
+/// `.zip` of them, or one curve file beside its header), in file order,
+/// and the header file as shown in messages.
+pub fn channel_records(
+    path: &Path,
+) -> Result<(std::path::PathBuf, Vec<ChannelRecord>), InputError> {
+    let header_path = header_of_curve(path).map(|(h, _)| h);
+    let Opened {
+        bundle,
+        ev5,
+        shown,
+        header,
+    } = open_header(header_path.as_deref().unwrap_or(path))?;
+    let records = header
+        .channels
+        .iter()
+        .map(|c| ChannelRecord {
+            vehicle: c.vehno,
+            curve: c.curno,
+            sensor_type: normalized(c.sentyp()),
+            location: c.senloc().trim().to_owned(),
+            attachment: normalized(c.senatt()),
+            axis: normalized(c.axis()),
+            redundant: normalized(c.record.get(CHSTAT)) == "R",
+            present: curve_file(&bundle, &ev5, &shown, c).is_ok(),
+            listed: c.listed(),
+        })
+        .collect();
+    Ok((shown, records))
+}
+
 /// What an EV5 header says of one curve: for the per-curve TSV reader,
 /// whose files carry only `time<TAB>value`.
 pub(crate) struct CurveInfo {

@@ -353,6 +353,15 @@ impl Listed {
         self.code.chars().count() != CODE_LEN
     }
 
+    /// `013 11CHST0000H3ACXC  Driver chest x`, for lists.
+    fn line(&self) -> String {
+        if self.description.is_empty() {
+            format!("{} {}", self.number, self.code)
+        } else {
+            format!("{} {}  {}", self.number, self.code, self.description)
+        }
+    }
+
     /// What a list of channels says of a malformed code.
     fn malformed_note(&self) -> String {
         let n = self.code.chars().count();
@@ -511,6 +520,52 @@ pub fn test_objects(path: &Path) -> Result<Vec<u32>, InputError> {
     objects.sort_unstable();
     objects.dedup();
     Ok(objects)
+}
+
+/// One channel of an ISO-MME test's channel list, for rules outside the
+/// reader (the dummy rule, [`super::dummy_rule`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ListedChannel {
+    /// The channel number as written (`013`): its `--channel` selector.
+    pub number: String,
+    /// The ISO 13499 channel code (the channel file's own where the list's
+    /// is not a code).
+    pub code: String,
+    /// Whether its channel file is there.
+    pub present: bool,
+    /// `013 11CHST0000H3ACXC  Driver chest x`, for lists.
+    pub listed: String,
+}
+
+/// The channels listed by the ISO-MME test at `path` (a folder, `.zip`,
+/// `.mme` or `.chn`), in file order, and the channel list as shown in
+/// messages; an error for a lone channel file (it lists nothing).
+pub fn channel_list(path: &Path) -> Result<(PathBuf, Vec<ListedChannel>), InputError> {
+    let Some(Opened {
+        mut bundle,
+        mme,
+        chn,
+    }) = open_test(path)?
+    else {
+        return Err(InputError::file(
+            path,
+            InputErrorKind::Structure(
+                "a lone channel file: give the test folder, its .mme or its .chn".into(),
+            ),
+        ));
+    };
+    let chn_rel = chn_of(&bundle, mme.as_deref(), chn, path)?;
+    let (shown, listed) = list_channels(&mut bundle, &chn_rel)?;
+    let channels = listed
+        .iter()
+        .map(|l| ListedChannel {
+            number: l.number.clone(),
+            code: l.code.to_ascii_uppercase(),
+            present: l.file.is_some(),
+            listed: l.line(),
+        })
+        .collect();
+    Ok((shown, channels))
 }
 
 /// The channel list of a test: the `.chn` given, else the one the `.mme`
@@ -824,11 +879,7 @@ fn choose(
     options: &ReadOptions,
 ) -> Result<(usize, Option<channel_rule::Place>), InputErrorKind> {
     let listing = |l: &Listed| {
-        let mut s = if l.description.is_empty() {
-            format!("{} {}", l.number, l.code)
-        } else {
-            format!("{} {}  {}", l.number, l.code, l.description)
-        };
+        let mut s = l.line();
         if l.malformed() {
             s.push_str("  [");
             s.push_str(&l.malformed_note());

@@ -39,6 +39,7 @@
 
 pub mod channel_rule;
 pub mod csv;
+pub mod dummy_rule;
 pub mod ev5;
 pub mod isomme;
 pub mod nhtsa_tsv;
