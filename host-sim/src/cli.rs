@@ -8,8 +8,8 @@ use clap::{Parser, Subcommand};
 
 use crate::commands::{
     batch::BatchCli, calibrate::CalibrateCli, check::CheckCli, evaluate::EvaluateCli, fit::FitCli,
-    matrix::MatrixCli, replay::ReplayCli, ridedown::RidedownCli, scale::ScaleCli, score::ScoreCli,
-    sensitivity::SensitivityCli, synth::SynthCli, v2v::V2vCli,
+    matrix::MatrixCli, occupant::OccupantCli, replay::ReplayCli, ridedown::RidedownCli,
+    scale::ScaleCli, score::ScoreCli, sensitivity::SensitivityCli, synth::SynthCli, v2v::V2vCli,
 };
 
 /// The rttf host simulator: crash pulses in, checked required time to fire
@@ -55,6 +55,10 @@ pub enum Command {
     /// Fit the models to recorded pulses: each fit's parameters, RMS errors
     /// on dv and s up to tm, and RTTF beside the record's.
     Fit(FitCli),
+    /// A test's dummy identified as the restrained occupant: measured
+    /// travel relative to the vehicle, restraint slack and frequency fitted
+    /// by Levenberg-Marquardt, time to each clearance beside free flight.
+    Occupant(OccupantCli),
     /// The partial derivatives of the RTTF with respect to a model's
     /// parameters, the clearance and the inflation time (chapter 4.3.4).
     Sensitivity(SensitivityCli),
@@ -86,6 +90,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Report(args) => crate::commands::report::run(&args),
         Command::V2v(c) => c.run(),
         Command::Fit(c) => c.run(),
+        Command::Occupant(c) => c.run(),
         Command::Sensitivity(c) => c.run(),
         Command::Scale(c) => c.run(),
         Command::Score(c) => c.run(),

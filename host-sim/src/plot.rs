@@ -472,29 +472,130 @@ pub fn write_fit_svg(
             )?;
         }
         if i == 1 {
-            // The clearances, where the RTTF is read off.
-            for &c in clearances {
-                let y = c * 1e3;
-                if y > hi {
-                    continue;
-                }
-                chart.draw_series(DashedLineSeries::new(
-                    [(0.0, y), (t_max, y)],
-                    6,
-                    4,
-                    RED.stroke_width(1),
-                ))?;
-                chart.draw_series([Text::new(
-                    format!("clearance {y:.1} mm"),
-                    (t_max * 0.02, y),
-                    ("sans-serif", 13).into_font().color(&RED),
-                )])?;
-            }
+            clearance_lines(&mut chart, clearances, t_max, hi)?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     }
     let curve = crate::fit::normalized(r);
     draw_normalized(&panels[2], &[(file.to_string(), curve)])?;
+    root.present()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path.clone())
+}
+
+/// The clearances (m) as dashed lines across a travel panel in mm up to
+/// `t_max` ms, those below `hi` mm: where the RTTF is read off.
+fn clearance_lines<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    clearances: &[f64],
+    t_max: f64,
+    hi: f64,
+) -> anyhow::Result<()> {
+    for &c in clearances {
+        let y = c * 1e3;
+        if y > hi {
+            continue;
+        }
+        chart.draw_series(DashedLineSeries::new(
+            [(0.0, y), (t_max, y)],
+            6,
+            4,
+            RED.stroke_width(1),
+        ))?;
+        chart.draw_series([Text::new(
+            format!("clearance {y:.1} mm"),
+            (t_max * 0.02, y),
+            ("sans-serif", 13).into_font().color(&RED),
+        )])?;
+    }
+    Ok(())
+}
+
+/// `rttf-sim occupant --plot`: `DIR/<name>_occupant.svg`, the measured
+/// travel of the dummy segment relative to the vehicle, the fitted model's
+/// and free flight's, with the clearance lines and the fit window's end,
+/// up to 1.5 times the window (at most the record).
+pub fn write_occupant_svg(
+    dir: &Path,
+    r: &crate::occupant::OccupantReport,
+    tr: &crate::occupant::OccupantTraces,
+) -> anyhow::Result<PathBuf> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let path = unique_path(
+        dir,
+        &svg_name(&r.file, "", None).replace(".svg", "_occupant.svg"),
+    );
+    let h = tr.period_s;
+    let n = ((1.5 * r.until_s / h) as usize + 1)
+        .min(tr.measured_m.len())
+        .min(tr.model_m.len());
+    let t_max = (n.max(2) - 1) as f64 * h * 1e3;
+    let root = SVGBackend::new(&path, (W, H / 2)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (title, body) = root.split_vertically(50);
+    title.titled(
+        &format!(
+            "{} - {} {}: slack {:.1} mm, {:.2} Hz, damping {:.3}, RMS {:.1} mm",
+            r.file,
+            r.seat,
+            r.segment,
+            r.slack_m * 1e3,
+            r.frequency_hz,
+            r.damping,
+            r.rms_m * 1e3
+        ),
+        ("sans-serif", 18),
+    )?;
+    let mm = |v: &[f64]| -> Vec<(f64, f64)> {
+        (0..n).map(|k| (k as f64 * h * 1e3, v[k] * 1e3)).collect()
+    };
+    let (measured, model) = (mm(&tr.measured_m), mm(&tr.model_m));
+    let free: Vec<(f64, f64)> = mm(&tr.free_flight_m);
+    let (lo, hi) = range(measured.iter().chain(&model).map(|p| p.1), 0.08);
+    let mut chart = panel(
+        &body,
+        "Occupant travel relative to the vehicle",
+        "travel, mm",
+        t_max,
+        (lo, hi),
+    )?;
+    line(
+        &mut chart,
+        measured,
+        BLACK,
+        2,
+        Some("measured (dummy - vehicle)"),
+    )?;
+    line(&mut chart, model, SLED, 2, Some("restrained model (fit)"))?;
+    line(
+        &mut chart,
+        free.into_iter().filter(|p| p.1 <= hi),
+        CRUSH,
+        1,
+        Some("free flight (unbelted)"),
+    )?;
+    clearance_lines(
+        &mut chart,
+        &r.clearances
+            .iter()
+            .map(|c| c.clearance_m)
+            .collect::<Vec<_>>(),
+        t_max,
+        hi,
+    )?;
+    let until = r.until_s * 1e3;
+    chart.draw_series(DashedLineSeries::new(
+        [(until, lo), (until, hi)],
+        4,
+        4,
+        BLACK.stroke_width(1),
+    ))?;
+    chart.draw_series([Text::new(
+        format!("fit window end {until:.1} ms"),
+        (until, lo + 0.05 * (hi - lo)),
+        ("sans-serif", 13).into_font(),
+    )])?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present()
         .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path.clone())

@@ -6,6 +6,7 @@ pub mod check;
 pub mod evaluate;
 pub mod fit;
 pub mod matrix;
+pub mod occupant;
 pub mod replay;
 pub mod report;
 pub mod ridedown;

@@ -364,7 +364,9 @@ mod tests {
         assert_eq!(pick(Seat::Driver, Segment::Pelvis).unwrap(), "020");
         assert_eq!(pick(Seat::Driver, Segment::Head).unwrap(), "001");
         assert_eq!(pick(Seat::Passenger, Segment::Chest).unwrap(), "059");
-        let e = pick(Seat::Passenger, Segment::Head).unwrap_err().to_string();
+        let e = pick(Seat::Passenger, Segment::Head)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no passenger head x acceleration"), "{e}");
         assert!(e.contains("\n  013 AC 01 CHST XL"), "{e}");
         assert!(!e.contains("FLLR"), "{e}");

@@ -1,0 +1,776 @@
+//! The restrained occupant identified from a test's dummy
+//! (docs/method.md section 5.2): the measured travel of a dummy segment
+//! relative to the vehicle, and the restraint (slack, frequency, optionally
+//! damping) of core's [`RestrainedOccupant`] fitted to it by
+//! Levenberg–Marquardt.
+//!
+//! * **Channels.** The dummy's x acceleration by [`dummy_rule`]; the
+//!   vehicle pulse by [`crate::input::channel_rule`], on the dummy's
+//!   vehicle. Both must share the sample period and have a sample at time
+//!   zero.
+//! * **Measured travel** `s_m(t) = integral_0^t integral_0^r (a_o - a_v)`
+//!   (SAE J211 accelerations, m/s^2, forward positive), from rest at
+//!   `t = 0`, on the first-order hold of [`rttf_core::summary::hold_states`]
+//!   (the same rule as the vehicle's free flight), both channels as
+//!   recorded: a double integral is a low-pass of its own (a CFC 180
+//!   filter moves the Camry's 127 mm crossing by less than 0.01 ms). The
+//!   crossing of a clearance is solved on the hold's cubic.
+//! * **Model travel**: core's [`RestrainedOccupant`] streamed on the
+//!   vehicle pulse as recorded, from time zero, sampled at each sample.
+//! * **Fit**: residuals `s_model(t_k) - s_m(t_k)` at every sample of
+//!   `[0, until]` (default: the first of the measured travel's maximum and
+//!   100 ms); Levenberg–Marquardt (`levenberg-marquardt` crate) on slack
+//!   and frequency (and damping with [`IdentifyOptions::fit_damping`]),
+//!   started from the best point of a coarse grid, the Jacobian by central
+//!   differences (one-sided at a bound). The parameters are held in core's
+//!   [`Restraint::new`] box by projection; the slack may end at its bound 0
+//!   (a pretensioner takes the slack up at once: reported, not an error);
+//!   a frequency or damping that runs to its bound is an error, and so is a
+//!   fit that does not converge (both give the best point).
+//! * **Standard errors** `sqrt(diag(sigma^2 (J^T J)^-1))`, `sigma^2 =
+//!   sum r^2 / (m - n)`, at the solution. The residuals of a smooth travel
+//!   sampled at 10 kHz are strongly correlated, so these are the usual
+//!   least-squares figures, not confidence intervals.
+//! * **Peaks**: the measured deceleration `-a_o` at CFC 180 (phaseless, as
+//!   SAE J211 prescribes for the chest), the model's `a_o`, both over the
+//!   record from time zero; the ridedown efficiency is the model's on the
+//!   recorded pulse (core's), when `v0` is known.
+
+use std::path::{Path, PathBuf};
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
+use nalgebra::storage::Owned;
+use nalgebra::{DMatrix, DVector, Dyn};
+use rttf_core::cfc::CfcClass;
+use rttf_core::config::{MAX_CLEARANCES, SignConvention};
+use rttf_core::occupant::{
+    MAX_DAMPING, MAX_FREQUENCY_HZ, MAX_SLACK_M, MIN_FREQUENCY_HZ, OccupantError,
+    RestrainedOccupant, Restraint,
+};
+use serde::Serialize;
+
+use crate::filter::{CfcFilter, filter_phaseless};
+use crate::input::dummy_rule::{self, Seat, Segment};
+use crate::input::{InputError, ReadOptions};
+use crate::pulse::RecordedPulse;
+
+/// The longest default fit window, s.
+pub const MAX_DEFAULT_UNTIL_S: f64 = 0.1;
+/// Fewest samples a fit window must hold.
+pub const MIN_FIT_SAMPLES: usize = 20;
+
+/// What [`identify`] is asked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IdentifyOptions {
+    /// The seat.
+    pub seat: Seat,
+    /// The body segment.
+    pub segment: Segment,
+    /// End of the fit window, s from time zero; `None`: the first of the
+    /// measured travel's maximum and [`MAX_DEFAULT_UNTIL_S`].
+    pub until_s: Option<f64>,
+    /// Fit the damping ratio too (else it is 0).
+    pub fit_damping: bool,
+    /// Clearances, m (at most [`MAX_CLEARANCES`]).
+    pub clearances_m: Vec<f64>,
+    /// Bag inflation time, s.
+    pub inflation_s: f64,
+    /// Impact speed, m/s (default: the file's), for the ridedown efficiency.
+    pub v0_mps: Option<f64>,
+}
+
+impl Default for IdentifyOptions {
+    fn default() -> Self {
+        let e = crate::evaluate::EvalOptions::default();
+        Self {
+            seat: Seat::Driver,
+            segment: Segment::Chest,
+            until_s: None,
+            fit_damping: false,
+            clearances_m: e.clearances_m,
+            inflation_s: e.inflation_s,
+            v0_mps: None,
+        }
+    }
+}
+
+/// Why a dummy could not be identified.
+#[derive(Debug, thiserror::Error)]
+pub enum IdentifyError {
+    /// A file could not be read, or has no such dummy channel.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The two records cannot be combined or streamed.
+    #[error("{}: {what}", .file.display())]
+    Record {
+        /// The test.
+        file: PathBuf,
+        /// What was wrong.
+        what: String,
+    },
+    /// `--until` outside the record.
+    #[error("{}: --until {until_s} s: {what}", .file.display())]
+    Until {
+        /// The test.
+        file: PathBuf,
+        /// The value given, s.
+        until_s: f64,
+        /// What was wrong.
+        what: String,
+    },
+    /// The fit did not converge, or ran out of core's parameter range.
+    #[error(
+        "{}: the restraint fit {what}; best point: slack {:.2} mm, frequency {:.3} Hz, damping {:.3}, RMS {:.2} mm",
+        .file.display(), .best.slack_m() * 1e3, .best.frequency_hz(), .best.damping(), .rms_m * 1e3
+    )]
+    Fit {
+        /// The test.
+        file: PathBuf,
+        /// What happened.
+        what: String,
+        /// The best point found.
+        best: Restraint,
+        /// Its RMS error, m.
+        rms_m: f64,
+    },
+}
+
+/// The measured travel of a dummy segment relative to the vehicle, at each
+/// sample from time zero (SI, forward positive).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeasuredTravel {
+    /// Sample period, s.
+    pub period_s: f64,
+    /// Relative acceleration `a_o - a_v`, m/s^2 (the travel's second
+    /// derivative).
+    pub relative_accel_mps2: Vec<f64>,
+    /// Relative velocity, m/s.
+    pub velocity_mps: Vec<f64>,
+    /// Travel, m.
+    pub travel_m: Vec<f64>,
+}
+
+impl MeasuredTravel {
+    /// From the vehicle's and the occupant's accelerations (SAE J211,
+    /// m/s^2, time zero at index 0, period `period_s`), on the first-order
+    /// hold (module docs).
+    pub fn new(vehicle_mps2: &[f64], occupant_mps2: &[f64], period_s: f64) -> Self {
+        let rel: Vec<f64> = occupant_mps2
+            .iter()
+            .zip(vehicle_mps2)
+            .map(|(o, v)| o - v)
+            .collect();
+        let (velocity_mps, travel_m) =
+            rttf_core::summary::hold_states(&rel, SignConvention::DecelerationPositive, period_s)
+                .map(|s| (s.delta_v_mps, s.travel_m))
+                .unzip();
+        Self {
+            period_s,
+            relative_accel_mps2: rel,
+            velocity_mps,
+            travel_m,
+        }
+    }
+
+    /// The first time the travel reaches `level` (m), s, solved on the
+    /// hold's cubic inside the interval; `None` if never.
+    pub fn crossing(&self, level: f64) -> Option<f64> {
+        let h = self.period_s;
+        let k = self.travel_m.iter().position(|&s| s >= level)?;
+        if k == 0 {
+            return Some(0.0);
+        }
+        let (s_a, u_a) = (self.travel_m[k - 1], self.velocity_mps[k - 1]);
+        let (x_a, x_b) = (self.relative_accel_mps2[k - 1], self.relative_accel_mps2[k]);
+        let cubic =
+            |t: f64| s_a + t * (u_a + t * (0.5 * x_a + t * (x_b - x_a) / (6.0 * h))) - level;
+        let tau = rttf_core::solve::bracketed_root(cubic, 0.0, h, h * 1e-9).map_or(h, |r| r.x);
+        Some((k - 1) as f64 * h + tau)
+    }
+
+    /// Index and value (m) of the largest travel.
+    pub fn maximum(&self) -> (usize, f64) {
+        self.travel_m
+            .iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, f64::NEG_INFINITY),
+                |b, (i, s)| if s > b.1 { (i, s) } else { b },
+            )
+    }
+}
+
+/// Core's occupant streamed over a whole deceleration record.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelRun {
+    /// Travel at each sample, m.
+    pub travel_m: Vec<f64>,
+    /// Per clearance: the crossing time, s.
+    pub crossings_s: Vec<Option<f64>>,
+    /// Peak occupant deceleration, m/s^2, and its time, s.
+    pub peak_decel: (f64, f64),
+    /// Ridedown efficiency, when `v0` is known.
+    pub efficiency: Option<f64>,
+    /// Time the slack was taken up, s.
+    pub contact_s: Option<f64>,
+}
+
+/// Streams core's [`RestrainedOccupant`] with `restraint` on the vehicle
+/// deceleration `decel` (m/s^2, positive slowing, time zero at index 0).
+pub fn stream(
+    restraint: &Restraint,
+    decel: &[f32],
+    period_s: f64,
+    clearances_m: &[f64],
+    v0_mps: Option<f64>,
+) -> Result<ModelRun, OccupantError> {
+    let cl: Vec<f32> = clearances_m.iter().map(|&c| c as f32).collect();
+    let mut occ = RestrainedOccupant::<MAX_CLEARANCES>::new(
+        restraint,
+        period_s as f32,
+        &cl,
+        v0_mps.map(|v| v as f32),
+    )?;
+    let mut travel_m = Vec::with_capacity(decel.len());
+    if let Some((&first, rest)) = decel.split_first() {
+        occ.reset(first);
+        travel_m.push(f64::from(occ.travel()));
+        for &d in rest {
+            occ.step(d);
+            travel_m.push(f64::from(occ.travel()));
+        }
+    }
+    let crossings_s = (0..occ.clearance_count())
+        .map(|i| occ.crossing(i).and_then(|c| c.t_s).map(f64::from))
+        .collect();
+    let peak = occ.peak_decel();
+    Ok(ModelRun {
+        travel_m,
+        crossings_s,
+        peak_decel: (f64::from(peak.value), f64::from(peak.t_s)),
+        efficiency: occ.ridedown_efficiency().map(f64::from),
+        contact_s: occ.contact().map(|c| f64::from(c.t_s)),
+    })
+}
+
+/// The fitted restraint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RestraintFit {
+    /// The restraint.
+    pub restraint: Restraint,
+    /// Standard errors of slack (m), frequency (Hz), damping (`None`:
+    /// not fitted, or `J^T J` singular).
+    pub standard_errors: [Option<f64>; 3],
+    /// RMS of the residuals over the window, m.
+    pub rms_m: f64,
+    /// Residuals in the window.
+    pub samples: usize,
+    /// Whether the slack ended at its lower bound 0.
+    pub slack_at_bound: bool,
+    /// How Levenberg–Marquardt ended (`converged (ftol)`, ...).
+    pub termination: String,
+    /// Residual evaluations it took.
+    pub evaluations: usize,
+}
+
+/// Lower and upper bound of each fitted parameter: core's limits (the
+/// damping strictly below its limit).
+const LOWER: [f64; 3] = [0.0, MIN_FREQUENCY_HZ as f64, 0.0];
+const UPPER: [f64; 3] = [
+    MAX_SLACK_M as f64,
+    MAX_FREQUENCY_HZ as f64,
+    MAX_DAMPING as f64 * (1.0 - 1e-6),
+];
+/// Finite-difference steps: slack (m), frequency (relative), damping.
+const STEP: [f64; 3] = [1.0e-4, 1.0e-3, 1.0e-3];
+
+/// The least-squares problem: residuals of the model travel on the window.
+struct TravelProblem<'a> {
+    decel: &'a [f32],
+    period_s: f64,
+    measured: &'a [f64],
+    /// Fitted parameters (2 or 3), as the solver holds them.
+    x: DVector<f64>,
+}
+
+impl TravelProblem<'_> {
+    /// `x` projected into the box.
+    fn point(&self, x: &DVector<f64>) -> [f64; 3] {
+        let mut p = [0.0; 3];
+        for (i, v) in x.iter().enumerate() {
+            p[i] = v.clamp(LOWER[i], UPPER[i]);
+        }
+        p
+    }
+
+    fn restraint(p: [f64; 3]) -> Option<Restraint> {
+        Restraint::new(p[0] as f32, p[1] as f32, p[2] as f32).ok()
+    }
+
+    fn residuals_at(&self, p: [f64; 3]) -> Option<DVector<f64>> {
+        let r = Self::restraint(p)?;
+        let run = stream(&r, self.decel, self.period_s, &[], None).ok()?;
+        Some(DVector::from_iterator(
+            self.measured.len(),
+            run.travel_m.iter().zip(self.measured).map(|(m, s)| m - s),
+        ))
+    }
+
+    /// The Jacobian at `p` by central differences (one-sided at a bound);
+    /// the columns of parameters the solver holds outside the box are zero
+    /// (the projection is flat there).
+    fn jacobian_at(&self, p: [f64; 3], outside: &[bool]) -> Option<DMatrix<f64>> {
+        let n = outside.len();
+        let mut j = DMatrix::zeros(self.measured.len(), n);
+        for (c, &out) in outside.iter().enumerate() {
+            if out {
+                continue;
+            }
+            let h = if c == 1 { STEP[1] * p[1] } else { STEP[c] };
+            let (mut lo, mut hi) = (p, p);
+            lo[c] = (p[c] - h).max(LOWER[c]);
+            hi[c] = (p[c] + h).min(UPPER[c]);
+            let (r_lo, r_hi) = (self.residuals_at(lo)?, self.residuals_at(hi)?);
+            j.set_column(c, &((r_hi - r_lo) / (hi[c] - lo[c])));
+        }
+        Some(j)
+    }
+}
+
+impl LeastSquaresProblem<f64, Dyn, Dyn> for TravelProblem<'_> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, x: &DVector<f64>) {
+        self.x.copy_from(x);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.x.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        self.residuals_at(self.point(&self.x))
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        let outside: Vec<bool> = self
+            .x
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| v < LOWER[i] || v > UPPER[i])
+            .collect();
+        self.jacobian_at(self.point(&self.x), &outside)
+    }
+}
+
+fn rms(r: &DVector<f64>) -> f64 {
+    (r.norm_squared() / r.len().max(1) as f64).sqrt()
+}
+
+fn termination_text(t: &TerminationReason) -> String {
+    match t {
+        TerminationReason::Converged { ftol, xtol } => match (ftol, xtol) {
+            (true, true) => "converged (ftol and xtol)".into(),
+            (true, false) => "converged (ftol)".into(),
+            _ => "converged (xtol)".into(),
+        },
+        TerminationReason::Orthogonal => "converged (gtol)".into(),
+        TerminationReason::ResidualsZero => "converged (zero residuals)".into(),
+        other => format!("{other:?}"),
+    }
+}
+
+/// Fits the restraint to `measured` (m, at each sample from time zero up
+/// to the window's end) on the vehicle deceleration `decel` (m/s^2,
+/// positive slowing, at least as long); `file` names the test in errors.
+pub fn fit_restraint(
+    file: &Path,
+    decel: &[f32],
+    period_s: f64,
+    measured: &[f64],
+    fit_damping: bool,
+) -> Result<RestraintFit, IdentifyError> {
+    let n = if fit_damping { 3 } else { 2 };
+    let decel = &decel[..measured.len().min(decel.len())];
+    let mut problem = TravelProblem {
+        decel,
+        period_s,
+        measured,
+        x: DVector::zeros(n),
+    };
+    // Start: the best point of a coarse grid.
+    let mut start = ([0.0, 8.0, 0.0], f64::INFINITY);
+    for &slack in &[0.0, 0.02, 0.05, 0.1] {
+        for &f in &[3.0, 5.0, 7.0, 9.0, 12.0, 16.0, 22.0, 30.0] {
+            let p = [slack, f, if fit_damping { 0.2 } else { 0.0 }];
+            if let Some(r) = problem.residuals_at(p) {
+                let e = rms(&r);
+                if e < start.1 {
+                    start = (p, e);
+                }
+            }
+        }
+    }
+    problem.x = DVector::from_iterator(n, start.0.iter().copied().take(n));
+    let (problem, report) = LevenbergMarquardt::new()
+        .with_ftol(1e-10)
+        .with_xtol(1e-10)
+        .with_gtol(1e-10)
+        .with_patience(200)
+        .minimize(problem);
+    let p = problem.point(&problem.x);
+    let best = TravelProblem::restraint(p).unwrap_or(Restraint::FREE_FLIGHT);
+    let residuals = problem.residuals_at(p).unwrap_or_else(|| DVector::zeros(0));
+    let rms_m = rms(&residuals);
+    let fail = |what: String| IdentifyError::Fit {
+        file: file.to_path_buf(),
+        what,
+        best,
+        rms_m,
+    };
+    if !report.termination.was_successful() {
+        return Err(fail(format!(
+            "did not converge ({}, after {} evaluations)",
+            termination_text(&report.termination),
+            report.number_of_evaluations
+        )));
+    }
+    let at = |i: usize, bound: &[f64; 3]| (p[i] - bound[i]).abs() <= 1e-9 * bound[i].abs().max(1.0);
+    if at(1, &LOWER) || at(1, &UPPER) {
+        return Err(fail(format!(
+            "runs to the frequency limit ({MIN_FREQUENCY_HZ} to {MAX_FREQUENCY_HZ} Hz of the core)"
+        )));
+    }
+    if fit_damping && at(2, &UPPER) {
+        return Err(fail(format!(
+            "runs to the damping limit ({MAX_DAMPING} of the core)"
+        )));
+    }
+    if at(0, &UPPER) {
+        return Err(fail(format!(
+            "runs to the slack limit ({MAX_SLACK_M} m of the core)"
+        )));
+    }
+    // Standard errors at the solution (one-sided at a bound).
+    let j = problem.jacobian_at(p, &vec![false; n]);
+    let dof = residuals.len().saturating_sub(n).max(1) as f64;
+    let sigma2 = residuals.norm_squared() / dof;
+    let cov = j.and_then(|j| (j.transpose() * &j).try_inverse());
+    let mut standard_errors = [None; 3];
+    if let Some(cov) = cov {
+        for (i, se) in standard_errors.iter_mut().enumerate().take(n) {
+            let v = sigma2 * cov[(i, i)];
+            *se = (v.is_finite() && v >= 0.0).then(|| v.sqrt());
+        }
+    }
+    Ok(RestraintFit {
+        restraint: best,
+        standard_errors,
+        rms_m,
+        samples: residuals.len(),
+        slack_at_bound: at(0, &LOWER),
+        termination: termination_text(&report.termination),
+        evaluations: report.number_of_evaluations,
+    })
+}
+
+/// One clearance of the report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ClearanceTimes {
+    /// Clearance, m.
+    pub clearance_m: f64,
+    /// The measured travel reaches it, s.
+    pub t_measured_s: Option<f64>,
+    /// The fitted model's travel reaches it, s.
+    pub t_model_s: Option<f64>,
+    /// Free flight (the unbelted occupant) reaches it, s.
+    pub t_free_flight_s: Option<f64>,
+    /// `t_measured_s` less the inflation time, s.
+    pub rttf_measured_s: Option<f64>,
+    /// `t_model_s` less the inflation time, s.
+    pub rttf_model_s: Option<f64>,
+}
+
+/// The `occupant` report (SI units; JSON keys are a contract).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OccupantReport {
+    /// The test, as given.
+    pub file: String,
+    /// `driver`, `passenger`.
+    pub seat: &'static str,
+    /// `chest`, `pelvis`, `head`.
+    pub segment: &'static str,
+    /// The dummy channel, with its description.
+    pub channel: String,
+    /// The vehicle pulse's channel, with its description.
+    pub vehicle_channel: String,
+    /// Fitted slack, m.
+    pub slack_m: f64,
+    /// Fitted natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// Damping ratio (0 when not fitted).
+    pub damping: f64,
+    /// Standard error of the slack, m.
+    pub slack_se_m: Option<f64>,
+    /// Standard error of the frequency, Hz.
+    pub frequency_se_hz: Option<f64>,
+    /// Standard error of the damping ratio (`None` when not fitted).
+    pub damping_se: Option<f64>,
+    /// Whether the damping was fitted.
+    pub damping_fitted: bool,
+    /// Whether the slack ended at its bound 0.
+    pub slack_at_bound: bool,
+    /// End of the fit window, s.
+    pub until_s: f64,
+    /// RMS of model minus measured travel over the window, m.
+    pub rms_m: f64,
+    /// How the fit ended.
+    pub termination: String,
+    /// Per clearance.
+    pub clearances: Vec<ClearanceTimes>,
+    /// Largest measured deceleration of the segment at CFC 180, m/s^2.
+    pub peak_decel_measured_mps2: Option<f64>,
+    /// Its time, s.
+    pub t_peak_decel_measured_s: Option<f64>,
+    /// The model's largest occupant deceleration, m/s^2.
+    pub peak_decel_model_mps2: f64,
+    /// Its time, s.
+    pub t_peak_decel_model_s: f64,
+    /// The model's ridedown efficiency on the recorded pulse.
+    pub ridedown_efficiency: Option<f64>,
+    /// Impact speed used, m/s.
+    pub v0_mps: Option<f64>,
+    /// What a user should know.
+    pub warnings: Vec<String>,
+}
+
+/// The traces behind a report, at each sample from time zero.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OccupantTraces {
+    /// Sample period, s.
+    pub period_s: f64,
+    /// Measured travel, m.
+    pub measured_m: Vec<f64>,
+    /// The fitted model's travel, m.
+    pub model_m: Vec<f64>,
+    /// Free flight, m.
+    pub free_flight_m: Vec<f64>,
+}
+
+/// A dummy identified.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Identified {
+    /// The fitted restraint, for core's [`RestrainedOccupant`].
+    pub restraint: Restraint,
+    /// The report.
+    pub report: OccupantReport,
+    /// The fit's details.
+    pub fit: RestraintFit,
+    /// The traces.
+    pub traces: OccupantTraces,
+}
+
+/// A pulse's samples from time zero, or an error naming `file`.
+fn from_zero<'a>(
+    file: &Path,
+    p: &'a RecordedPulse,
+    what: &str,
+) -> Result<&'a [f64], IdentifyError> {
+    let zero = p
+        .index_of_time_zero()
+        .ok_or_else(|| IdentifyError::Record {
+            file: file.to_path_buf(),
+            what: format!(
+                "the {what} channel {} has no sample at time zero (it runs {} to {} s)",
+                p.channel,
+                p.t0_s,
+                p.t_end_s()
+            ),
+        })?;
+    Ok(&p.samples_mps2[zero..])
+}
+
+fn listed(p: &RecordedPulse) -> String {
+    if p.channel_description.is_empty() {
+        p.channel.clone()
+    } else {
+        format!("{}  {}", p.channel, p.channel_description)
+    }
+}
+
+/// Identifies the restraint of `options.seat`'s dummy in the test `file`
+/// (module docs): the dummy and vehicle channels by their rules, the
+/// measured travel, the fit, and the report.
+pub fn identify(file: &Path, options: &IdentifyOptions) -> Result<Identified, IdentifyError> {
+    let record = |what: String| IdentifyError::Record {
+        file: file.to_path_buf(),
+        what,
+    };
+    let dummy = dummy_rule::find(file, options.seat, options.segment, None)?;
+    let mut warnings = dummy.warnings.clone();
+    let read = |channel: Option<String>| ReadOptions {
+        channel,
+        vehicle: dummy.vehicle,
+        keep_padding: false,
+    };
+    let occupant = crate::input::read_pulse(file, &read(Some(dummy.selector.clone())))?;
+    let vehicle = crate::input::read_pulse(file, &read(None))?;
+    let h = vehicle.sample_period_s;
+    if (occupant.sample_period_s - h).abs() > 1e-9 * h {
+        return Err(record(format!(
+            "the dummy channel is sampled every {} s and the vehicle pulse every {h} s: they must match",
+            occupant.sample_period_s
+        )));
+    }
+    let a_o = from_zero(file, &occupant, "dummy")?;
+    let a_v = from_zero(file, &vehicle, "vehicle")?;
+    let len = a_o.len().min(a_v.len());
+    let (a_o, a_v) = (&a_o[..len], &a_v[..len]);
+    let measured = MeasuredTravel::new(a_v, a_o, h);
+    let decel: Vec<f32> = a_v.iter().map(|&a| (-a) as f32).collect();
+
+    // The fit window.
+    let (k_max, _) = measured.maximum();
+    let last = (len - 1) as f64 * h;
+    let until_s = match options.until_s {
+        Some(u) => {
+            let bad = |what: String| IdentifyError::Until {
+                file: file.to_path_buf(),
+                until_s: u,
+                what,
+            };
+            if !(u.is_finite() && u > 0.0) {
+                return Err(bad("must be a positive time".into()));
+            }
+            if u > last + 0.5 * h {
+                return Err(bad(format!(
+                    "past the end of the record ({last:.4} s from time zero)"
+                )));
+            }
+            if ((u / h) as usize) < MIN_FIT_SAMPLES {
+                return Err(bad(format!(
+                    "shorter than {MIN_FIT_SAMPLES} samples ({:.4} s)",
+                    MIN_FIT_SAMPLES as f64 * h
+                )));
+            }
+            u
+        }
+        None => (k_max as f64 * h).min(MAX_DEFAULT_UNTIL_S),
+    };
+    let k_until = ((until_s / h + 1e-9) as usize).min(len - 1);
+    if k_until < MIN_FIT_SAMPLES {
+        return Err(record(format!(
+            "the measured travel peaks at {:.4} s, fewer than {MIN_FIT_SAMPLES} samples after time zero: give --until",
+            k_max as f64 * h
+        )));
+    }
+    let fit = fit_restraint(
+        file,
+        &decel,
+        h,
+        &measured.travel_m[..=k_until],
+        options.fit_damping,
+    )?;
+
+    // The report: the model over the whole record, free flight beside it.
+    let v0 = options.v0_mps.or(vehicle.v0_mps);
+    if v0.is_none() {
+        warnings.push("no impact speed in the file or --v0: no ridedown efficiency".into());
+    }
+    let occupant_error = |e: OccupantError| record(e.to_string());
+    let model =
+        stream(&fit.restraint, &decel, h, &options.clearances_m, v0).map_err(occupant_error)?;
+    let free = stream(
+        &Restraint::FREE_FLIGHT,
+        &decel,
+        h,
+        &options.clearances_m,
+        None,
+    )
+    .map_err(occupant_error)?;
+    if model.contact_s.is_none_or(|t| t > until_s) {
+        return Err(IdentifyError::Fit {
+            file: file.to_path_buf(),
+            what: "never loads the restraint inside the window: its frequency cannot be told"
+                .into(),
+            best: fit.restraint,
+            rms_m: fit.rms_m,
+        });
+    }
+    let rttf = |t: Option<f64>| t.map(|t| t - options.inflation_s);
+    let clearances = options
+        .clearances_m
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| {
+            let t_measured = measured.crossing(c);
+            let t_model = model.crossings_s[i];
+            ClearanceTimes {
+                clearance_m: c,
+                t_measured_s: t_measured,
+                t_model_s: t_model,
+                t_free_flight_s: free.crossings_s[i],
+                rttf_measured_s: rttf(t_measured),
+                rttf_model_s: rttf(t_model),
+            }
+        })
+        .collect();
+    // The measured peak at CFC 180 over the record from time zero.
+    let zero = occupant.index_of_time_zero().unwrap_or(0);
+    let peak_measured =
+        match filter_phaseless(&occupant.samples_mps2, h, CfcFilter::j211(CfcClass::Cfc180)) {
+            Ok(f) => f[zero..zero + len]
+                .iter()
+                .enumerate()
+                .map(|(k, a)| (k, -a))
+                .fold(None, |b: Option<(usize, f64)>, (k, d)| match b {
+                    Some((_, m)) if m >= d => b,
+                    _ => Some((k, d)),
+                }),
+            Err(e) => {
+                warnings.push(format!("no measured peak: CFC 180 at this rate: {e}"));
+                None
+            }
+        };
+    let r = fit.restraint;
+    let report = OccupantReport {
+        file: file.display().to_string(),
+        seat: options.seat.name(),
+        segment: options.segment.name(),
+        channel: dummy.listed.clone(),
+        vehicle_channel: listed(&vehicle),
+        slack_m: f64::from(r.slack_m()),
+        frequency_hz: f64::from(r.frequency_hz()),
+        damping: f64::from(r.damping()),
+        slack_se_m: fit.standard_errors[0],
+        frequency_se_hz: fit.standard_errors[1],
+        damping_se: fit.standard_errors[2],
+        damping_fitted: options.fit_damping,
+        slack_at_bound: fit.slack_at_bound,
+        until_s: k_until as f64 * h,
+        rms_m: fit.rms_m,
+        termination: fit.termination.clone(),
+        clearances,
+        peak_decel_measured_mps2: peak_measured.map(|p| p.1),
+        t_peak_decel_measured_s: peak_measured.map(|p| p.0 as f64 * h),
+        peak_decel_model_mps2: model.peak_decel.0,
+        t_peak_decel_model_s: model.peak_decel.1,
+        ridedown_efficiency: model.efficiency,
+        v0_mps: v0,
+        warnings,
+    };
+    Ok(Identified {
+        restraint: r,
+        report,
+        traces: OccupantTraces {
+            period_s: h,
+            measured_m: measured.travel_m,
+            model_m: model.travel_m,
+            free_flight_m: free.travel_m,
+        },
+        fit,
+    })
+}
