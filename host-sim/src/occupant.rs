@@ -296,7 +296,7 @@ struct TravelProblem<'a> {
 
 impl TravelProblem<'_> {
     /// `x` projected into the box.
-    fn point(&self, x: &DVector<f64>) -> [f64; 3] {
+    fn point(x: &DVector<f64>) -> [f64; 3] {
         let mut p = [0.0; 3];
         for (i, v) in x.iter().enumerate() {
             p[i] = v.clamp(LOWER[i], UPPER[i]);
@@ -352,7 +352,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for TravelProblem<'_> {
     }
 
     fn residuals(&self) -> Option<DVector<f64>> {
-        self.residuals_at(self.point(&self.x))
+        self.residuals_at(Self::point(&self.x))
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
@@ -362,7 +362,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for TravelProblem<'_> {
             .enumerate()
             .map(|(i, &v)| v < LOWER[i] || v > UPPER[i])
             .collect();
-        self.jacobian_at(self.point(&self.x), &outside)
+        self.jacobian_at(Self::point(&self.x), &outside)
     }
 }
 
@@ -421,7 +421,7 @@ pub fn fit_restraint(
         .with_gtol(1e-10)
         .with_patience(200)
         .minimize(problem);
-    let p = problem.point(&problem.x);
+    let p = TravelProblem::point(&problem.x);
     let best = TravelProblem::restraint(p).unwrap_or(Restraint::FREE_FLIGHT);
     let residuals = problem.residuals_at(p).unwrap_or_else(|| DVector::zeros(0));
     let rms_m = rms(&residuals);
