@@ -12,8 +12,8 @@
 //!   (SAE J211 accelerations, m/s^2, forward positive), from rest at
 //!   `t = 0`, on the first-order hold of [`rttf_core::summary::hold_states`]
 //!   (the same rule as the vehicle's free flight), both channels as
-//!   recorded: a double integral is a low-pass of its own (a CFC 180
-//!   filter moves the Camry's 127 mm crossing by less than 0.01 ms). The
+//!   recorded: a double integral is a low-pass of its own (CFC 180 on both
+//!   moves the Camry's 127 mm crossing by under 0.001 ms). The
 //!   crossing of a clearance is solved on the hold's cubic.
 //! * **Model travel**: core's [`RestrainedOccupant`] streamed on the
 //!   vehicle pulse as recorded, from time zero, sampled at each sample.
