@@ -461,6 +461,85 @@ fn cli_identifies_a_synthetic_ev5_test_with_every_json_key() {
 }
 
 #[test]
+fn cli_identifies_a_synthetic_isomme_test_by_its_codes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (h, d) = halfsine();
+    let occ = rk4(&d, h, (0.03, 8.0, 0.0), &[], None);
+    let pre = 100;
+    let n = pre + d.len();
+    let line = |s: &mut String, k: &str, v: &str| {
+        let _ = writeln!(s, "{k:<28}:{v}");
+    };
+    let test = tmp.path().join("T01");
+    std::fs::create_dir_all(test.join("Channel")).unwrap();
+    let mut mme = String::new();
+    line(&mut mme, "Data format edition number", "1.6");
+    line(&mut mme, "Number of test objects", "1");
+    line(&mut mme, "Velocity test object 1", "15 m/s");
+    std::fs::write(test.join("T01.mme"), mme).unwrap();
+    // The passenger's chest, the driver's head, the vehicle CG, the
+    // driver's chest: the rule takes position 1, CHST, AC, X.
+    let channels = [
+        ("13CHST0000H3ACXP", "passenger chest x"),
+        ("11HEAD0000H3ACXP", "driver head x"),
+        ("10VEHCCG0000ACXP", "vehicle CG x"),
+        ("11CHST0000H3ACXP", "driver chest x"),
+    ];
+    let mut chn = String::new();
+    line(&mut chn, "Instrumentation standard", "ISO 13499");
+    line(&mut chn, "Number of channels", &channels.len().to_string());
+    for (i, (code, name)) in channels.iter().enumerate() {
+        line(
+            &mut chn,
+            &format!("Name of channel {:03}", i + 1),
+            &format!("{code} / {name}"),
+        );
+        let mut ch = String::new();
+        line(&mut ch, "Name of the channel", name);
+        line(&mut ch, "Channel code", code);
+        line(&mut ch, "Unit", "m/s**2");
+        line(
+            &mut ch,
+            "Time of first sample",
+            &format!("{}", -(pre as f64) * h),
+        );
+        line(&mut ch, "Sampling interval", &format!("{h}"));
+        line(&mut ch, "Number of samples", &n.to_string());
+        for k in 0..n {
+            let v = match k.checked_sub(pre) {
+                None => 0.0,
+                Some(j) if code.starts_with("10") => -d[j],
+                Some(j) => -occ.pull[j],
+            };
+            let _ = writeln!(ch, "{v:.9}");
+        }
+        std::fs::write(test.join(format!("Channel/T01.{:03}", i + 1)), ch).unwrap();
+    }
+    std::fs::write(test.join("Channel/T01.chn"), chn).unwrap();
+    let out = json(&["occupant", test.to_str().unwrap()]);
+    let r = &out[0];
+    assert_eq!(r["channel"], "004 11CHST0000H3ACXP  driver chest x");
+    assert!(
+        r["vehicle_channel"]
+            .as_str()
+            .unwrap()
+            .starts_with("10VEHCCG0000ACXP"),
+        "{r}"
+    );
+    assert!((r["slack_m"].as_f64().unwrap() - 0.03).abs() < 5e-4, "{r}");
+    assert!(
+        (r["frequency_hz"].as_f64().unwrap() - 8.0).abs() < 0.03,
+        "{r}"
+    );
+    let passenger = sim()
+        .args(["occupant", test.to_str().unwrap(), "--seat", "passenger"])
+        .assert()
+        .success();
+    let text = String::from_utf8(passenger.get_output().stdout.clone()).unwrap();
+    assert!(text.contains("channel 001 13CHST0000H3ACXP"), "{text}");
+}
+
+#[test]
 fn a_test_without_the_seats_dummy_channel_lists_the_dummy_channels_it_has() {
     let tmp = tempfile::tempdir().unwrap();
     let file = synthetic_ev5(tmp.path(), (0.03, 8.0, 0.0), false);
