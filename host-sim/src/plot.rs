@@ -536,7 +536,9 @@ pub fn write_occupant_svg(
     title.titled(
         &format!(
             "{} - {} {}: slack {:.1} mm, {:.2} Hz, damping {:.3}, RMS {:.1} mm",
-            r.file,
+            Path::new(&r.file)
+                .file_name()
+                .map_or(r.file.as_str(), |n| n.to_str().unwrap_or("")),
             r.seat,
             r.segment,
             r.slack_m * 1e3,
