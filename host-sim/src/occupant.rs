@@ -774,3 +774,48 @@ pub fn identify(file: &Path, options: &IdentifyOptions) -> Result<Identified, Id
         fit,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn measured_travel_is_exact_on_a_ramp_and_its_crossing_on_the_cubic() {
+        // a_o - a_v = 100 t (m/s^3 t): s = 100 t^3 / 6, exact on the hold;
+        // 0.127 m is reached at t = (6 * 0.127 / 100)^(1/3) = 0.196 72 s.
+        let h = 1e-3;
+        let vehicle: Vec<f64> = (0..300).map(|k| -100.0 * f64::from(k) * h).collect();
+        let occupant = vec![0.0; 300];
+        let m = MeasuredTravel::new(&vehicle, &occupant, h);
+        assert!((m.travel_m[200] - 100.0 * 0.2_f64.powi(3) / 6.0).abs() < 1e-12);
+        let t = m.crossing(0.127).unwrap();
+        assert!((t - (6.0 * 0.127 / 100.0_f64).cbrt()).abs() < 1e-10, "{t}");
+        assert_eq!(m.crossing(10.0), None);
+        assert_eq!(m.maximum().0, 299);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+
+        /// On a travel core's own occupant makes, the fit lands on its
+        /// parameters wherever they are in a belt's range.
+        #[test]
+        fn the_fit_finds_the_parameters_of_cores_own_travel(
+            slack in 0.0..0.08f64,
+            f in 4.0..20.0f64,
+        ) {
+            let h = 1e-4;
+            let decel: Vec<f32> = (0..1000)
+                .map(|k| (200.0 * (std::f64::consts::PI * f64::from(k) * h / 0.1).sin()) as f32)
+                .collect();
+            let truth = Restraint::new(slack as f32, f as f32, 0.0).unwrap();
+            let measured = stream(&truth, &decel, h, &[], None).unwrap().travel_m;
+            let fit = fit_restraint(Path::new("t"), &decel, h, &measured, false).unwrap();
+            let r = fit.restraint;
+            prop_assert!((f64::from(r.slack_m()) - slack).abs() < 1e-4, "{r:?}");
+            prop_assert!((f64::from(r.frequency_hz()) - f).abs() < 2e-3 * f, "{r:?}");
+            prop_assert!(fit.rms_m < 1e-6, "{}", fit.rms_m);
+        }
+    }
+}
