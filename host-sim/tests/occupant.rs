@@ -201,6 +201,27 @@ fn camry_measured_travel_reaches_127_mm_as_a_trapezoid_integration_does() {
 }
 
 #[test]
+fn camry_passenger_channels_are_not_in_the_download_and_the_error_names_the_curve_file() {
+    let Some(dir) = recorded("camry_passenger") else {
+        return;
+    };
+    let out = sim()
+        .args([
+            "occupant",
+            camry_ev5(&dir).to_str().unwrap(),
+            "--seat",
+            "passenger",
+        ])
+        .assert()
+        .code(2);
+    let err = String::from_utf8(out.get_output().stderr.clone()).unwrap();
+    // The rule's choice is curve 059, PASSENGER CHEST X (line 79 of the
+    // header); the shared download holds the driver's curves only.
+    assert!(err.contains("v10146.EV5:79: names curve file"), "{err}");
+    assert!(err.contains("v10146.059, which does not exist"), "{err}");
+}
+
+#[test]
 fn camry_fit_to_80_ms_has_the_issues_parameters_and_checks_out_independently() {
     let Some(dir) = recorded("camry_fit") else {
         return;
