@@ -10,6 +10,7 @@ use clap::Parser;
 use rttf_sim::cli::{Cli, run};
 
 fn main() -> ExitCode {
+    end_quietly_when_stdout_closes();
     let cli = Cli::parse();
     match run(cli) {
         Ok(code) => code,
@@ -18,4 +19,24 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// A reader that closes the output early (`rttf-sim evaluate ... | head`)
+/// ends the run quietly with status 141 (128 + SIGPIPE, what a shell reports
+/// for a C tool stopped by that signal), instead of the panic that
+/// `println!` raises on a broken pipe. Every other panic is reported as usual.
+fn end_quietly_when_stdout_closes() {
+    let report = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        report(info);
+    }));
 }

@@ -715,3 +715,27 @@ fn shipped_examples_are_exactly_what_synth_writes() {
         "4 CSV, an ISO-MME folder (3 files) and an EV5 test (2 files)"
     );
 }
+
+/// `rttf-sim evaluate ... | head -1`: a reader that closes the pipe early
+/// ends the run with status 141 and no panic message (before, `println!`
+/// panicked with "failed printing to stdout: Broken pipe").
+#[test]
+fn a_reader_closing_the_pipe_ends_the_run_quietly() {
+    use std::process::{Command, Stdio};
+    let file = example("kelvin_35mph_c600mm_tm75ms.csv");
+    // 300 JSON lines of about 2 kB: far more than a pipe holds, so the
+    // writer meets the closed pipe whenever it starts.
+    let mut child = Command::new(assert_cmd::cargo::cargo_bin("rttf-sim"))
+        .arg("evaluate")
+        .args(std::iter::repeat_n(&file, 300))
+        .args(["--format", "json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(141), "{stderr}");
+}
