@@ -167,16 +167,8 @@ const _: () = {
     assert!(RTTF_ALGORITHM_COMBINED == K::Combined.code() as u32);
     assert!(K::ALL.len() == 6);
 };
-// The plug-in ABI's layout (rttf_algorithm.h checks the same numbers).
-const _: () = {
-    use core::mem::offset_of;
-    type I = rttf_sensing_input;
-    assert!(size_of::<I>() == 32 && align_of::<I>() == 4);
-    assert!(offset_of!(I, step) == 0 && offset_of!(I, t_s) == 4 && offset_of!(I, period_s) == 8);
-    assert!(offset_of!(I, decel_mps2) == 12 && offset_of!(I, delta_v_mps) == 16);
-    assert!(offset_of!(I, travel_m) == 20 && offset_of!(I, event) == 24);
-    assert!(offset_of!(I, degraded) == 28);
-};
+// The layout of rttf_sensing_input (the plug-in ABI's) is asserted where
+// it is declared, in rttf-c-abi.
 
 #[cfg(test)]
 mod tests;

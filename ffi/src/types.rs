@@ -466,33 +466,10 @@ pub const RTTF_ALGORITHM_VT_BOUNDARY: rttf_algorithm_kind = 5;
 /// (m/s), knee (s), start (s), window (s), severity (m/s).
 pub const RTTF_ALGORITHM_COMBINED: rttf_algorithm_kind = 6;
 
-/// What a fire algorithm sees at one step of an event: rttf-core's
-/// `SensingInput`, field for field, SI units, deceleration positive when
-/// the vehicle slows. The same struct is the plug-in ABI's
-/// (`rttf_algorithm.h`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct rttf_sensing_input {
-    /// Sample index from time zero (0 at time zero); increases by one a
-    /// sample, by more over a reported gap.
-    pub step: u32,
-    /// Time from time zero, s (`step * period_s`).
-    pub t_s: f32,
-    /// Sample period, s.
-    pub period_s: f32,
-    /// Conditioned deceleration at this step, m/s^2.
-    pub decel_mps2: f32,
-    /// Velocity change since time zero, m/s.
-    pub delta_v_mps: f32,
-    /// Unbelted occupant travel relative to the vehicle since time zero, m.
-    pub travel_m: f32,
-    /// Events started since the evaluator was built or reset: a different
-    /// value from the last input means a new event.
-    pub event: u32,
-    /// 1 when a fault (non-finite or saturated sample, gap) touched this
-    /// event, else 0 (read as "non-zero" from C).
-    pub degraded: u8,
-}
+/// What a fire algorithm sees at one step (`rttf-c-abi`, shared with the
+/// host's plug-in loader), with its conversions to and from rttf-core's
+/// `SensingInput`.
+pub use rttf_c_abi::rttf_sensing_input;
 
 /// A lumped-parameter front (Kelvin or Maxwell element) against a rigid
 /// barrier, as `rttf_model_kelvin_*` and `rttf_model_maxwell_*` describe it:

@@ -1,5 +1,8 @@
 //! Fire algorithms from C shared libraries: the plug-in ABI of
-//! `ffi/include/rttf_algorithm.h`, loaded with `libloading`.
+//! `ffi/include/rttf_algorithm.h`, loaded with `libloading`. The ABI's
+//! types (the vtable, `rttf_sensing_input` and its conversion from
+//! [`SensingInput`]) are the C library's own, from `rttf-c-abi`; this
+//! module only loads and calls.
 //!
 //! A library exports `const rttf_algorithm_vtable *rttf_algorithm_entry(void)`;
 //! [`Plugin::load`] opens it, checks the ABI version and that every function
@@ -20,103 +23,30 @@
 //! contract that the library honours (the header's).
 #![allow(unsafe_code)]
 
-use std::ffi::{CStr, c_char, c_int, c_void};
+use std::ffi::{CStr, c_void};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use rttf_c_abi::{
+    RTTF_ALGORITHM_ABI_VERSION, RTTF_ALGORITHM_ENTRY_SYMBOL, rttf_algorithm_decide_fn,
+    rttf_algorithm_destroy_fn, rttf_algorithm_entry_fn, rttf_algorithm_init_fn,
+    rttf_algorithm_reset_fn, rttf_algorithm_vtable, rttf_sensing_input,
+};
 use rttf_core::sensing::{FireAlgorithm, SensingInput};
 
 /// The ABI version this host speaks (`RTTF_ALGORITHM_ABI_VERSION`).
-pub const ABI_VERSION: u32 = 1;
+pub const ABI_VERSION: u32 = RTTF_ALGORITHM_ABI_VERSION;
 
 /// The exported symbol (`RTTF_ALGORITHM_ENTRY_SYMBOL`).
-pub const ENTRY_SYMBOL: &str = "rttf_algorithm_entry";
-
-/// `rttf_sensing_input`: rttf-core's [`SensingInput`] field for field,
-/// `#[repr(C)]`, as `ffi/include/rttf.h` declares it.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct CSensingInput {
-    /// Sample index from time zero.
-    pub step: u32,
-    /// Time from time zero, s.
-    pub t_s: f32,
-    /// Sample period, s.
-    pub period_s: f32,
-    /// Conditioned deceleration, m/s^2 (positive when slowing).
-    pub decel_mps2: f32,
-    /// Velocity change since time zero, m/s.
-    pub delta_v_mps: f32,
-    /// Occupant travel since time zero, m.
-    pub travel_m: f32,
-    /// Events started.
-    pub event: u32,
-    /// 1 when a fault touched the event.
-    pub degraded: u8,
-}
-
-// The layout of the header (ffi/include/rttf_algorithm.h asserts the same).
-const _: () = {
-    use std::mem::{align_of, offset_of, size_of};
-    type I = CSensingInput;
-    assert!(size_of::<I>() == 32 && align_of::<I>() == 4);
-    assert!(offset_of!(I, step) == 0 && offset_of!(I, t_s) == 4 && offset_of!(I, period_s) == 8);
-    assert!(offset_of!(I, decel_mps2) == 12 && offset_of!(I, delta_v_mps) == 16);
-    assert!(offset_of!(I, travel_m) == 20 && offset_of!(I, event) == 24);
-    assert!(offset_of!(I, degraded) == 28);
-};
-
-impl From<&SensingInput> for CSensingInput {
-    /// Destructured without `..`: a field added to [`SensingInput`] breaks
-    /// the build here until the ABI has it too (and its version is bumped).
-    fn from(i: &SensingInput) -> Self {
-        let SensingInput {
-            step,
-            t_s,
-            period_s,
-            decel_mps2,
-            delta_v_mps,
-            travel_m,
-            event,
-            degraded,
-        } = *i;
-        Self {
-            step,
-            t_s,
-            period_s,
-            decel_mps2,
-            delta_v_mps,
-            travel_m,
-            event,
-            degraded: u8::from(degraded),
-        }
-    }
-}
-
-type InitFn = unsafe extern "C" fn(*const f32, usize) -> *mut c_void;
-type ResetFn = unsafe extern "C" fn(*mut c_void);
-type DecideFn = unsafe extern "C" fn(*mut c_void, *const CSensingInput) -> c_int;
-type DestroyFn = unsafe extern "C" fn(*mut c_void);
-
-/// `rttf_algorithm_vtable`. Function pointers are `Option`: a NULL one is
-/// a valid value, found and refused by [`Plugin::load`].
-#[repr(C)]
-struct VTable {
-    abi_version: u32,
-    name: *const c_char,
-    init: Option<InitFn>,
-    reset: Option<ResetFn>,
-    decide: Option<DecideFn>,
-    destroy: Option<DestroyFn>,
-}
+pub const ENTRY_SYMBOL: &str = RTTF_ALGORITHM_ENTRY_SYMBOL;
 
 /// The functions of a checked vtable.
 #[derive(Clone, Copy)]
 struct Functions {
-    init: InitFn,
-    reset: ResetFn,
-    decide: DecideFn,
-    destroy: DestroyFn,
+    init: rttf_algorithm_init_fn,
+    reset: rttf_algorithm_reset_fn,
+    decide: rttf_algorithm_decide_fn,
+    destroy: rttf_algorithm_destroy_fn,
 }
 
 /// Why a plug-in cannot be used.
@@ -215,7 +145,7 @@ impl Plugin {
         let vtable = {
             // SAFETY: the symbol's type is the header's:
             // `const rttf_algorithm_vtable *(*)(void)`.
-            let entry: libloading::Symbol<'_, unsafe extern "C" fn() -> *const VTable> = unsafe {
+            let entry: libloading::Symbol<'_, rttf_algorithm_entry_fn> = unsafe {
                 lib.get(ENTRY_SYMBOL.as_bytes())
             }
             .map_err(|source| PluginError::MissingSymbol {
@@ -232,10 +162,14 @@ impl Plugin {
         // lives as long as the library, which we keep loaded (`lib`).
         // Every field is plain data (`Option` of function pointers allows
         // NULL), and it is copied out before any other call.
-        let (version, name_ptr, init, reset, decide, destroy) = unsafe {
-            let v = &*vtable;
-            (v.abi_version, v.name, v.init, v.reset, v.decide, v.destroy)
-        };
+        let rttf_algorithm_vtable {
+            abi_version: version,
+            name: name_ptr,
+            init,
+            reset,
+            decide,
+            destroy,
+        } = unsafe { vtable.read() };
         if version != ABI_VERSION {
             return Err(PluginError::Version {
                 path: path.to_path_buf(),
@@ -325,7 +259,7 @@ impl FireAlgorithm for PluginAlgorithm {
     }
 
     fn decide(&mut self, input: &SensingInput) -> bool {
-        let c = CSensingInput::from(input);
+        let c = rttf_sensing_input::from(input);
         // SAFETY: as in `reset`; `&raw const c` is a valid input for the
         // call, which keeps no pointer to it (the ABI).
         unsafe { (self.functions.decide)(self.handle, &raw const c) != 0 }
