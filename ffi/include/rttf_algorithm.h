@@ -23,8 +23,9 @@
  *
  * rttf_sensing_input (defined in rttf.h, generated from the Rust
  * definition) mirrors rttf-core's SensingInput field for field; its layout
- * is checked below, in the library (ffi/src/lib.rs) and in the host loader
- * (host-sim/src/plugin.rs) against the same numbers.
+ * is checked below and, against the same numbers, in the one Rust
+ * definition that the library and the host loader share (ffi/abi/src/lib.rs,
+ * which also declares this vtable for the loader).
  *
  * Versioning: abi_version must equal RTTF_ALGORITHM_ABI_VERSION of the
  * header the host was built with; a change of any struct or function here

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 mod common;
-use common::sim;
+use common::{V2V_TWO_FRONTS, sim};
 
 /// An ISO-MME test of one ESW channel (`synth`), its code replaced by
 /// `code`, and `extra` header lines added to its channel file.
@@ -256,23 +256,7 @@ fn fit_plot_has_distinct_colours_and_the_clearance() {
 #[test]
 fn v2v_plot_names_masses_speed_and_rttf_values() {
     let dir = tempfile::tempdir().unwrap();
-    let args = [
-        "v2v",
-        "--mass1",
-        "1500kg",
-        "--mass2",
-        "1000kg",
-        "--closing-speed",
-        "60km/h",
-        "--damping1",
-        "0.2",
-        "--frequency1",
-        "10Hz",
-        "--damping2",
-        "0.2",
-        "--frequency2",
-        "12Hz",
-    ];
+    let args = V2V_TWO_FRONTS;
     let out = sim()
         .args(args)
         .args(["--format", "json", "--plot"])

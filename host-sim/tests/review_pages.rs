@@ -8,7 +8,7 @@ use serde_json::Value;
 
 mod common;
 use common::repo;
-use common::sim;
+use common::{V2V_TWO_FRONTS, sim};
 
 fn self_contained(html: &str) {
     for bad in ["http:", "https:", "<script", "<link", "src=", "@import"] {
@@ -58,23 +58,7 @@ fn fit_page_holds_each_fit() {
 #[test]
 fn v2v_page_holds_both_vehicles() {
     let dir = tempfile::tempdir().unwrap();
-    let args = [
-        "v2v",
-        "--mass1",
-        "1500kg",
-        "--mass2",
-        "1000kg",
-        "--closing-speed",
-        "60km/h",
-        "--damping1",
-        "0.2",
-        "--frequency1",
-        "10Hz",
-        "--damping2",
-        "0.2",
-        "--frequency2",
-        "12Hz",
-    ];
+    let args = V2V_TWO_FRONTS;
     let page = dir.path().join("v2v.html");
     sim().args(args).arg("--html").arg(&page).assert().success();
     let out = sim()

@@ -1,6 +1,6 @@
 //! Helpers shared by the integration tests: the `rttf-sim` binary
-//! ([`sim`], [`json`]), the shared recorded-data folder, and building C
-//! plug-ins.
+//! ([`sim`], [`json`]), the shared recorded-data folder, building C
+//! plug-ins, and argument lists more than one test runs.
 #![allow(dead_code)] // each test file uses a part
 
 use std::path::{Path, PathBuf};
@@ -25,6 +25,27 @@ pub fn json(args: &[&str]) -> Vec<serde_json::Value> {
         .map(|l| serde_json::from_str(l).unwrap())
         .collect()
 }
+
+/// `rttf-sim v2v` of two Kelvin fronts: 1500 kg and 1000 kg at 60 km/h
+/// closing, damping ratio 0.2 each, 10 Hz and 12 Hz; the crash the v2v plot
+/// and the v2v review page are checked on.
+pub const V2V_TWO_FRONTS: [&str; 15] = [
+    "v2v",
+    "--mass1",
+    "1500kg",
+    "--mass2",
+    "1000kg",
+    "--closing-speed",
+    "60km/h",
+    "--damping1",
+    "0.2",
+    "--frequency1",
+    "10Hz",
+    "--damping2",
+    "0.2",
+    "--frequency2",
+    "12Hz",
+];
 
 /// The repository root.
 pub fn repo() -> PathBuf {
