@@ -1,9 +1,10 @@
 //! The first-order-hold kinematics of a sampled pulse at each sample and at
 //! any time inside the record, in `f64`: the same rule as the summary's
-//! (module docs of [`super`]), for callers that need `dv(t)` or the whole
-//! `dv` and `s` traces (the host's contact velocity, the model fits).
+//! (module docs of [`super`]), for callers that need `dv(t)`, the time the
+//! travel reaches a clearance, or the whole `dv` and `s` traces (the host's
+//! contact velocity, its `check --closed-form` reference, the model fits).
 
-use super::segment::Segment;
+use super::segment::{Segment, crossing_in, time_of};
 use crate::config::SignConvention;
 
 /// The kinematics at one sample, SI units.
@@ -122,6 +123,47 @@ pub fn delta_v_at<S: Copy + Into<f64>>(
     Some(seg.dv(t_s - k as f64 * period_s))
 }
 
+/// The first time, s from sample 0, at which the unbelted occupant's travel
+/// `s` on the first-order hold of `samples` (m/s^2 in `sign`'s convention,
+/// period `period_s` s, from rest at sample 0) reaches `travel_m` (m,
+/// positive): found by the running states of [`hold_states`], then solved
+/// in `f64` on the segment's exact cubic `s_a + dv_a tau + tau^2 (d_a / 2 +
+/// tau (d_b - d_a) / (6 h))`. `None` when the record ends first. This is
+/// the reference the streaming `f32` crossing is judged against.
+pub fn time_to_travel<S: Copy + Into<f64>>(
+    samples: &[S],
+    sign: SignConvention,
+    period_s: f64,
+    travel_m: f64,
+) -> Option<f64> {
+    let decel = |x: S| {
+        let x: f64 = x.into();
+        if sign == SignConvention::SaeJ211 {
+            -x
+        } else {
+            x
+        }
+    };
+    let mut states = hold_states(samples, sign, period_s);
+    let mut a = states.next()?;
+    for (k, b) in states.enumerate() {
+        if b.travel_m >= travel_m {
+            let seg = Segment {
+                dv_a: a.delta_v_mps,
+                s_a: a.travel_m,
+                d_a: decel(samples[k]),
+                d_b: decel(samples[k + 1]),
+                h: period_s,
+                inv_h: 1.0 / period_s,
+            };
+            let tau = crossing_in(|tau| seg.s(tau) - travel_m, 0.0, period_s);
+            return Some(time_of(k, period_s) + tau);
+        }
+        a = b;
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -148,6 +190,36 @@ mod tests {
         );
         assert_eq!(
             delta_v_at(&samples, SignConvention::SaeJ211, h, 11.0e-3),
+            None
+        );
+    }
+
+    /// The crossing of a constant deceleration `A` is `sqrt(2 delta / A)`,
+    /// between samples too; a ramp `d = J t` crosses at
+    /// `(6 delta / J)^(1/3)`; a record that ends first gives `None`.
+    #[test]
+    fn time_to_travel_closed_forms() {
+        let (a, h) = (200.0_f64, 1.0e-4);
+        let samples = [-a; 1001];
+        for delta in [1.0e-6, 0.0123, 0.05, 0.127] {
+            let t = time_to_travel(&samples, SignConvention::SaeJ211, h, delta).unwrap();
+            let want = libm::sqrt(2.0 * delta / a);
+            assert!((t - want).abs() < 1e-12, "{delta}: {t} vs {want}");
+        }
+        assert_eq!(
+            time_to_travel(&samples, SignConvention::SaeJ211, h, 1.5),
+            None
+        );
+        let j = 2.0e5_f64;
+        let ramp: [f64; 1001] = core::array::from_fn(|k| j * k as f64 * h);
+        for delta in [0.001, 0.0254, 0.127] {
+            let t = time_to_travel(&ramp, SignConvention::DecelerationPositive, h, delta).unwrap();
+            let want = libm::cbrt(6.0 * delta / j);
+            assert!((t - want).abs() < 1e-12, "{delta}: {t} vs {want}");
+        }
+        let empty: [f64; 0] = [];
+        assert_eq!(
+            time_to_travel(&empty, SignConvention::SaeJ211, h, 0.1),
             None
         );
     }

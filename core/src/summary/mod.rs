@@ -60,7 +60,7 @@ mod olc;
 mod scan;
 mod segment;
 
-pub use hold::{HoldState, HoldStates, delta_v_at, hold_states};
+pub use hold::{HoldState, HoldStates, delta_v_at, hold_states, time_to_travel};
 
 use scan::summarize_with;
 

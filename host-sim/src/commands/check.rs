@@ -15,9 +15,9 @@
 //! model as above, any other (a recorded test) against the closed-form
 //! double integral of its own samples. The core's rule (first-order hold,
 //! docs/method.md section 3) makes the sampled record piecewise linear, so its
-//! travel is an exact cubic in each interval: [`exact_time_to_travel`]
-//! solves it in `f64`, and the `f32` stream must agree within
-//! [`RECORD_TOLERANCE_S`].
+//! travel is an exact cubic in each interval: the core's `f64`
+//! [`time_to_travel`](rttf_core::summary::time_to_travel) solves it, and
+//! the `f32` stream must agree within [`RECORD_TOLERANCE_S`].
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -83,28 +83,6 @@ pub fn recorded_model(pulse: &RecordedPulse) -> anyhow::Result<Option<Model>> {
 /// real tests in docs/verification.md's table (CFC none, 60 and 180; 50 to 200 mm):
 /// at most 0.13 us.
 pub const RECORD_TOLERANCE_S: f64 = 1.0e-6;
-
-/// The first time (s from index 0) at which the travel of SAE J211
-/// accelerations `accel` (m/s^2, period `h`) reaches `delta` (m), on the
-/// first-order hold, solved in `f64` on each interval's cubic; `None` when
-/// the record ends first.
-pub fn exact_time_to_travel(accel: &[f64], h: f64, delta: f64) -> Option<f64> {
-    let (mut dv, mut s) = (0.0_f64, 0.0_f64);
-    for (k, w) in accel.windows(2).enumerate() {
-        let (d_a, d_b) = (-w[0], -w[1]);
-        let slope = (d_b - d_a) / h;
-        let s_at = |tau: f64| s + dv * tau + tau * tau * (0.5 * d_a + tau * slope / 6.0);
-        let s_b = s_at(h);
-        if s_b >= delta {
-            let tau = rttf_core::solve::bracketed_root(|t| s_at(t) - delta, 0.0, h, 0.0)
-                .map_or(h, |r| r.x);
-            return Some(k as f64 * h + tau);
-        }
-        dv += 0.5 * h * (d_a + d_b);
-        s = s_b;
-    }
-    None
-}
 
 /// Tolerance on the streamed time `t` (s) to a clearance for a sampled
 /// model (module docs): the core's own bound
@@ -193,7 +171,12 @@ pub fn run(
                     .clearances
                     .iter()
                     .map(|c| {
-                        let model_s = exact_time_to_travel(&record, period, c.clearance_m);
+                        let model_s = rttf_core::summary::time_to_travel(
+                            &record,
+                            rttf_core::SignConvention::SaeJ211,
+                            period,
+                            c.clearance_m,
+                        );
                         let error_s = c.t_clearance_s.zip(model_s).map(|(a, b)| a - b);
                         ClearanceCheck {
                             clearance_m: c.clearance_m,
