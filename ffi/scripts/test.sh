@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds and tests the C interface end to end (run from anywhere):
 #
-#   1. cargo test: the exported functions from Rust, and include/rttf.h is
-#      what cbindgen makes of src/ today;
+#   1. cargo test: the exported functions from Rust, include/rttf.h is
+#      what cbindgen makes of src/ (and abi/) today, and abi/'s conversions
+#      and constants (the C types shared with the host's plug-in loader);
 #   2. the host static library and C programs (cc -std=c11 -Wall -Wextra
 #      -Werror): the error-path tests, and the example evaluator on every
 #      shipped pulse (ffi/examples/pulses, examples/pulses, and the recorded
@@ -65,7 +66,7 @@ thumb_cargo() {
 }
 
 # ---------------------------------------------------------------- 1. Rust
-step "cargo test (unit tests, header up to date)" fatal cargo test --quiet --all-targets
+step "cargo test (unit tests, header up to date, the shared C types of abi/)" fatal cargo test --quiet --workspace --all-targets
 step "cargo build --release (host static library)" fatal cargo build --quiet --release
 step "reference evaluator builds" fatal cargo build --quiet --release --example reference
 
