@@ -98,20 +98,8 @@ pub fn delta_v_at<S: Copy + Into<f64>>(
     let k = k as usize;
     let states = hold_states(&samples[..=k], sign, period_s);
     let at_k = states.last()?;
-    let decel = |i: usize| {
-        let x: f64 = samples[i].into();
-        if sign == SignConvention::SaeJ211 {
-            -x
-        } else {
-            x
-        }
-    };
-    let d_a = decel(k);
-    let d_b = if k + 1 < samples.len() {
-        decel(k + 1)
-    } else {
-        d_a
-    };
+    let d_a = decel(samples[k], sign);
+    let d_b = samples.get(k + 1).map_or(d_a, |&x| decel(x, sign));
     let seg = Segment {
         dv_a: at_k.delta_v_mps,
         s_a: at_k.travel_m,
@@ -121,6 +109,17 @@ pub fn delta_v_at<S: Copy + Into<f64>>(
         inv_h: 1.0 / period_s,
     };
     Some(seg.dv(t_s - k as f64 * period_s))
+}
+
+/// A sample as a deceleration, m/s^2 (positive slowing): negated under
+/// SAE J211.
+fn decel<S: Into<f64>>(x: S, sign: SignConvention) -> f64 {
+    let x: f64 = x.into();
+    if sign == SignConvention::SaeJ211 {
+        -x
+    } else {
+        x
+    }
 }
 
 /// The first time, s from sample 0, at which the unbelted occupant's travel
@@ -136,23 +135,15 @@ pub fn time_to_travel<S: Copy + Into<f64>>(
     period_s: f64,
     travel_m: f64,
 ) -> Option<f64> {
-    let decel = |x: S| {
-        let x: f64 = x.into();
-        if sign == SignConvention::SaeJ211 {
-            -x
-        } else {
-            x
-        }
-    };
     let mut states = hold_states(samples, sign, period_s);
     let mut a = states.next()?;
-    for (k, b) in states.enumerate() {
+    for ((k, w), b) in samples.windows(2).enumerate().zip(states) {
         if b.travel_m >= travel_m {
             let seg = Segment {
                 dv_a: a.delta_v_mps,
                 s_a: a.travel_m,
-                d_a: decel(samples[k]),
-                d_b: decel(samples[k + 1]),
+                d_a: decel(w[0], sign),
+                d_b: decel(w[1], sign),
                 h: period_s,
                 inv_h: 1.0 / period_s,
             };
