@@ -162,6 +162,140 @@ fn in_browser(chromium: &Path, page: &Path, dir: &Path) -> (String, (u32, u32, u
     (dom, png_facts(&png), pdf_pages(&pdf))
 }
 
+/// The layout probe: a script the test adds to a copy of the page (the page
+/// itself has none) that lists, once the browser has laid it out, every
+/// element that reaches beyond the window's width, every box whose content
+/// is wider than the box (a clipped or scrolled table), and every chart text
+/// cut at its chart's edge; the list is written into the page as JSON, for
+/// `--dump-dom`.
+const LAYOUT_PROBE: &str = r#"(function () {
+  var out = [];
+  var vw = document.documentElement.clientWidth;
+  function name(e) {
+    var t = (e.textContent || "").replace(/\s+/g, " ").trim().slice(0, 50);
+    var c = typeof e.className === "string" && e.className ? "." + e.className : "";
+    return e.tagName.toLowerCase() + c + " '" + t + "'";
+  }
+  if (document.documentElement.scrollWidth > vw + 1) {
+    out.push("the page scrolls sideways: " + document.documentElement.scrollWidth + " px in " + vw);
+  }
+  var all = document.body.getElementsByTagName("*");
+  for (var i = 0; i < all.length; i++) {
+    var e = all[i];
+    if (e.closest("svg") && e.tagName.toLowerCase() !== "svg") continue;
+    var r = e.getBoundingClientRect();
+    if (r.width === 0 && r.height === 0) continue;
+    if (r.right > vw + 1 || r.left < -1) {
+      out.push("beyond the page (" + Math.round(r.left) + " to " + Math.round(r.right) + " px of " + vw + "): " + name(e));
+    }
+    var ox = getComputedStyle(e).overflowX;
+    if (ox !== "visible" && e.scrollWidth > e.clientWidth + 1) {
+      out.push("wider than its box (" + e.scrollWidth + " px in " + e.clientWidth + "): " + name(e));
+    }
+  }
+  var texts = document.querySelectorAll("svg text");
+  for (var k = 0; k < texts.length; k++) {
+    var t = texts[k];
+    if (t.hasAttribute("transform")) continue;
+    var vb = t.ownerSVGElement.viewBox.baseVal;
+    var b = t.getBBox();
+    if (b.x < vb.x - 0.5 || b.x + b.width > vb.x + vb.width + 0.5) {
+      out.push("chart text cut at the chart's edge (" + Math.round(b.x) + " to " + Math.round(b.x + b.width) + " of " + vb.width + "): " + name(t));
+    }
+  }
+  var pre = document.createElement("pre");
+  pre.id = "layout-probe";
+  pre.textContent = JSON.stringify(out);
+  document.body.appendChild(pre);
+})();"#;
+
+/// What does not fit when the page is laid out `width` CSS pixels wide (see
+/// [`LAYOUT_PROBE`]).
+fn layout_faults(chromium: &Path, page: &Path, width: u32) -> Vec<String> {
+    let html = std::fs::read_to_string(page).unwrap();
+    assert!(html.contains("</body>"));
+    let probed = page.with_file_name(format!("probed-{width}.html"));
+    std::fs::write(
+        &probed,
+        html.replace(
+            "</body>",
+            &format!("<script>{LAYOUT_PROBE}</script></body>"),
+        ),
+    )
+    .unwrap();
+    let dom = String::from_utf8(run_chromium(
+        chromium,
+        &probed,
+        &[format!("--window-size={width},1000"), "--dump-dom".into()],
+    ))
+    .unwrap();
+    let start = dom
+        .find("<pre id=\"layout-probe\">")
+        .unwrap_or_else(|| panic!("the layout probe did not run at {width} px"));
+    let rest = &dom[start + "<pre id=\"layout-probe\">".len()..];
+    let json = &rest[..rest.find("</pre>").unwrap()];
+    let json = json
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"")
+        .replace("&amp;", "&");
+    serde_json::from_str(&json).unwrap()
+}
+
+/// The number of words of a printed PDF, and those that reach into the
+/// page's left or right margin (10 mm, the report's `@page`) or beyond the
+/// paper: clipped columns, titles or legends (`pdftotext -bbox`,
+/// poppler-utils).
+fn words_outside_margins(pdf: &Path) -> (usize, Vec<String>) {
+    let out = Process::new("pdftotext")
+        .arg("-bbox")
+        .arg(pdf)
+        .arg("-")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run pdftotext (poppler-utils): {e}"));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let attr = |line: &str, name: &str| -> Option<f64> {
+        let i = line.find(&format!("{name}=\""))? + name.len() + 2;
+        line[i..].split('"').next()?.parse().ok()
+    };
+    let margin = 10.0 / 25.4 * 72.0;
+    let (mut width, mut page, mut words, mut bad) = (0.0, 0, 0, Vec::new());
+    for line in text.lines() {
+        if line.trim_start().starts_with("<page ") {
+            width = attr(line, "width").unwrap();
+            page += 1;
+        } else if line.trim_start().starts_with("<word ") {
+            words += 1;
+            let (x0, x1) = (attr(line, "xMin").unwrap(), attr(line, "xMax").unwrap());
+            if x0 < margin - 2.0 || x1 > width - margin + 2.0 {
+                bad.push(format!(
+                    "page {page}, {x0:.0} to {x1:.0} pt of {width:.0}: {line}"
+                ));
+            }
+        }
+    }
+    (words, bad)
+}
+
+/// The page fits: at 1200 px and at 720 px (a narrow window; about the
+/// width of A4's printable area) nothing reaches beyond the window, no
+/// table is clipped or scrolled, no chart text is cut; printed (the PDF
+/// `in_browser` wrote), no word is in the margins.
+fn assert_fits(chromium: &Path, page: &Path, dir: &Path) {
+    for width in [1200, 720] {
+        let faults = layout_faults(chromium, page, width);
+        assert!(
+            faults.is_empty(),
+            "{} faults at {width} px, the first: {:#?}",
+            faults.len(),
+            &faults[..faults.len().min(12)]
+        );
+    }
+    let (words, bad) = words_outside_margins(&dir.join("page.pdf"));
+    assert!(words > 500, "{words} words in the PDF");
+    assert!(bad.is_empty(), "printed beyond the margins: {bad:#?}");
+}
+
 /// The numbers of `json` missing from `dom`.
 fn missing(json: &Value, dom: &str) -> Vec<(String, String)> {
     let mut all = Vec::new();
@@ -242,6 +376,7 @@ fn test_report_in_a_real_browser() {
     assert!(colours > 200, "{colours} colours: a blank page?");
     // Head and contents, two pages a test, one for the failed file.
     assert_eq!(pages, 1 + 2 * files.len() + 1);
+    assert_fits(&chromium, &page, dir.path());
 }
 
 #[test]
@@ -291,4 +426,43 @@ fn scorecard_report_in_a_real_browser() {
     assert!(colours > 200, "{colours} colours: a blank page?");
     // Head, counts, plot and the matrix; the events, 16 to a page.
     assert_eq!(pages, 3);
+    assert_fits(&chromium, &page, dir.path());
+}
+
+/// The layout check can fail: a table wider than the window, a chart label
+/// past the chart's edge, and a word in the printed margin are each found.
+#[test]
+fn the_layout_check_finds_what_does_not_fit() {
+    let Some(chromium) = chromium("the_layout_check_finds_what_does_not_fit") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let page = dir.path().join("wide.html");
+    let cells = "<td>a column of a table</td>".repeat(40);
+    std::fs::write(
+        &page,
+        format!(
+            "<!DOCTYPE html><html><body><table><tr>{cells}</tr></table><svg viewBox=\"0 0 100 50\" width=\"100\"><text x=\"60\" y=\"20\">a label too long for its chart</text></svg></body></html>"
+        ),
+    )
+    .unwrap();
+    let faults = layout_faults(&chromium, &page, 1200);
+    assert!(
+        faults
+            .iter()
+            .any(|f| f.contains("beyond the page") && f.contains("table")),
+        "{faults:#?}"
+    );
+    assert!(
+        faults.iter().any(|f| f.contains("chart text cut")),
+        "{faults:#?}"
+    );
+    let pdf = dir.path().join("page.pdf");
+    run_chromium(
+        &chromium,
+        &page,
+        &[format!("--print-to-pdf={}", pdf.display())],
+    );
+    let (words, bad) = words_outside_margins(&pdf);
+    assert!(words > 20 && !bad.is_empty(), "{words} words, {bad:#?}");
 }

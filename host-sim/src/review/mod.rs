@@ -38,8 +38,14 @@ p.meta { color: var(--muted); margin: 0 0 10px; overflow-wrap: anywhere; }
 table { border-collapse: collapse; margin: 4px 0 8px; font-size: 12.5px; }
 th, td { border: 1px solid var(--rule); padding: 2px 6px; vertical-align: top; }
 th { background: var(--band); text-align: left; font-weight: 600; }
-td.n, th.n { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+td.n, th.n { text-align: right; font-variant-numeric: tabular-nums; }
+td.n { white-space: nowrap; }
 td.w { overflow-wrap: anywhere; }
+.nw { white-space: nowrap; }
+.wide { max-width: 100%; overflow-x: auto; }
+.rttf { display: flex; flex-wrap: wrap; gap: 0 22px; align-items: flex-start; }
+.rttf > div { min-width: 0; }
+.rttf h4 { font-size: 12.5px; margin: 6px 0 2px; font-weight: 600; }
 table.kv, table.sum { width: 100%; }
 table.kv th { width: 30%; }
 table.sum col.q { width: 44%; } table.sum col.v { width: 14%; } table.sum col.u { width: 8%; }
@@ -71,12 +77,12 @@ svg line.c0, svg line.c1, svg line.c2, svg line.c3 { stroke-width: 1.2; stroke-d
 .c0 { stroke: #c0392b; fill: #c0392b; color: #c0392b; } .c1 { stroke: #7b3fa0; fill: #7b3fa0; color: #7b3fa0; }
 .c2 { stroke: #b8860b; fill: #b8860b; color: #b8860b; } .c3 { stroke: #00838f; fill: #00838f; color: #00838f; }
 svg line.t { stroke-width: 1; stroke-dasharray: 2 2; }
-svg text.mlabel { stroke: none; }
+svg text.mlabel { stroke: #fff; stroke-width: 3px; stroke-opacity: 0.85; paint-order: stroke; stroke-dasharray: none; }
 svg text.c0 { fill: #c0392b; } svg text.c1 { fill: #7b3fa0; } svg text.c2 { fill: #b8860b; } svg text.c3 { fill: #00838f; }
 svg text.ref { fill: #444; }
 svg circle { stroke: #fff; stroke-width: 0.8; }
 .badge { display: inline-block; font-size: 11.5px; padding: 0 6px; border-radius: 8px; margin-left: 6px;
-  border: 1px solid; vertical-align: 2px; }
+  border: 1px solid; vertical-align: 2px; white-space: nowrap; }
 .sev-info { color: var(--info); } .sev-warning { color: var(--warn); } .sev-error { color: var(--err); }
 .sev-ok { color: var(--ok); }
 tr.sev-error td:first-child, tr.sev-warning td:first-child, tr.sev-info td:first-child { font-weight: 700; }
@@ -90,6 +96,11 @@ pre.error { white-space: pre-wrap; overflow-wrap: anywhere; background: #fdf1f0;
 nav.toc table { width: 100%; }
 nav.toc a { color: #1f4e9c; text-decoration: none; }
 .fine { font-size: 11.5px; color: var(--muted); }
+@media screen and (max-width: 900px) {
+  body { padding: 10px 12px; }
+  .grid2, .plots { grid-template-columns: 1fr; }
+  details > summary { list-style-position: inside; }
+}
 @page { size: A4 portrait; margin: 11mm 10mm 12mm; }
 @media print {
   body { max-width: none; padding: 0; font-size: 10.5px; }
@@ -103,6 +114,7 @@ nav.toc a { color: #1f4e9c; text-decoration: none; }
   figcaption { font-size: 10px; }
   .legend { font-size: 9px; }
   a { color: inherit; text-decoration: none; }
+  .wide { overflow: visible; }
 }
 "#;
 

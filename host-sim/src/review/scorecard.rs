@@ -49,7 +49,7 @@ fn verdict_class(e: &EventScore) -> &'static str {
     }
 }
 
-const CSS: &str = "<style>td.f, td.cl { white-space: nowrap; } table.matrix .fine { font-size: inherit; } @media print { table.matrix { font-size: 8px; } table.matrix td, table.matrix th { padding: 1px 3px; } } tr.v-fail td { background: #fbe3e1; } tr.v-fail td.verdict { color: #b3261e; font-weight: 700; } tr.v-ok td.verdict { color: #2e7d32; font-weight: 700; } tr.v-quiet td.verdict { color: #555; } .events { display: grid; grid-template-columns: repeat(4, 1fr); gap: 4px 10px; } .events figcaption { font-size: 11px; } @media print { .events { grid-template-columns: repeat(4, 1fr); } .events figure { break-inside: avoid; } }</style>";
+const CSS: &str = "<style>td.f, td.cl { white-space: nowrap; } table.matrix .fine { font-size: inherit; } @media print { table.matrix { font-size: 8px; } table.matrix td, table.matrix th { padding: 1px 3px; } table.matrix th { white-space: nowrap; } } tr.v-fail td { background: #fbe3e1; } tr.v-fail td.verdict { color: #b3261e; font-weight: 700; } tr.v-ok td.verdict { color: #2e7d32; font-weight: 700; } tr.v-quiet td.verdict { color: #555; } .events { display: grid; grid-template-columns: repeat(4, 1fr); gap: 4px 10px; } .events figcaption { font-size: 11px; } @media screen and (max-width: 900px) { .events { grid-template-columns: 1fr 1fr; } table.matrix { font-size: 11px; } table.matrix td, table.matrix th { padding: 1px 3px; } td.f, td.cl { white-space: normal; } td.f { overflow-wrap: anywhere; } } @media print { .events { grid-template-columns: repeat(4, 1fr); } .events figure { break-inside: avoid; } }</style>";
 
 fn summary_table(s: &Summary) -> String {
     let mut h = String::from("<table><tr><th>count</th><th class=\"n\">events</th></tr>");
@@ -99,7 +99,7 @@ fn summary_table(s: &Summary) -> String {
 
 fn matrix_table(scores: &[EventScore]) -> String {
     let mut h = String::from(
-        "<table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th></tr>",
+        "<div class=\"wide\"><table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th></tr>",
     );
     for e in scores {
         let name = Path::new(&e.file)
@@ -126,7 +126,7 @@ fn matrix_table(scores: &[EventScore]) -> String {
             Q::Count.text(e.runs as f64)
         );
     }
-    h.push_str("</table>");
+    h.push_str("</table></div>");
     h
 }
 
@@ -195,6 +195,10 @@ fn margin_plot(scores: &[EventScore]) -> String {
     )
 }
 
+/// An event panel's size in SVG units: four panels share the page's width,
+/// so a smaller chart keeps its 10-unit text readable.
+const PANEL: (f64, f64) = (300.0, 210.0);
+
 /// The small panels of one event: travel (with the clearance, the RTTF and
 /// the fire time) and dv.
 fn event_panels(n: usize, e: &EventScore, tr: &Traces, clearance_m: f64) -> String {
@@ -229,6 +233,7 @@ fn event_panels(n: usize, e: &EventScore, tr: &Traces, clearance_m: f64) -> Stri
         });
     }
     let travel = Chart {
+        size: PANEL,
         x_label: "time (ms)".into(),
         y_label: "travel (mm)".into(),
         x: (0.0, t_end),
@@ -249,6 +254,7 @@ fn event_panels(n: usize, e: &EventScore, tr: &Traces, clearance_m: f64) -> Stri
     let view = tr.t_s.iter().filter(|t| **t * 1e3 <= t_end).count();
     let (lo, hi) = range_of(tr.delta_v_mps[..view].iter().copied(), true, 0.08);
     let dv = Chart {
+        size: PANEL,
         x_label: "time (ms)".into(),
         y_label: "dv (m/s)".into(),
         x: (0.0, t_end),

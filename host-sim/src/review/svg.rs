@@ -8,9 +8,9 @@ use std::fmt::Write as _;
 
 use super::format::esc;
 
-/// Plot area in the SVG's user units.
-const W: f64 = 520.0;
-const H: f64 = 280.0;
+/// The chart's size in the SVG's user units (a page's plot; a small panel
+/// sets [`Chart::size`]), and the margins around its plot area.
+pub const SIZE: (f64, f64) = (520.0, 280.0);
 const LEFT: f64 = 58.0;
 const RIGHT: f64 = 14.0;
 const TOP: f64 = 14.0;
@@ -39,8 +39,12 @@ pub struct Rule {
 }
 
 /// A chart: axes, lines and markers.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Chart {
+    /// Width and height in SVG user units ([`SIZE`] by default): the text
+    /// is 10 units high whatever the size, so a smaller chart shown in a
+    /// smaller box keeps its text readable.
+    pub size: (f64, f64),
     /// x axis label, with its unit.
     pub x_label: String,
     /// y axis label, with its unit.
@@ -59,6 +63,23 @@ pub struct Chart {
     pub points: Vec<(f64, f64, String, &'static str)>,
     /// A note written in the plot's top left corner (e.g. what is clipped).
     pub note: Option<String>,
+}
+
+impl Default for Chart {
+    fn default() -> Self {
+        Self {
+            size: SIZE,
+            x_label: String::new(),
+            y_label: String::new(),
+            x: (0.0, 1.0),
+            y: (0.0, 1.0),
+            lines: Vec::new(),
+            vertical: Vec::new(),
+            horizontal: Vec::new(),
+            points: Vec::new(),
+            note: None,
+        }
+    }
 }
 
 /// Round tick values over `lo..hi`, about `n` of them (steps of 1, 2 or 5
@@ -122,21 +143,24 @@ pub fn range_of(v: impl IntoIterator<Item = f64>, zero: bool, pad: f64) -> (f64,
 
 impl Chart {
     fn px(&self, x: f64) -> f64 {
-        LEFT + (x - self.x.0) / (self.x.1 - self.x.0) * (W - LEFT - RIGHT)
+        let w = self.size.0;
+        LEFT + (x - self.x.0) / (self.x.1 - self.x.0) * (w - LEFT - RIGHT)
     }
 
     fn py(&self, y: f64) -> f64 {
-        H - BOTTOM - (y - self.y.0) / (self.y.1 - self.y.0) * (H - TOP - BOTTOM)
+        let h = self.size.1;
+        h - BOTTOM - (y - self.y.0) / (self.y.1 - self.y.0) * (h - TOP - BOTTOM)
     }
 
     /// The chart as an `<svg>` element; `id` must be unique in the page
     /// (it names the clip path).
     pub fn svg(&self, id: &str) -> String {
         let mut s = String::new();
-        let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+        let (w, h) = self.size;
+        let (pw, ph) = (w - LEFT - RIGHT, h - TOP - BOTTOM);
         let _ = write!(
             s,
-            r#"<svg class="chart" viewBox="0 0 {W} {H}" role="img" aria-label="{}"><defs><clipPath id="{id}"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath></defs>"#,
+            r#"<svg class="chart" viewBox="0 0 {w} {h}" role="img" aria-label="{}"><defs><clipPath id="{id}"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath></defs>"#,
             esc(&format!("{} against {}", self.y_label, self.x_label))
         );
         let _ = write!(
@@ -152,8 +176,8 @@ impl Chart {
             let _ = write!(
                 s,
                 r#"<line class="grid" x1="{x:.1}" y1="{TOP}" x2="{x:.1}" y2="{:.1}"/><text class="tick" x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-                H - BOTTOM,
-                H - BOTTOM + 14.0,
+                h - BOTTOM,
+                h - BOTTOM + 14.0,
                 tick_text(t, xs)
             );
         }
@@ -162,7 +186,7 @@ impl Chart {
             let _ = write!(
                 s,
                 r#"<line class="grid" x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}"/><text class="tick" x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#,
-                W - RIGHT,
+                w - RIGHT,
                 LEFT - 5.0,
                 y + 3.5,
                 tick_text(t, ys)
@@ -173,14 +197,14 @@ impl Chart {
             let _ = write!(
                 s,
                 r#"<line class="axis0" x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}"/>"#,
-                W - RIGHT
+                w - RIGHT
             );
         }
         let _ = write!(
             s,
             r#"<text class="label" x="{:.1}" y="{:.1}" text-anchor="middle">{}</text><text class="label" transform="translate(14 {:.1}) rotate(-90)" text-anchor="middle">{}</text>"#,
             LEFT + pw / 2.0,
-            H - 8.0,
+            h - 8.0,
             esc(&self.x_label),
             TOP + ph / 2.0,
             esc(&self.y_label)
@@ -198,7 +222,7 @@ impl Chart {
                 s,
                 r#"<line class="{}" x1="{x:.1}" y1="{TOP}" x2="{x:.1}" y2="{:.1}"/>"#,
                 r.class,
-                H - BOTTOM
+                h - BOTTOM
             );
         }
         for r in &self.horizontal {
@@ -207,7 +231,7 @@ impl Chart {
                 s,
                 r#"<line class="{}" x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}"/>"#,
                 r.class,
-                W - RIGHT
+                w - RIGHT
             );
         }
         for (x, y, _, class) in &self.points {
@@ -223,7 +247,7 @@ impl Chart {
         // ones along the top edge (staggered), horizontal at the right end.
         for (k, r) in self.vertical.iter().enumerate() {
             let x = self.px(r.at);
-            if !(LEFT..=W - RIGHT).contains(&x) {
+            if !(LEFT..=w - RIGHT).contains(&x) {
                 continue;
             }
             let anchor = if x > LEFT + 0.7 * pw { "end" } else { "start" };
@@ -239,7 +263,7 @@ impl Chart {
         }
         for r in &self.horizontal {
             let y = self.py(r.at);
-            if !(TOP..=H - BOTTOM).contains(&y) {
+            if !(TOP..=h - BOTTOM).contains(&y) {
                 continue;
             }
             let _ = write!(
@@ -255,10 +279,18 @@ impl Chart {
             if label.is_empty() {
                 continue;
             }
+            // Right of the point, or left of it in the right part of the
+            // plot, so that the label stays inside the chart.
+            let px = self.px(*x);
+            let (anchor, dx) = if px > LEFT + 0.6 * pw {
+                ("end", -6.0)
+            } else {
+                ("start", 6.0)
+            };
             let _ = write!(
                 s,
-                r#"<text class="mlabel {class}" x="{:.1}" y="{:.1}">{}</text>"#,
-                self.px(*x) + 6.0,
+                r#"<text class="mlabel {class}" x="{:.1}" y="{:.1}" text-anchor="{anchor}">{}</text>"#,
+                px + dx,
                 self.py(*y) + 12.0,
                 esc(label)
             );
@@ -268,7 +300,7 @@ impl Chart {
                 s,
                 r#"<text class="note" x="{:.1}" y="{:.1}">{}</text>"#,
                 LEFT + 4.0,
-                H - BOTTOM - 5.0,
+                h - BOTTOM - 5.0,
                 esc(note)
             );
         }
@@ -280,10 +312,11 @@ impl Chart {
     /// highest, in order) per half unit of x; values far outside the plot
     /// are held just outside it (the clip path cuts them).
     fn path(&self, points: &[(f64, f64)]) -> String {
+        let (w, h) = self.size;
         let mut d = String::new();
         let mut pen_down = false;
         let mut bucket: Option<Bucket> = None;
-        let clamp = |y: f64| y.clamp(TOP - 20.0, H - BOTTOM + 20.0);
+        let clamp = |y: f64| y.clamp(TOP - 20.0, h - BOTTOM + 20.0);
         let mut emit = |d: &mut String, pen: &mut bool, x: f64, y: f64| {
             let _ = write!(d, "{}{x:.1} {:.1}", if *pen { " L" } else { "M" }, clamp(y));
             *pen = true;
@@ -297,7 +330,7 @@ impl Chart {
                 continue;
             }
             let (px, py) = (self.px(x), self.py(y));
-            if !(LEFT - 1.0..=W - RIGHT + 1.0).contains(&px) {
+            if !(LEFT - 1.0..=w - RIGHT + 1.0).contains(&px) {
                 continue;
             }
             let k = (px * 2.0).floor() as i64;

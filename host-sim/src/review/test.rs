@@ -433,7 +433,7 @@ fn flags(e: &Evaluation) -> String {
 
 fn rttf_tables(e: &Evaluation) -> String {
     let mut s = String::from(
-        "<table><tr><th class=\"n\">clearance (mm)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">RTTF known at (step)</th><th class=\"n\">reference fire flag (step)</th><th class=\"n\">reference fire flag (ms)</th><th class=\"n\">margin to --fire-at (ms)</th></tr>",
+        "<div class=\"rttf\"><div><h4>The record: RTTF and the reference predictor</h4><table><tr><th class=\"n\">clearance (mm)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">RTTF known at (step)</th><th class=\"n\">reference fire flag (step)</th><th class=\"n\">reference fire flag (ms)</th><th class=\"n\">margin to <span class=\"nw\">--fire-at</span> (ms)</th></tr>",
     );
     let step = |n: Option<u32>| {
         format!(
@@ -454,28 +454,37 @@ fn rttf_tables(e: &Evaluation) -> String {
             cell_opt(Q::Time, c.margin_s)
         );
     }
-    s.push_str("</table>");
     s.push_str(
-        "<table><tr><th class=\"n\" rowspan=\"2\">clearance (mm)</th><th colspan=\"3\">sine (spring-mass) from v0, c</th><th colspan=\"3\">ESW from v0, c</th><th colspan=\"3\">occupant contact</th></tr><tr><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">minus record (ms)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">minus record (ms)</th><th class=\"n\">V* = dv(t_clearance) (m/s)</th><th class=\"n\">V*/v0</th><th class=\"n\">clearance/c</th></tr>",
+        "</table></div><div><h4>Occupant contact</h4><table><tr><th class=\"n\">clearance (mm)</th><th class=\"n\">V* = dv(t_clearance) (m/s)</th><th class=\"n\">V*/v0</th><th class=\"n\">clearance/c</th></tr>",
+    );
+    for c in &e.clearances {
+        let _ = write!(
+            s,
+            "<tr>{}{}{}{}</tr>",
+            cell(Q::Length, c.clearance_m),
+            cell_opt(Q::Speed, c.v_contact_mps),
+            cell_opt(Q::Ratio, c.v_contact_ratio),
+            cell_opt(Q::Ratio, c.clearance_crush_ratio)
+        );
+    }
+    s.push_str(
+        "</table></div><div><h4>Closed forms from v0 and c</h4><table><tr><th class=\"n\" rowspan=\"2\">clearance (mm)</th><th colspan=\"3\">sine (spring-mass)</th><th colspan=\"3\">ESW</th></tr><tr><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">minus record (ms)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">minus record (ms)</th></tr>",
     );
     for c in &e.clearances {
         let (a, b) = (&c.closed_form.sine, &c.closed_form.esw);
         let _ = write!(
             s,
-            "<tr>{}{}{}{}{}{}{}{}{}{}</tr>",
+            "<tr>{}{}{}{}{}{}{}</tr>",
             cell(Q::Length, c.clearance_m),
             cell_opt(Q::Time, a.t_clearance_s),
             cell_opt(Q::Time, a.rttf_s),
             cell_opt(Q::Time, a.difference_s),
             cell_opt(Q::Time, b.t_clearance_s),
             cell_opt(Q::Time, b.rttf_s),
-            cell_opt(Q::Time, b.difference_s),
-            cell_opt(Q::Speed, c.v_contact_mps),
-            cell_opt(Q::Ratio, c.v_contact_ratio),
-            cell_opt(Q::Ratio, c.clearance_crush_ratio)
+            cell_opt(Q::Time, b.difference_s)
         );
     }
-    s.push_str("</table>");
+    s.push_str("</table></div></div>");
     s
 }
 
