@@ -96,7 +96,7 @@ def bench_evaluate(case):
     with_rttf(), with_crashmetrics()
     r = median_time(with_rttf, repeat=200, number=20)
     c = median_time(with_crashmetrics, repeat=50, number=5)
-    core_only = rttf.Evaluator(10_000, unit="m/s^2", v0=v0, end_quiet=1.0, max_event=1.0)
+    core_only = rttf.Evaluator(sample_rate_hz=10_000, unit="m/s^2", v0=v0, end_quiet=1.0, max_event=1.0)
     a32 = a.astype(np.float32)
 
     def stream():

@@ -14,13 +14,14 @@ algorithms (built-in ones, or your own written in Python) on a test matrix.
 Units are SI (s, m, m/s, m/s^2) and signs SAE J211 (a frontal deceleration
 is negative) unless a name says otherwise. See `help(rttf.evaluate)`,
 `help(rttf.batch)`, `help(rttf.Evaluator)`, `help(rttf.models)`,
-`help(rttf.score)`.
+`help(rttf.score)`, `help(rttf.report)`.
 """
 
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, Iterable, List, NamedTuple, Optional, Sequence, Union
+import warnings
+from typing import Any, Dict, Iterable, List, NamedTuple, Optional, Sequence, Tuple, Union
 
 try:
     from typing import Protocol
@@ -29,7 +30,7 @@ except ImportError:  # pragma: no cover
 
 from . import _rttf, models
 from ._rttf import ConfigError, Evaluator, InputError, Pulse, SensingInput
-from ._views import Evaluation, Record, Scorecard
+from ._views import Evaluation, Record, Scorecard, write_page
 
 __version__: str = _rttf.__version__
 
@@ -64,6 +65,7 @@ __all__ = [
     "batch",
     "evaluate",
     "read",
+    "report",
 ]
 
 
@@ -134,6 +136,9 @@ def batch(
     paths: Union[PathLike, Iterable[PathLike]],
     *,
     jobs: Optional[int] = None,
+    channel: Optional[str] = None,
+    vehicle: Union[int, str] = 1,
+    keep_padding: bool = False,
     clearances: Sequence[float] = (0.127,),
     inflation: float = 0.030,
     cfc: Union[None, int, str] = None,
@@ -149,25 +154,57 @@ def batch(
         symlink loops reported, never followed twice).
     jobs: worker threads (None: every core). The GIL is released while the
         files are read and evaluated.
+    channel, keep_padding: as for `read` (`--channel`, `--keep-padding`),
+        for every file.
+    vehicle: as for `read`, a number from 1; or "all": each vehicle of a
+        test is its own result (`--vehicle all`).
     The other options are `evaluate`'s.
 
-    Returns one item per file (and per path that could not be walked), in
-    path order: an `Evaluation`, or the `InputError` of a file that failed
-    (not raised: one bad file never loses the rest).
+    Returns one item per result (one per file, or per vehicle with
+    vehicle="all"; and one per path that could not be walked), in path
+    order: an `Evaluation`, or the `InputError` of a file that failed (not
+    raised: one bad file never loses the rest). Raises `ConfigError` for
+    bad options.
     """
     if isinstance(paths, (str, bytes, os.PathLike)):
         paths = [paths]
     items = _rttf.batch(
-        [os.fspath(p) for p in paths], jobs, list(clearances), inflation, cfc, v0, remove_bias, fire_at
+        [os.fspath(p) for p in paths],
+        jobs,
+        list(clearances),
+        inflation,
+        cfc,
+        v0,
+        remove_bias,
+        fire_at,
+        channel,
+        vehicle,
+        keep_padding,
     )
     return [Evaluation(i) if isinstance(i, _rttf.NativeEvaluation) else i for i in items]
+
+
+# The longest "Command:" line a page shows (as the CLI's pages).
+_COMMAND_CHARS = 400
+
+
+def _call_text(name: str, first: Any, options: Dict[str, Any], defaults: Dict[str, Any]) -> str:
+    """The call `rttf.NAME(first, k=v, ...)` as a page's head names it: the
+    options that differ from their defaults, cut as the CLI cuts a long
+    command line."""
+    given = [f"{k}={v!r}" for k, v in options.items() if k not in defaults or defaults[k] != v]
+    text = f"rttf.{name}({', '.join([repr(first), *given])})"
+    if len(text) <= _COMMAND_CHARS:
+        return text
+    return f"{text[:_COMMAND_CHARS]} … ({len(text)} characters in all)"
 
 
 class Calibration(NamedTuple):
     """What `rttf.calibrate` chose: the algorithm's specification (as
     `algorithm=` and `rttf-sim --algorithm` read it back), its name, its
     parameters (SI), the settings searched, the event runs, and its
-    scorecard."""
+    scorecard (whose `to_html` page shows the search, as `rttf-sim
+    calibrate --html`)."""
 
     algorithm: str
     name: str
@@ -175,6 +212,11 @@ class Calibration(NamedTuple):
     settings: int
     runs: int
     scorecard: Scorecard
+
+    def to_html(self, path: Optional[PathLike] = None) -> str:
+        """The calibration's review page (`Scorecard.to_html` of its
+        scorecard): the page `rttf-sim calibrate --html` writes."""
+        return self.scorecard.to_html(path)
 
 
 def _perturb_list(perturb: Union[None, str, Sequence[str]]) -> List[str]:
@@ -218,23 +260,62 @@ def score(
     tolerance: on-time tolerance, s.
 
     Returns a `Scorecard` (`.events`, `.summary`, `.to_pandas()`) equal to
-    `rttf-sim score --format json`. Raises `InputError` for a matrix or event
-    file that cannot be read, `ConfigError` for bad options, and whatever a
+    `rttf-sim score --format json`, and `.to_html(path)`, the page of
+    `rttf-sim score --html`. Raises `InputError` for a matrix or event file
+    that cannot be read, `ConfigError` for bad options, and whatever a
     Python algorithm raised.
     """
-    return Scorecard(
-        _rttf.score_matrix(
-            os.fspath(matrix),
-            algorithm,
-            _perturb_list(perturb),
-            no_fire_below,
-            must_fire_above,
-            clearance,
-            inflation,
-            cfc,
-            tolerance,
-        )
+    options = _score_options(perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance)
+    shown = algorithm if algorithm is None or isinstance(algorithm, str) else _Shown(type(algorithm).__name__ + "()")
+    native = _rttf.score_matrix(
+        os.fspath(matrix),
+        algorithm,
+        _perturb_list(perturb),
+        no_fire_below,
+        must_fire_above,
+        clearance,
+        inflation,
+        cfc,
+        tolerance,
     )
+    return Scorecard(native, _call_text("score", os.fspath(matrix), {"algorithm": shown, **options}, _SCORE_DEFAULTS))
+
+
+class _Shown:
+    """A value shown in a call's text as written (a Python algorithm's
+    class)."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+_SCORE_DEFAULTS: Dict[str, Any] = {
+    "algorithm": "combined",
+    "perturb": None,
+    "no_fire_below": None,
+    "must_fire_above": None,
+    "clearance": 0.127,
+    "inflation": 0.030,
+    "cfc": None,
+    "tolerance": 0.0,
+}
+
+
+def _score_options(
+    perturb: Any, no_fire_below: Any, must_fire_above: Any, clearance: Any, inflation: Any, cfc: Any, tolerance: Any
+) -> Dict[str, Any]:
+    return {
+        "perturb": perturb,
+        "no_fire_below": no_fire_below,
+        "must_fire_above": must_fire_above,
+        "clearance": clearance,
+        "inflation": inflation,
+        "cfc": cfc,
+        "tolerance": tolerance,
+    }
 
 
 def calibrate(
@@ -256,9 +337,12 @@ def calibrate(
         are `score`'s.
 
     Returns a `Calibration` (`algorithm` specification, `name`, `params`,
-    `settings`, `runs`, `scorecard`).
+    `settings`, `runs`, `scorecard`; `.to_html(path)`, the page of
+    `rttf-sim calibrate --html`, with the search).
     """
-    spec, name, params, settings, runs, lines = _rttf.calibrate_matrix(
+    options = _score_options(perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance)
+    command = _call_text("calibrate", os.fspath(matrix), {"algorithm": algorithm, **options}, _SCORE_DEFAULTS)
+    spec, name, params, settings, runs, native = _rttf.calibrate_matrix(
         os.fspath(matrix),
         algorithm,
         _perturb_list(perturb),
@@ -269,4 +353,105 @@ def calibrate(
         cfc,
         tolerance,
     )
-    return Calibration(spec, name, dict(params), settings, runs, Scorecard(lines))
+    return Calibration(spec, name, dict(params), settings, runs, Scorecard(native, command))
+
+
+_REPORT_DEFAULTS: Dict[str, Any] = {
+    "clearances": (0.127,),
+    "inflation": 0.030,
+    "cfc": None,
+    "v0": None,
+    "remove_bias": False,
+    "fire_at": None,
+    "channel": None,
+    "vehicle": 1,
+    "keep_padding": False,
+}
+
+
+class _Item:
+    """A report's item as its call's text shows it."""
+
+    def __init__(self, item: Any) -> None:
+        self.item = item
+
+    def __repr__(self) -> str:
+        if isinstance(self.item, Pulse):
+            return f"<Pulse {self.item.file!r} {self.item.channel!r}>"
+        return repr(self.item)
+
+
+def report(
+    items: Union[PathLike, Pulse, Scorecard, Calibration, Iterable[Union[PathLike, Pulse]]],
+    out: Optional[PathLike] = None,
+    *,
+    clearances: Sequence[float] = (0.127,),
+    inflation: float = 0.030,
+    cfc: Union[None, int, str] = None,
+    v0: Optional[float] = None,
+    remove_bias: bool = False,
+    fire_at: Optional[float] = None,
+    channel: Optional[str] = None,
+    vehicle: Union[int, str] = 1,
+    keep_padding: bool = False,
+) -> str:
+    """Write the HTML review report, as `rttf-sim report` (or `score --html`).
+
+    One self-contained page (inline CSS and SVG, no script, no external
+    reference) that prints to PDF: per test its provenance, the summary with
+    units, the data-quality flags, the RTTF per clearance with the closed
+    forms and the occupant contact, and the plots. It is made by the same
+    library functions as the CLI's page; only the "Command:" line in its
+    head differs (it names this call).
+
+    items: a path or a `Pulse`, or a sequence of them (one section each, in
+        order; a path with vehicle="all" gives one per vehicle). A `Pulse`
+        read by `rttf.read` is compared with its test's redundant channel,
+        as the file would be. Or a `Scorecard` (from `rttf.score`) or a
+        `Calibration` (from `rttf.calibrate`): its page, as
+        `Scorecard.to_html` (the evaluation options are then not taken).
+    out: the page to write (UTF-8); None: return the HTML text instead.
+    channel, vehicle, keep_padding: how each path is read, as for `read`
+        and `batch` (vehicle "all": each vehicle its own section).
+    The other options are `evaluate`'s.
+
+    Returns the path written, as a string, or the HTML text. A file that
+    cannot be read or evaluated is a section naming its error, the file and
+    the line (every other item is still reported), and a `RuntimeWarning`
+    names it (where `rttf-sim report` exits with status 2). Raises
+    `ConfigError` for bad options.
+    """
+    options: Dict[str, Any] = {
+        "clearances": tuple(clearances),
+        "inflation": inflation,
+        "cfc": cfc,
+        "v0": v0,
+        "remove_bias": remove_bias,
+        "fire_at": fire_at,
+        "channel": channel,
+        "vehicle": vehicle,
+        "keep_padding": keep_padding,
+    }
+    if isinstance(items, (Scorecard, Calibration)):
+        given = [k for k, v in options.items() if _REPORT_DEFAULTS[k] != v]
+        if given:
+            raise ConfigError(
+                f"report of a scorecard: {', '.join(given)} not taken (a scorecard's page shows the options it was scored with)"
+            )
+        return items.to_html(out)
+    if isinstance(items, (str, bytes, os.PathLike, Pulse)):
+        items = [items]
+    listed = [i if isinstance(i, Pulse) else os.fspath(i) for i in items]
+    shown = [_Item(i) for i in listed]
+    command = _call_text("report", shown if len(shown) != 1 else shown[0], options, _REPORT_DEFAULTS)
+    html, failed = _rttf.report_page(
+        listed, command, list(clearances), inflation, cfc, v0, remove_bias, fire_at, channel, vehicle, keep_padding
+    )
+    if failed:
+        warnings.warn(
+            f"rttf.report: {len(failed)} could not be evaluated (each is a section of the page): "
+            + "; ".join(error for _, error in failed),
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    return write_page(html, out)

@@ -25,6 +25,7 @@ __all__ = [
     "evaluate",
     "models",
     "read",
+    "report",
     "score",
 ]
 
@@ -191,8 +192,8 @@ class Evaluator:
 
     def __new__(
         cls,
-        sample_rate_hz: float,
         *,
+        sample_rate_hz: float,
         clearances: Sequence[float] = ...,
         inflation: float = 0.030,
         time_origin: str = "first_sample",
@@ -219,11 +220,12 @@ class Scorecard:
 
     events: List[Dict[str, Any]]
     summary: Dict[str, Any]
-    def __init__(self, json_lines: str) -> None: ...
+    def __init__(self, native: Any, command: str) -> None: ...
     @property
     def failed(self) -> bool: ...
     def to_json(self) -> str: ...
     def to_pandas(self) -> Any: ...
+    def to_html(self, path: Optional[_PathLike] = None) -> str: ...
 
 class Calibration(NamedTuple):
     algorithm: str
@@ -232,6 +234,7 @@ class Calibration(NamedTuple):
     settings: int
     runs: int
     scorecard: Scorecard
+    def to_html(self, path: Optional[_PathLike] = None) -> str: ...
 
 def read(
     path: _PathLike, *, channel: Optional[str] = None, vehicle: int = 1, keep_padding: bool = False
@@ -250,6 +253,9 @@ def batch(
     paths: Union[_PathLike, Iterable[_PathLike]],
     *,
     jobs: Optional[int] = None,
+    channel: Optional[str] = None,
+    vehicle: Union[int, str] = 1,
+    keep_padding: bool = False,
     clearances: Sequence[float] = (0.127,),
     inflation: float = 0.030,
     cfc: Union[None, int, str] = None,
@@ -281,3 +287,17 @@ def calibrate(
     cfc: Union[None, int, str] = None,
     tolerance: float = 0.0,
 ) -> Calibration: ...
+def report(
+    items: Union[_PathLike, Pulse, Scorecard, Calibration, Iterable[Union[_PathLike, Pulse]]],
+    out: Optional[_PathLike] = None,
+    *,
+    clearances: Sequence[float] = (0.127,),
+    inflation: float = 0.030,
+    cfc: Union[None, int, str] = None,
+    v0: Optional[float] = None,
+    remove_bias: bool = False,
+    fire_at: Optional[float] = None,
+    channel: Optional[str] = None,
+    vehicle: Union[int, str] = 1,
+    keep_padding: bool = False,
+) -> str: ...

@@ -13,6 +13,7 @@ __all__ = [
     "ConfigError",
     "Pulse",
     "NativeEvaluation",
+    "NativeScorecard",
     "Evaluator",
     "SensingInput",
     "read",
@@ -20,6 +21,7 @@ __all__ = [
     "batch",
     "score_matrix",
     "calibrate_matrix",
+    "report_page",
     "synth",
     "v2v",
     "_panic_for_test",
@@ -31,6 +33,12 @@ class NativeEvaluation:
     @property
     def json(self) -> str: ...
     def trace(self) -> Dict[str, Any]: ...
+
+@final
+class NativeScorecard:
+    @property
+    def json(self) -> str: ...
+    def html(self, command: str) -> str: ...
 
 def read(path: str, *, channel: Optional[str] = None, vehicle: int = 1, keep_padding: bool = False) -> Pulse: ...
 def evaluate_pulse(
@@ -51,7 +59,23 @@ def batch(
     v0: Optional[float],
     remove_bias: bool,
     fire_at: Optional[float],
+    channel: Optional[str],
+    vehicle: Union[int, str],
+    keep_padding: bool,
 ) -> List[Union[NativeEvaluation, InputError]]: ...
+def report_page(
+    items: List[Union[str, Pulse]],
+    command: str,
+    clearances: List[float],
+    inflation: float,
+    cfc: Union[None, int, str],
+    v0: Optional[float],
+    remove_bias: bool,
+    fire_at: Optional[float],
+    channel: Optional[str],
+    vehicle: Union[int, str],
+    keep_padding: bool,
+) -> Tuple[str, List[Tuple[str, str]]]: ...
 def score_matrix(
     matrix: str,
     algorithm: Any,
@@ -62,7 +86,7 @@ def score_matrix(
     inflation: float,
     cfc: Union[None, int, str],
     tolerance: float,
-) -> str: ...
+) -> NativeScorecard: ...
 def calibrate_matrix(
     matrix: str,
     algorithm: str,
@@ -73,7 +97,7 @@ def calibrate_matrix(
     inflation: float,
     cfc: Union[None, int, str],
     tolerance: float,
-) -> Tuple[str, str, List[Tuple[str, float]], int, int, str]: ...
+) -> Tuple[str, str, List[Tuple[str, float]], int, int, NativeScorecard]: ...
 def synth(
     model: str,
     *,

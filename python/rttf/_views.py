@@ -8,7 +8,20 @@ library adds is an attribute at once, with no copy of the field list here.
 from __future__ import annotations
 
 import json
-from typing import Any, Dict, List
+import os
+from typing import Any, Dict, List, Optional, Union
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def write_page(html: str, path: Optional[PathLike]) -> str:
+    """`html` written to `path` (UTF-8), returning the path as a string; or
+    `html` itself when `path` is None."""
+    if path is None:
+        return html
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(html)
+    return os.fspath(path)
 
 
 def _wrap(value: Any) -> Any:
@@ -118,15 +131,33 @@ class Scorecard:
     summary: a dict equal to its summary line's `summary` (events, must_fire,
         on_time, late, missed, no_fire, false_fire, may_fire, late_fire,
         worst_margin_s, lateness_bands, runs, failed, source).
+    to_html(path): its review page, as `rttf-sim score --html` writes it
+        (for `rttf.calibrate`'s, as `calibrate --html`, with the search).
     """
 
-    __slots__ = ("events", "summary", "_json")
+    __slots__ = ("events", "summary", "_json", "_native", "_command")
 
-    def __init__(self, json_lines: str) -> None:
-        lines = [json.loads(line) for line in json_lines.splitlines() if line.strip()]
+    def __init__(self, native: Any, command: str) -> None:
+        # native: the extension's scorecard (its JSON lines and its page);
+        # command: the call that made it, as the page's head names it.
+        self._native = native
+        self._command = command
+        self._json: str = native.json
+        lines = [json.loads(line) for line in self._json.splitlines() if line.strip()]
         self.events: List[Dict[str, Any]] = lines[:-1]
         self.summary: Dict[str, Any] = lines[-1]["summary"]
-        self._json = json_lines
+
+    def to_html(self, path: Optional[PathLike] = None) -> str:
+        """The scorecard's review page: one self-contained HTML file, the
+        page `rttf-sim score --html` (or `calibrate --html`) writes for the
+        same matrix and options, made by the same library function; only its
+        "Command:" line differs (it names this call). The event panels read
+        each event's file again.
+
+        path: where to write it (UTF-8); None: return the HTML text instead.
+        Returns the path written, as a string, or the HTML text.
+        """
+        return write_page(self._native.html(self._command), path)
 
     @property
     def failed(self) -> bool:

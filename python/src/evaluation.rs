@@ -12,12 +12,12 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-use rttf_sim::evaluate::{EvalOptions, MAX_CLEARANCES, evaluate, evaluate_with_traces};
+use rttf_sim::evaluate::{EvalOptions, EvalPlan, MAX_CLEARANCES, evaluate, evaluate_with_traces};
 use rttf_sim::input::ReadOptions;
 use rttf_sim::{RecordedPulse, parse_cfc};
 
 use crate::errors::{Failure, config_error};
-use crate::pulse::Pulse;
+use crate::pulse::{Pulse, read_options};
 
 /// Builds evaluation options from Python's arguments, checked by the core's
 /// own configuration rules (clearances, inflation) and the CLI's CFC parser.
@@ -71,6 +71,38 @@ pub(crate) fn eval_options(
         remove_bias,
         fire_at_s: fire_at,
         ..EvalOptions::default()
+    })
+}
+
+/// The plan of a file command from Python's arguments: the evaluation
+/// options, and the reader options of `rttf.read` (`channel`, `vehicle`, a
+/// number from 1 or `"all"` for each vehicle of a test as its own result,
+/// as `--vehicle all`; `keep_padding`).
+pub(crate) fn plan(
+    options: EvalOptions,
+    channel: Option<String>,
+    vehicle: &Bound<'_, PyAny>,
+    keep_padding: bool,
+) -> PyResult<EvalPlan> {
+    let every_vehicle = vehicle
+        .extract::<String>()
+        .is_ok_and(|v| v.eq_ignore_ascii_case("all"));
+    let number = if every_vehicle {
+        1
+    } else {
+        vehicle.extract::<u32>().map_err(|_| {
+            config_error(format!(
+                "vehicle {}: a number from 1, or \"all\"",
+                vehicle
+                    .repr()
+                    .map_or_else(|_| "?".into(), |r| r.to_string())
+            ))
+        })?
+    };
+    Ok(EvalPlan {
+        options,
+        read: read_options(channel, number, keep_padding)?,
+        every_vehicle,
     })
 }
 
@@ -159,15 +191,17 @@ pub fn evaluate_pulse(
     })
 }
 
-/// One file of a batch: its path, and its JSON line or its failure.
-type BatchRow = (PathBuf, Result<String, Failure>);
+/// One result of a batch: its file, the reader options it was read with,
+/// and its JSON line or its failure.
+type BatchRow = (PathBuf, ReadOptions, Result<String, Failure>);
 
 /// Every pulse file under `paths`, walked as `rttf-sim batch` walks them,
 /// evaluated in parallel without the GIL: a list, in path order, of
-/// `NativeEvaluation` or `InputError` (one per file that failed, and one per
-/// path that could not be walked).
+/// `NativeEvaluation` or `InputError` (one per result that failed, and one
+/// per path that could not be walked). With `vehicle="all"` each vehicle of
+/// a test is its own result, as `rttf-sim batch --vehicle all`.
 #[pyfunction]
-#[pyo3(signature = (paths, jobs, clearances, inflation, cfc, v0, remove_bias, fire_at))]
+#[pyo3(signature = (paths, jobs, clearances, inflation, cfc, v0, remove_bias, fire_at, channel, vehicle, keep_padding))]
 pub fn batch(
     py: Python<'_>,
     paths: Vec<PathBuf>,
@@ -178,12 +212,15 @@ pub fn batch(
     v0: Option<f64>,
     remove_bias: bool,
     fire_at: Option<f64>,
+    channel: Option<String>,
+    vehicle: &Bound<'_, PyAny>,
+    keep_padding: bool,
 ) -> PyResult<Vec<Py<PyAny>>> {
     let options = eval_options(&clearances, inflation, cfc, v0, remove_bias, fire_at)?;
+    let plan = plan(options, channel, vehicle, keep_padding)?;
     if jobs == Some(0) {
         return Err(config_error("jobs: at least 1 (None for every core)"));
     }
-    let read = ReadOptions::default();
     let done: Result<Vec<BatchRow>, String> = py.detach(|| {
         // The walk of `rttf-sim batch`, the same function.
         let found = rttf_sim::input::walk::collect(&paths);
@@ -202,26 +239,19 @@ pub fn batch(
             .map_err(|e| format!("cannot start the worker threads: {e}"))?;
         Ok(pool.install(|| {
             work.into_par_iter()
-                .map(|(file, walked)| {
-                    let result = walked.and_then(|()| {
-                        let pulse = rttf_sim::evaluate::load(&file, &read)?;
-                        let mut e = evaluate(pulse, &options)?;
-                        rttf_sim::evaluate::compare_redundant(&mut e, &file, &read, &options);
-                        Ok(rttf_sim::report::json_line(&e))
-                    });
-                    (file, result)
-                })
+                .flat_map_iter(|(file, walked)| results_of(file, walked, &plan))
                 .collect()
         }))
     });
     let done = done.map_err(pyo3::exceptions::PyRuntimeError::new_err)?;
+    let options = &plan.options;
     done.into_iter()
-        .map(|(file, result)| match result {
+        .map(|(file, read, result)| match result {
             Ok(json) => Ok(Py::new(
                 py,
                 NativeEvaluation {
                     json,
-                    source: Source::File(file, read.clone()),
+                    source: Source::File(file, read),
                     options: options.clone(),
                 },
             )?
@@ -229,4 +259,26 @@ pub fn batch(
             Err(f) => f.to_value(py),
         })
         .collect()
+}
+
+/// The results of one file of a batch: one, or one per vehicle; a file the
+/// walk could not reach, or whose vehicles cannot be listed, is one failure.
+fn results_of(file: PathBuf, walked: Result<(), Failure>, plan: &EvalPlan) -> Vec<BatchRow> {
+    let reads = walked.and_then(|()| Ok(plan.read_options_for(&file)?));
+    match reads {
+        Err(f) => vec![(file, plan.read.clone(), Err(f))],
+        Ok(reads) => reads
+            .into_iter()
+            .map(|read| {
+                let result = rttf_sim::evaluate::load(&file, &read)
+                    .map_err(Failure::from)
+                    .and_then(|pulse| Ok(evaluate(pulse, &plan.options)?))
+                    .map(|mut e| {
+                        rttf_sim::evaluate::compare_redundant(&mut e, &file, &read, &plan.options);
+                        rttf_sim::report::json_line(&e)
+                    });
+                (file.clone(), read, result)
+            })
+            .collect(),
+    }
 }

@@ -13,6 +13,7 @@ mod errors;
 mod evaluation;
 mod models;
 mod pulse;
+mod review;
 mod score;
 mod stream;
 
@@ -36,11 +37,13 @@ fn _rttf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<evaluation::NativeEvaluation>()?;
     m.add_class::<stream::Evaluator>()?;
     m.add_class::<score::PySensingInput>()?;
+    m.add_class::<score::NativeScorecard>()?;
     m.add_function(wrap_pyfunction!(pulse::read, m)?)?;
     m.add_function(wrap_pyfunction!(evaluation::evaluate_pulse, m)?)?;
     m.add_function(wrap_pyfunction!(evaluation::batch, m)?)?;
     m.add_function(wrap_pyfunction!(score::score_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(score::calibrate_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(review::report_page, m)?)?;
     m.add_function(wrap_pyfunction!(models::synth, m)?)?;
     m.add_function(wrap_pyfunction!(models::v2v, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;

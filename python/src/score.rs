@@ -11,10 +11,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use rttf_core::sensing::{FireAlgorithm, SensingInput as CoreInput, Sensor};
+use rttf_sim::scorecard::calibrate::Calibration;
 use rttf_sim::scorecard::report::{self, Summary};
 use rttf_sim::scorecard::run::{Event, fire_times_sequential, load_events, score, score_events};
 use rttf_sim::scorecard::{
-    ClassRules, FireSource, ScoreOptions, parse_algorithm, perturb, read_matrix,
+    ClassRules, EventScore, FireSource, ScoreOptions, parse_algorithm, perturb, read_matrix,
 };
 
 use crate::errors::{config_error, input_error_value};
@@ -163,8 +164,65 @@ fn events_of(
     })
 }
 
-/// Scores a matrix; returns the JSON lines of `rttf-sim score --format
-/// json` (events, then the summary). See `rttf.score`.
+/// A judged matrix: what `rttf-sim score` prints (`json`, the lines of
+/// `--format json`) and what its `--html` page shows (`html`), made by the
+/// same library functions. The Python class `rttf.Scorecard` wraps it.
+#[pyclass(frozen, module = "rttf._rttf")]
+pub struct NativeScorecard {
+    matrix: PathBuf,
+    scores: Vec<EventScore>,
+    summary: Summary,
+    options: ScoreOptions,
+    calibration: Option<Calibration>,
+    json: String,
+}
+
+impl NativeScorecard {
+    fn new(
+        matrix: PathBuf,
+        scores: Vec<EventScore>,
+        summary: Summary,
+        options: ScoreOptions,
+        calibration: Option<Calibration>,
+    ) -> Self {
+        let json = report::json(&scores, &summary);
+        Self {
+            matrix,
+            scores,
+            summary,
+            options,
+            calibration,
+            json,
+        }
+    }
+}
+
+#[pymethods]
+impl NativeScorecard {
+    /// The lines `rttf-sim score --format json` prints.
+    #[getter]
+    fn json(&self) -> &str {
+        &self.json
+    }
+
+    /// The scorecard's page, as `rttf-sim score --html` (or `calibrate
+    /// --html`, with the search) writes it; `command` is the line its head
+    /// names. The event panels read each event's file again.
+    fn html(&self, py: Python<'_>, command: &str) -> String {
+        py.detach(|| {
+            rttf_sim::review::scorecard::page(&rttf_sim::review::scorecard::Scorecard {
+                matrix: &self.matrix,
+                scores: &self.scores,
+                summary: &self.summary,
+                options: &self.options,
+                calibration: self.calibration.as_ref(),
+                command,
+            })
+        })
+    }
+}
+
+/// Scores a matrix (see `rttf.score`).
 #[pyfunction]
 #[pyo3(signature = (matrix, algorithm, perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance))]
 pub fn score_matrix(
@@ -178,7 +236,7 @@ pub fn score_matrix(
     inflation: f64,
     cfc: Option<&Bound<'_, PyAny>>,
     tolerance: f64,
-) -> PyResult<String> {
+) -> PyResult<NativeScorecard> {
     let options = score_options(
         perturb,
         no_fire_below,
@@ -245,12 +303,13 @@ pub fn score_matrix(
         }
     };
     let summary = Summary::of(&scores, &source);
-    Ok(report::json(&scores, &summary))
+    Ok(NativeScorecard::new(matrix, scores, summary, options, None))
 }
 
 /// Calibrates a built-in's thresholds over a matrix; returns the chosen
-/// specification, the settings searched, the runs and the JSON lines of
-/// its scorecard. See `rttf.calibrate`.
+/// specification, its kind's name, its parameters, the settings searched,
+/// the runs and its scorecard (whose page shows the search). See
+/// `rttf.calibrate`.
 #[pyfunction]
 #[pyo3(signature = (matrix, algorithm, perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance))]
 pub fn calibrate_matrix<'py>(
@@ -287,17 +346,17 @@ pub fn calibrate_matrix<'py>(
         .iter()
         .map(|p| (p.name, c.algorithm.get(p.name).unwrap_or(p.default)))
         .collect();
+    let (settings, runs, name) = (c.settings, c.runs, c.algorithm.kind().name());
+    let card = NativeScorecard::new(matrix, c.scores.clone(), summary, options, Some(c));
     PyTuple::new(
         py,
         [
             spec.into_pyobject(py)?.into_any(),
-            c.algorithm.kind().name().into_pyobject(py)?.into_any(),
+            name.into_pyobject(py)?.into_any(),
             params.into_pyobject(py)?.into_any(),
-            c.settings.into_pyobject(py)?.into_any(),
-            c.runs.into_pyobject(py)?.into_any(),
-            report::json(&c.scores, &summary)
-                .into_pyobject(py)?
-                .into_any(),
+            settings.into_pyobject(py)?.into_any(),
+            runs.into_pyobject(py)?.into_any(),
+            Py::new(py, card)?.into_bound(py).into_any(),
         ],
     )
 }

@@ -14,12 +14,14 @@ use crate::errors::config_error;
 
 /// The streaming RTTF evaluator of the firmware and the C API.
 ///
-/// Evaluator(sample_rate_hz, *, clearances=(0.127,), inflation=0.030,
+/// Evaluator(*, sample_rate_hz, clearances=(0.127,), inflation=0.030,
 ///           time_origin="first_sample", sign="j211", unit="g", v0=None,
 ///           full_scale=None, event_threshold=3 g, debounce=0.001,
 ///           end_quiet=0.020, max_event=0.3, fire_gate=3.7)
 ///
-/// sample_rate_hz: 1 to 100 kHz. clearances: m (1 to 8). inflation: s.
+/// Every argument is a keyword. sample_rate_hz is required: the core
+/// integrates with a fixed sample period, fixed at construction (1 to
+/// 100 kHz). clearances: m (1 to 8). inflation: s.
 /// time_origin: "first_sample" (recorded data aligned to first contact) or
 ///     "threshold" (an ECU's wake-up: the first sample of a run of
 ///     `debounce` s over `event_threshold` m/s^2).
@@ -29,7 +31,8 @@ use crate::errors::config_error;
 ///
 /// `step(a)` and `step_block(array)` feed samples (bit-identical however the
 /// stream is cut) and return what changed; `status()` gives the fields of
-/// the C API's `rttf_evaluator_status`. Raises ConfigError for a
+/// the C API's `rttf_evaluator_status`, with None where C has NaN or
+/// `RTTF_NO_STEP` (not known yet). Raises ConfigError for a
 /// configuration out of range (naming the field, as the core's check does).
 #[pyclass(module = "rttf")]
 pub struct Evaluator {
@@ -59,7 +62,7 @@ fn phase_name(p: Phase) -> &'static str {
 #[pymethods]
 impl Evaluator {
     #[new]
-    #[pyo3(signature = (sample_rate_hz, *, clearances = vec![0.127], inflation = 0.030,
+    #[pyo3(signature = (*, sample_rate_hz, clearances = vec![0.127], inflation = 0.030,
         time_origin = "first_sample", sign = "j211", unit = "g", v0 = None, full_scale = None,
         event_threshold = None, debounce = 0.001, end_quiet = 0.020, max_event = 0.3,
         fire_gate = None))]
@@ -211,7 +214,11 @@ impl Evaluator {
     /// clearance: `clearance_m`, `t_clearance_s`, `rttf_s`, `margin_s`,
     /// `known_step`, `fire_required_step`, `has_rttf`,
     /// `has_fire_required_step`, `has_margin`). Where C gives NaN or
-    /// `RTTF_NO_STEP` for "not known", this gives None.
+    /// `RTTF_NO_STEP` for "not known" (a clearance not reached, no fire
+    /// command, no margin, no vehicle displacement without `v0`), this gives
+    /// None: a number here is always a value, and `has_rttf`,
+    /// `has_fire_required_step` and `has_margin` say the same as
+    /// `is not None`.
     fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let ev = &self.core;
         let k = ev.kinematics();

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -17,7 +19,7 @@ def evaluator_like_evaluate(p: "rttf.Pulse", clearances):
     duration = np.float32(len(stream) * p.sample_period_s) + np.float32(1.0)
     end = float(min(duration, np.float32(60.0)))
     ev = rttf.Evaluator(
-        p.sample_rate_hz,
+        sample_rate_hz=p.sample_rate_hz,
         clearances=clearances,
         unit="m/s^2",
         v0=p.v0_mps,
@@ -61,7 +63,7 @@ def test_step_block_equals_evaluate_on_a_real_test():
 
 
 def test_status_has_the_c_api_fields():
-    ev = rttf.Evaluator(10_000, clearances=(0.127,))
+    ev = rttf.Evaluator(sample_rate_hz=10_000, clearances=(0.127,))
     assert ev.status()["phase"] == "awaiting_first_sample"
     # A 20 g square wave (SAE J211: negative), samples in g.
     out = ev.step_block(np.full(600, -20.0))
@@ -92,8 +94,8 @@ def test_status_has_the_c_api_fields():
 
 
 def test_decel_positive_and_threshold_origin():
-    a = rttf.Evaluator(10_000, sign="decel_positive", time_origin="threshold")
-    b = rttf.Evaluator(10_000, time_origin="threshold")
+    a = rttf.Evaluator(sample_rate_hz=10_000, sign="decel_positive", time_origin="threshold")
+    b = rttf.Evaluator(sample_rate_hz=10_000, time_origin="threshold")
     quiet, pulse = np.zeros(50), np.full(600, 20.0)
     for ev, s in ((a, 1.0), (b, -1.0)):
         ev.step_block(quiet)
@@ -114,6 +116,51 @@ def test_decel_positive_and_threshold_origin():
 )
 def test_bad_configuration_is_a_config_error(kw, fragment):
     with pytest.raises(rttf.ConfigError, match=fragment):
-        rttf.Evaluator(10_000, **kw)
+        rttf.Evaluator(sample_rate_hz=10_000, **kw)
     with pytest.raises(rttf.ConfigError, match="sample period"):
-        rttf.Evaluator(500_000)
+        rttf.Evaluator(sample_rate_hz=500_000)
+
+
+def test_the_signature_of_the_issue_and_the_rate_a_keyword():
+    # Evaluator(clearances=..., inflation=..., time_origin=..., sign=...),
+    # with the sample rate a required keyword (the core's period is fixed).
+    ev = rttf.Evaluator(
+        clearances=(0.127, 0.2), inflation=0.03, time_origin="threshold", sign="j211", sample_rate_hz=10_000
+    )
+    assert ev.status()["sample_period_s"] == pytest.approx(1e-4)
+    with pytest.raises(TypeError):
+        rttf.Evaluator(10_000)  # type: ignore[misc]
+    with pytest.raises(TypeError, match="sample_rate_hz"):
+        rttf.Evaluator(clearances=(0.127,))  # type: ignore[call-arg]
+
+
+def test_status_gives_none_where_c_gives_nan_or_no_step():
+    # Where the C API's rttf_evaluator_status has NaN or RTTF_NO_STEP (not
+    # known yet), status() has None, and the has_* flags say the same.
+    ev = rttf.Evaluator(sample_rate_hz=10_000, clearances=(0.127, 0.5))
+    ev.step_block(np.full(400, -20.0))  # 40 ms of 20 g: 0.127 m reached, 0.5 m not
+    st = ev.status()
+    assert st["fire_step"] is None and st["vehicle_displacement_m"] is None
+    near, far = st["clearances"]
+    assert near["has_rttf"] and near["rttf_s"] is not None and near["known_step"] is not None
+    for k in ("t_clearance_s", "rttf_s", "margin_s", "known_step", "fire_required_step"):
+        assert far[k] is None, k
+    assert not far["has_rttf"] and not far["has_margin"] and not far["has_fire_required_step"]
+    for c in st["clearances"]:
+        assert c["has_rttf"] == (c["rttf_s"] is not None)
+        assert c["has_margin"] == (c["margin_s"] is not None)
+        assert c["has_fire_required_step"] == (c["fire_required_step"] is not None)
+        assert all(not (isinstance(v, float) and math.isnan(v)) for v in c.values())
+    # A fire command: its step, and the margin RTTF - t_fire of the clearance
+    # already reached (a number now, not None).
+    assert ev.command_fire()
+    st = ev.status()
+    assert st["fire_step"] == st["step_index"] == 399
+    t_fire = 399 * 1e-4
+    assert st["clearances"][0]["margin_s"] == pytest.approx(st["clearances"][0]["rttf_s"] - t_fire, abs=1e-6)
+    assert st["clearances"][1]["margin_s"] is None
+    # With v0 the vehicle displacement is a number: x = v0 t - s.
+    v = rttf.Evaluator(sample_rate_hz=10_000, v0=10.0)
+    v.step_block(np.full(100, -20.0))
+    s = v.status()
+    assert s["vehicle_displacement_m"] == pytest.approx(10.0 * s["time_s"] - s["travel_m"], rel=1e-4)

@@ -8,7 +8,6 @@ use anyhow::Context as _;
 use clap::Args;
 
 use crate::args::EvalArgs;
-use crate::evaluate::evaluate_file;
 use crate::review::test::{Outcome, page};
 
 /// `rttf-sim report` options.
@@ -30,33 +29,20 @@ pub struct ReportArgs {
 /// exit status is 2, as for `evaluate`.
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     let plan = args.eval.plan();
-    let mut outcomes = Vec::new();
-    for (file, read) in plan.jobs(&args.files) {
-        let result = read
-            .map_err(anyhow::Error::from)
-            .and_then(|read| evaluate_file(file, &read, &plan.options, true));
-        outcomes.push(match result {
-            Ok((e, tr)) => Outcome::Evaluated {
-                evaluation: Box::new(e),
-                traces: Box::new(tr),
-                format: crate::input::detect_format(file).ok(),
-            },
-            Err(err) => {
-                eprintln!("rttf-sim: {err}");
-                Outcome::Failed {
-                    file: file.display().to_string(),
-                    error: err.to_string(),
-                }
-            }
-        });
+    let outcomes: Vec<Outcome> = plan
+        .jobs(&args.files)
+        .into_iter()
+        .map(|(file, read)| Outcome::of_file(file, read, &plan.options))
+        .collect();
+    for o in &outcomes {
+        if let Outcome::Failed { error, .. } = o {
+            eprintln!("rttf-sim: {error}");
+        }
     }
     let html = page(&outcomes, &plan.options, &crate::review::command_line());
     std::fs::write(&args.output, html)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
-    let failed = outcomes
-        .iter()
-        .filter(|o| matches!(o, Outcome::Failed { .. }))
-        .count();
+    let failed = outcomes.iter().filter(|o| o.is_failed()).count();
     eprintln!(
         "rttf-sim: wrote {} ({} tests, {failed} failed)",
         args.output.display(),

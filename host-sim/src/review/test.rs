@@ -21,8 +21,14 @@ use rttf_core::units::G0;
 use super::format::{Quantity as Q, esc, opt};
 use super::svg::{Chart, Line, Rule, range_of};
 use super::{Page, figure, generator};
-use crate::evaluate::{EvalOptions, Evaluation, Traces, V0Source};
-use crate::input::Format;
+use std::path::Path;
+
+use crate::RecordedPulse;
+use crate::evaluate::{
+    EvalOptions, Evaluation, Traces, V0Source, compare_redundant, evaluate_file,
+    evaluate_with_traces,
+};
+use crate::input::{Format, InputError, ReadOptions};
 use crate::quality::{Code, Severity};
 
 /// One file's outcome, as the report shows it.
@@ -44,6 +50,67 @@ pub enum Outcome {
         /// The error.
         error: String,
     },
+}
+
+impl Outcome {
+    /// A file's outcome as `rttf-sim report` makes it: read with `read` (or
+    /// the error listing its vehicles gave), evaluated with its traces and
+    /// compared with the test's redundant channel
+    /// ([`crate::evaluate::evaluate_file`]); any error is a failed section.
+    pub fn of_file(
+        file: &Path,
+        read: Result<ReadOptions, InputError>,
+        options: &EvalOptions,
+    ) -> Self {
+        let result = read
+            .map_err(anyhow::Error::from)
+            .and_then(|read| evaluate_file(file, &read, options, true));
+        match result {
+            Ok((e, tr)) => Self::Evaluated {
+                evaluation: Box::new(e),
+                traces: Box::new(tr),
+                format: crate::input::detect_format(file).ok(),
+            },
+            Err(err) => Self::failed(file, &err.to_string()),
+        }
+    }
+
+    /// The outcome of a pulse already read (or made from arrays), evaluated
+    /// as [`Outcome::of_file`] evaluates a file: `origin` is the file and
+    /// the reader options it was read with (for the format and the
+    /// redundant-channel comparison), `None` for a pulse from memory.
+    pub fn of_pulse(
+        pulse: RecordedPulse,
+        origin: Option<(&Path, &ReadOptions)>,
+        options: &EvalOptions,
+    ) -> Self {
+        let file = pulse.source.clone();
+        match evaluate_with_traces(pulse, options, true) {
+            Ok((mut e, tr)) => {
+                if let Some((path, read)) = origin {
+                    compare_redundant(&mut e, path, read, options);
+                }
+                Self::Evaluated {
+                    evaluation: Box::new(e),
+                    traces: Box::new(tr),
+                    format: origin.and_then(|(path, _)| crate::input::detect_format(path).ok()),
+                }
+            }
+            Err(err) => Self::failed(&file, &err.to_string()),
+        }
+    }
+
+    fn failed(file: &Path, error: &str) -> Self {
+        Self::Failed {
+            file: file.display().to_string(),
+            error: error.to_string(),
+        }
+    }
+
+    /// Whether the file could not be evaluated.
+    pub const fn is_failed(&self) -> bool {
+        matches!(self, Self::Failed { .. })
+    }
 }
 
 /// How the report names a format.
