@@ -7,16 +7,26 @@
 //! Divide a time by 6000 for the cost per sample.
 //!
 //! `cargo bench -p rttf-sim --bench evaluate_stages`
+//!
+//! The group `unfiltered_kelvin_6000` is the Python package's benchmark
+//! case (`python/benches/bench.py`): a 6000-sample Kelvin barrier pulse
+//! with noise evaluated without a filter, `v0` known, whole and by part
+//! (the quality measurements, the summary, the core, the JSON line).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rttf_core::cfc::CfcClass;
+use rttf_core::models::ModelKind;
 use rttf_core::summary::{ImpactSpeed, summarize, summarize_signed};
 use rttf_core::{AccelUnit, Config, Evaluator};
+use rttf_sim::commands::synth::sample;
 use rttf_sim::evaluate::{EvalOptions, evaluate};
 use rttf_sim::filter::{CfcFilter, filter_phaseless};
+use rttf_sim::output::ModelSpec;
 use rttf_sim::pulse::{RecordedPulse, RecordedUnit};
+use rttf_sim::quality::{RawFacts, largest_velocity_drop};
+use rttf_sim::report::json_line;
 
 const N: usize = 6000;
 const T: f64 = 1.0e-4;
@@ -113,5 +123,72 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The Python benchmark's pulse: a Kelvin barrier model (35 mph, 600 mm,
+/// 75 ms) with 0.5 g of noise, the first 6000 samples at 10 kHz from time
+/// zero, as `rttf.models.kelvin(15.6464, crush=0.6, tm=0.075, post=0.6,
+/// noise=0.5 * G0, seed=7)` samples it.
+fn kelvin_record() -> RecordedPulse {
+    let spec = ModelSpec {
+        v0_mps: Some(15.6464),
+        crush_m: Some(0.6),
+        tm_s: Some(0.075),
+        ..ModelSpec::new(ModelKind::Kelvin)
+    };
+    let model = spec.build().unwrap();
+    let (_, period, mut accel) = sample(
+        &model,
+        10_000.0,
+        0.0,
+        0.6,
+        Some(0.5 * rttf_core::units::G0),
+        7,
+    )
+    .unwrap();
+    accel.truncate(N);
+    let mut p = RecordedPulse::new(
+        "kelvin.csv",
+        "accel",
+        period,
+        0.0,
+        accel,
+        RecordedUnit::MetrePerSecondSquared,
+    );
+    p.v0_mps = Some(15.6464);
+    p
+}
+
+fn bench_unfiltered(c: &mut Criterion) {
+    let pulse = kelvin_record();
+    let options = EvalOptions::default();
+    let h = pulse.sample_period_s;
+    let mut g = c.benchmark_group("unfiltered_kelvin_6000");
+    g.bench_function("evaluate", |b| {
+        b.iter(|| evaluate(black_box(pulse.clone()), &options).unwrap());
+    });
+    g.bench_function("evaluate_json", |b| {
+        b.iter(|| json_line(&evaluate(black_box(pulse.clone()), &options).unwrap()));
+    });
+    g.bench_function("raw_facts", |b| {
+        b.iter(|| RawFacts::measure(black_box(&pulse), false));
+    });
+    g.bench_function("summary", |b| {
+        b.iter(|| {
+            summarize_signed(
+                black_box(&pulse.samples_mps2[..]),
+                rttf_core::SignConvention::SaeJ211,
+                h,
+                ImpactSpeed::Known(15.6464),
+            )
+            .unwrap()
+        });
+    });
+    g.bench_function("largest_velocity_drop", |b| {
+        b.iter(|| largest_velocity_drop(black_box(&pulse.samples_mps2), h));
+    });
+    let e = evaluate(pulse.clone(), &options).unwrap();
+    g.bench_function("json_line", |b| b.iter(|| json_line(black_box(&e))));
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_unfiltered);
 criterion_main!(benches);

@@ -390,7 +390,16 @@ impl Prepared {
 pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepared, EvalError> {
     let file = pulse.source.display().to_string();
     let mut warnings = std::mem::take(&mut pulse.warnings);
-    let raw = crate::quality::RawFacts::measure(&pulse, options.remove_bias);
+    // Evaluated at CFC 60 with the bias kept, the evaluation's filter pass
+    // is the quality measures' CFC 60 pass: it runs once, and the CFC 60
+    // peak is taken on its output below.
+    let at_cfc60 = !options.remove_bias
+        && options.cfc == Some(CfcFilter::j211(rttf_core::cfc::CfcClass::Cfc60));
+    let mut raw = if at_cfc60 {
+        crate::quality::RawFacts::measure_but_cfc60(&pulse, false)
+    } else {
+        crate::quality::RawFacts::measure(&pulse, options.remove_bias)
+    };
     if options.remove_bias {
         match pulse.remove_bias_pre_trigger() {
             BiasRemoval::Removed { bias_mps2, samples } => warnings.push(format!(
@@ -421,6 +430,12 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
             t_end: pulse.t_end_s(),
         })?;
     let period = pulse.sample_period_s;
+    if at_cfc60 {
+        raw.cfc60 = Some(crate::quality::Peak::of(
+            &pulse.samples_mps2[zero..],
+            period,
+        ));
+    }
     let stream_len = pulse.samples_mps2.len() - zero;
     // The summary reads the record as recorded (SAE J211 accelerations).
     let accel = &pulse.samples_mps2[zero..];
@@ -699,5 +714,67 @@ pub fn compare_redundant(
                 "the redundant channel {partner} could not be compared: {err}"
             )),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::quality::RawFacts;
+    use rttf_core::cfc::CfcClass;
+
+    /// A 120 ms halfsine of 25 g at 10 kHz with 20 ms of pre-trigger and a
+    /// deterministic ripple (so that filtering changes the peak).
+    fn pulse() -> RecordedPulse {
+        let h = 1e-4;
+        let samples = (0..2000)
+            .map(|i| {
+                let t = -0.02 + f64::from(i) * h;
+                let crash = if (0.0..0.12).contains(&t) {
+                    -25.0 * (std::f64::consts::PI * t / 0.12).sin()
+                } else {
+                    0.0
+                };
+                (crash + 0.2 + 3.0 * (f64::from(i) * 1.3).sin()) * rttf_core::units::G0
+            })
+            .collect();
+        let mut p = RecordedPulse::new("p.csv", "a", h, -0.02, samples, crate::RecordedUnit::G);
+        p.v0_mps = Some(15.0);
+        p
+    }
+
+    #[test]
+    fn cfc60_peak_is_the_quality_pass_whatever_the_evaluation_filter() {
+        let p = pulse();
+        let at = |cfc, remove_bias| {
+            let options = EvalOptions {
+                cfc,
+                remove_bias,
+                ..EvalOptions::default()
+            };
+            evaluate(p.clone(), &options).unwrap().peak_decel_cfc60
+        };
+        for remove_bias in [false, true] {
+            let measured = RawFacts::measure(&p, remove_bias).cfc60;
+            assert!(measured.is_some_and(|m| m.decel_mps2 > 20.0 * rttf_core::units::G0));
+            // Bit for bit: at CFC 60 without bias removal the evaluation's
+            // own pass gives it, otherwise the quality measures' pass.
+            for cfc in [None, Some(CfcClass::Cfc60), Some(CfcClass::Cfc180)] {
+                assert_eq!(
+                    at(cfc.map(CfcFilter::j211), remove_bias),
+                    measured,
+                    "{cfc:?}"
+                );
+            }
+        }
+        // The peak of the record evaluated at CFC 60 is that peak.
+        let options = EvalOptions {
+            cfc: Some(CfcFilter::j211(CfcClass::Cfc60)),
+            ..EvalOptions::default()
+        };
+        let e = evaluate(p.clone(), &options).unwrap();
+        let c60 = e.peak_decel_cfc60.unwrap();
+        assert_eq!(e.peak_decel_mps2, c60.decel_mps2);
+        assert_eq!(e.t_peak_decel_s, c60.t_s);
     }
 }

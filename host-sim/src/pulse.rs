@@ -233,42 +233,51 @@ impl RecordedPulse {
         if n < 2 {
             return Err(TimeAxisError::TooShort(n));
         }
-        if let Some((index, &value)) = times_s.iter().enumerate().find(|(_, t)| !t.is_finite()) {
+        // Branch-free screens first (they vectorise); the index of a fault
+        // is looked for only when a screen finds one.
+        let all_finite = |x: &[f64]| x.iter().fold(true, |ok, v| ok & v.is_finite());
+        if !all_finite(times_s)
+            && let Some((index, &value)) = times_s.iter().enumerate().find(|(_, t)| !t.is_finite())
+        {
             return Err(TimeAxisError::NonFiniteTime { index, value });
         }
-        if let Some((index, &value)) = samples_mps2
-            .iter()
-            .enumerate()
-            .find(|(_, a)| !a.is_finite())
+        if !all_finite(&samples_mps2)
+            && let Some((index, &value)) = samples_mps2
+                .iter()
+                .enumerate()
+                .find(|(_, a)| !a.is_finite())
         {
             return Err(TimeAxisError::NonFiniteSample { index, value });
         }
         // The CSV reader's rule (`csv::TimeAxis`): increasing, each step
         // within 1 % of the first; an axis that strays is checked exactly
-        // against the median step.
-        let mut axis = crate::input::csv::TimeAxis::default();
-        let mut strays = false;
-        for (i, &t) in times_s.iter().enumerate() {
-            match axis.push(i, t) {
-                crate::input::csv::Step::Uniform => {}
-                crate::input::csv::Step::Strays => strays = true,
-                crate::input::csv::Step::NotAfter => {
-                    return Err(TimeAxisError::NotIncreasing {
-                        index: i,
-                        time: t,
-                        previous: times_s[i - 1],
-                    });
+        // against the median step. An axis the branch-free screen passes
+        // is one the step-by-step rule passes without a stray step.
+        if !crate::input::csv::TimeAxis::uniform(times_s) {
+            let mut axis = crate::input::csv::TimeAxis::default();
+            let mut strays = false;
+            for (i, &t) in times_s.iter().enumerate() {
+                match axis.push(i, t) {
+                    crate::input::csv::Step::Uniform => {}
+                    crate::input::csv::Step::Strays => strays = true,
+                    crate::input::csv::Step::NotAfter => {
+                        return Err(TimeAxisError::NotIncreasing {
+                            index: i,
+                            time: t,
+                            previous: times_s[i - 1],
+                        });
+                    }
                 }
             }
-        }
-        if strays {
-            crate::input::uniform_step(times_s).map_err(|(index, step, median)| {
-                TimeAxisError::NonUniformStep {
-                    index,
-                    step,
-                    median,
-                }
-            })?;
+            if strays {
+                crate::input::uniform_step(times_s).map_err(|(index, step, median)| {
+                    TimeAxisError::NonUniformStep {
+                        index,
+                        step,
+                        median,
+                    }
+                })?;
+            }
         }
         let period = (times_s[n - 1] - times_s[0]) / (n - 1) as f64;
         Ok(Self::new(

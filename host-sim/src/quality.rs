@@ -282,23 +282,46 @@ impl Peak {
         Self::of_biased(accel, h, 0.0)
     }
 
-    /// [`Peak::of`] the samples minus `bias` (m/s^2).
+    /// [`Peak::of`] the samples minus `bias` (m/s^2): the largest positive
+    /// `bias - a` and the time of its first sample (0 at 0 s when none is
+    /// positive). The largest value is found first (independent chains,
+    /// exact: a maximum does not round), then its first sample.
     pub fn of_biased(accel: &[f64], h: f64, bias: f64) -> Self {
-        accel
-            .iter()
-            .enumerate()
-            .fold(Self::default(), |best, (i, &a)| {
-                let d = bias - a;
-                if d > best.decel_mps2 {
-                    Self {
-                        decel_mps2: d,
-                        t_s: i as f64 * h,
-                    }
-                } else {
-                    best
-                }
-            })
+        let largest = largest_of(accel, |a| bias - a);
+        if !(largest > 0.0) {
+            return Self::default();
+        }
+        // The very subtraction the maximum was taken on: it is found.
+        let i = accel.iter().position(|&a| bias - a == largest).unwrap_or(0);
+        Self {
+            decel_mps2: largest,
+            t_s: i as f64 * h,
+        }
     }
+}
+
+/// The largest `f(x)` over `x` (a NaN ignored; `-inf` for none), by eight
+/// independent running maxima, so that the comparisons do not wait on each
+/// other (they vectorise). Exact: a maximum does not round. Of two equal
+/// values it may return either, which differ only for zeros of opposite
+/// sign: its callers look for the first sample of a value above zero.
+fn largest_of(x: &[f64], f: impl Fn(f64) -> f64) -> f64 {
+    let mut lanes = [f64::NEG_INFINITY; 8];
+    let chunks = x.chunks_exact(lanes.len());
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            let v = f(v);
+            *lane = if v > *lane { v } else { *lane };
+        }
+    }
+    for &v in rest {
+        let v = f(v);
+        lanes[0] = if v > lanes[0] { v } else { lanes[0] };
+    }
+    lanes
+        .into_iter()
+        .fold(f64::NEG_INFINITY, |m, v| if v > m { v } else { m })
 }
 
 /// What is measured on the record as read, before bias removal and the
@@ -329,13 +352,36 @@ impl RawFacts {
     /// Measures `pulse` as read; `remove_bias` says whether the evaluation
     /// subtracts the pre-trigger mean (the peaks are taken after it).
     pub fn measure(pulse: &RecordedPulse, remove_bias: bool) -> Self {
+        let mut facts = Self::measure_but_cfc60(pulse, remove_bias);
+        let h = pulse.sample_period_s;
+        facts.cfc60 = pulse.index_of_time_zero().and_then(|zero| {
+            // No copy but the filter's: the bias is taken off the peak
+            // (the filter passes a constant unchanged).
+            let filter = crate::filter::CfcFilter::j211(rttf_core::cfc::CfcClass::Cfc60);
+            crate::filter::filter_phaseless(&pulse.samples_mps2, h, filter)
+                .ok()
+                .map(|f| Peak::of_biased(&f[zero..], h, facts.bias(remove_bias)))
+        });
+        facts
+    }
+
+    /// [`RawFacts::measure`] but for the CFC 60 peak, left `None`: for an
+    /// evaluation that filters the record at CFC 60 itself (bias kept), whose
+    /// filtered samples are the very ones the CFC 60 peak is taken on.
+    pub fn measure_but_cfc60(pulse: &RecordedPulse, remove_bias: bool) -> Self {
         let x = &pulse.samples_mps2;
         let n_pre = pulse.pre_trigger_len().min(x.len());
         let mean = (n_pre > 0).then(|| x[..n_pre].iter().sum::<f64>() / n_pre as f64);
-        let extreme = x
-            .iter()
-            .copied()
-            .fold(0.0_f64, |m, v| if v.abs() > m.abs() { v } else { m });
+        // The first sample of the largest magnitude (0 for none above 0).
+        let magnitude = largest_of(x, f64::abs);
+        let extreme = if magnitude > 0.0 {
+            x.iter()
+                .copied()
+                .find(|v| v.abs() == magnitude)
+                .unwrap_or(0.0)
+        } else {
+            0.0
+        };
         let (mut run, mut best, mut best_at) = (0usize, 0usize, 0usize);
         for (i, &v) in x.iter().enumerate() {
             run = if v == extreme { run + 1 } else { 0 };
@@ -344,33 +390,30 @@ impl RawFacts {
                 best_at = i + 1 - run;
             }
         }
-        let bias = if remove_bias {
-            mean.unwrap_or(0.0)
-        } else {
-            0.0
-        };
-        let h = pulse.sample_period_s;
-        let (unfiltered, cfc60) = match pulse.index_of_time_zero() {
-            Some(zero) => {
-                // No copy but the filter's: the bias is taken off the
-                // peaks (the filter passes a constant unchanged).
-                let filter = crate::filter::CfcFilter::j211(rttf_core::cfc::CfcClass::Cfc60);
-                let cfc60 = crate::filter::filter_phaseless(x, h, filter)
-                    .ok()
-                    .map(|f| Peak::of_biased(&f[zero..], h, bias));
-                (Peak::of_biased(&x[zero..], h, bias), cfc60)
-            }
-            None => (Peak::default(), None),
-        };
-        Self {
+        let mut facts = Self {
             pre_trigger_mean_mps2: mean,
             pre_trigger_samples: n_pre,
             extreme_mps2: extreme,
             extreme_run: best,
             t_extreme_run_s: pulse.time_of(best_at),
-            unfiltered,
-            cfc60,
+            unfiltered: Peak::default(),
+            cfc60: None,
             file_cfc: pulse.cfc,
+        };
+        if let Some(zero) = pulse.index_of_time_zero() {
+            let bias = facts.bias(remove_bias);
+            facts.unfiltered = Peak::of_biased(&x[zero..], pulse.sample_period_s, bias);
+        }
+        facts
+    }
+
+    /// The bias the evaluation subtracts, m/s^2: the pre-trigger mean with
+    /// `remove_bias` (0 without pre-trigger samples), else 0.
+    fn bias(&self, remove_bias: bool) -> f64 {
+        if remove_bias {
+            self.pre_trigger_mean_mps2.unwrap_or(0.0)
+        } else {
+            0.0
         }
     }
 }
@@ -378,32 +421,72 @@ impl RawFacts {
 /// The largest fall of the velocity change within
 /// [`VELOCITY_DROP_WINDOW_S`]: `(fall m/s, time the fall starts s, time it
 /// ends s)`, from SAE J211 samples `accel` (m/s^2, time zero at index 0,
-/// period `h`), integrated as the core does (first-order hold).
+/// period `h`), integrated as the core does (first-order hold). The fall
+/// at a sample is the largest dv of the window of `w` samples before it
+/// and itself less its dv; the largest fall is the first sample's where
+/// there are several, and it starts at the last sample of that largest dv
+/// (`(0, 0, 0)` when dv never falls).
+///
+/// The window maxima are the van Herk / Gil-Werman ones: blocks of `w + 1`
+/// samples, the running maximum of dv from each block's start forward and
+/// from its end backward; a window spans at most two blocks, so its
+/// maximum is the larger of the two running maxima that meet in it. No
+/// branch depends on the data (a monotone deque's do, on a noisy record
+/// all the time), and a maximum does not round: the result is the one of a
+/// sample-by-sample scan (a test holds it to one).
 pub fn largest_velocity_drop(accel: &[f64], h: f64) -> (f64, f64, f64) {
-    let w = ((VELOCITY_DROP_WINDOW_S / h).round() as usize).max(1);
-    // Sliding-window maximum of dv, no dv vector: a monotone deque of
-    // (index, dv).
-    let mut window: std::collections::VecDeque<(usize, f64)> = std::collections::VecDeque::new();
-    let mut best = (0.0, 0.0, 0.0);
-    let mut d = 0.0;
-    for i in 0..accel.len() {
+    let n = accel.len();
+    let w = ((VELOCITY_DROP_WINDOW_S / h).round() as usize).clamp(1, n.max(1));
+    let span = w + 1;
+    // dv at each sample, and the running maximum of dv from its block's
+    // start to the sample.
+    let mut dv = Vec::with_capacity(n);
+    let mut from_start = Vec::with_capacity(n);
+    let (mut d, mut top) = (0.0_f64, f64::NEG_INFINITY);
+    let mut to_block_end = 0;
+    for i in 0..n {
         if i > 0 {
             d -= 0.5 * h * (accel[i - 1] + accel[i]);
         }
-        while window.back().is_some_and(|&(_, v)| v <= d) {
-            window.pop_back();
+        if to_block_end == 0 {
+            to_block_end = span;
+            top = d;
         }
-        window.push_back((i, d));
-        while window.front().is_some_and(|&(j, _)| j + w < i) {
-            window.pop_front();
-        }
-        let (top, v) = window.front().copied().unwrap_or((i, d));
-        let fall = v - d;
-        if fall > best.0 {
-            best = (fall, top as f64 * h, i as f64 * h);
+        to_block_end -= 1;
+        top = if d > top { d } else { top };
+        dv.push(d);
+        from_start.push(top);
+    }
+    // The running maximum of dv from each sample to its block's end.
+    let mut to_end = vec![0.0_f64; n];
+    for (block, out) in dv.chunks(span).zip(to_end.chunks_mut(span)) {
+        let mut top = f64::NEG_INFINITY;
+        for (&d, o) in block.iter().zip(out).rev() {
+            top = if d > top { d } else { top };
+            *o = top;
         }
     }
-    best
+    // The window's largest dv at sample `i`: over samples `i - w ..= i`.
+    let window_top = |i: usize| {
+        if i < w {
+            from_start[i]
+        } else {
+            let (a, b) = (to_end[i - w], from_start[i]);
+            if a > b { a } else { b }
+        }
+    };
+    let falls: Vec<f64> = (0..n).map(|i| window_top(i) - dv[i]).collect();
+    let largest = largest_of(&falls, |f| f);
+    if !(largest > 0.0) {
+        return (0.0, 0.0, 0.0);
+    }
+    let i = falls.iter().position(|&f| f == largest).unwrap_or(0);
+    let top = window_top(i);
+    let from = (i.saturating_sub(w)..=i)
+        .rev()
+        .find(|&j| dv[j] == top)
+        .unwrap_or(i);
+    (largest, from as f64 * h, i as f64 * h)
 }
 
 /// The flags of one evaluated record: `raw` measured on it as read,
@@ -666,6 +749,85 @@ mod tests {
         for c in Code::ALL {
             let json = serde_json::to_string(&c).unwrap();
             assert_eq!(json, format!("\"{}\"", c.name()));
+        }
+    }
+
+    /// The sample-by-sample scan `largest_velocity_drop` must equal: the
+    /// window maximum kept in a monotone deque of `(index, dv)`.
+    fn velocity_drop_by_deque(accel: &[f64], h: f64) -> (f64, f64, f64) {
+        let w = ((VELOCITY_DROP_WINDOW_S / h).round() as usize).max(1);
+        let mut window: std::collections::VecDeque<(usize, f64)> =
+            std::collections::VecDeque::new();
+        let mut best = (0.0, 0.0, 0.0);
+        let mut d = 0.0;
+        for i in 0..accel.len() {
+            if i > 0 {
+                d -= 0.5 * h * (accel[i - 1] + accel[i]);
+            }
+            while window.back().is_some_and(|&(_, v)| v <= d) {
+                window.pop_back();
+            }
+            window.push_back((i, d));
+            while window.front().is_some_and(|&(j, _)| j + w < i) {
+                window.pop_front();
+            }
+            let (top, v) = window.front().copied().unwrap_or((i, d));
+            let fall = v - d;
+            if fall > best.0 {
+                best = (fall, top as f64 * h, i as f64 * h);
+            }
+        }
+        best
+    }
+
+    /// The first sample of the largest `bias - a` above 0, by one fold.
+    fn peak_by_fold(accel: &[f64], h: f64, bias: f64) -> Peak {
+        accel
+            .iter()
+            .enumerate()
+            .fold(Peak::default(), |best, (i, &a)| {
+                let d = bias - a;
+                if d > best.decel_mps2 {
+                    Peak {
+                        decel_mps2: d,
+                        t_s: i as f64 * h,
+                    }
+                } else {
+                    best
+                }
+            })
+    }
+
+    proptest::proptest! {
+        /// Noisy records with plateaus, repeated values (ties for the
+        /// window maximum and the peak), falls and rises, at rates from
+        /// 1 to 20 kHz: the fast forms equal the plain scans bit for bit.
+        #[test]
+        fn fast_scans_equal_the_plain_ones(
+            steps in proptest::collection::vec((-3i32..=3, 0usize..40), 1..60),
+            rate in proptest::sample::select(vec![1_000.0, 2_000.0, 9_999.0, 10_000.0, 20_000.0]),
+            bias in -2.0f64..2.0,
+        ) {
+            let h = 1.0 / rate;
+            // Runs of a level (in g, 40 g steps): plateaus and exact ties.
+            let accel: Vec<f64> = steps
+                .iter()
+                .flat_map(|&(level, run)| std::iter::repeat_n(f64::from(level) * 40.0 * G0, run + 1))
+                .collect();
+            proptest::prop_assert_eq!(
+                largest_velocity_drop(&accel, h),
+                velocity_drop_by_deque(&accel, h)
+            );
+            proptest::prop_assert_eq!(
+                Peak::of_biased(&accel, h, bias * G0),
+                peak_by_fold(&accel, h, bias * G0)
+            );
+            let extreme = accel
+                .iter()
+                .copied()
+                .fold(0.0_f64, |m, v| if v.abs() > m.abs() { v } else { m });
+            let p = RecordedPulse::new("a", "c", h, 0.0, accel, crate::pulse::RecordedUnit::G);
+            proptest::prop_assert_eq!(RawFacts::measure(&p, false).extreme_mps2, extreme);
         }
     }
 

@@ -82,6 +82,22 @@ pub(crate) fn float_array(
     Ok(a.as_array().to_vec())
 }
 
+/// `f` of the values of `obj` as `float_array` reads them: a contiguous
+/// float64 array is read where it lies (no copy), anything else converted.
+pub(crate) fn with_float_slice<R>(
+    py: Python<'_>,
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+    f: impl FnOnce(&[f64]) -> R,
+) -> PyResult<R> {
+    if let Ok(a) = obj.extract::<PyReadonlyArray1<'_, f64>>()
+        && let Ok(s) = a.as_slice()
+    {
+        return Ok(f(s));
+    }
+    Ok(f(&float_array(py, name, obj)?))
+}
+
 #[pymethods]
 impl Pulse {
     /// A pulse from a time axis and its accelerations.
@@ -135,17 +151,15 @@ impl Pulse {
                 "v0 {v}: a finite, positive speed, m/s"
             )));
         }
-        let times = float_array(py, "t", t)?;
         // The CSV reader's scaling: one factor, sign times unit.
         let scale = sign_factor * recorded_unit.to_si();
-        let samples: Vec<f64> = float_array(py, "accel", accel)?
-            .into_iter()
-            .map(|a| a * scale)
-            .collect();
         let channel = channel.unwrap_or_else(|| format!("accel_{}", recorded_unit.name()));
-        let mut pulse =
-            RecordedPulse::from_time_series(file, channel, &times, samples, recorded_unit)
-                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let mut pulse = with_float_slice(py, "t", t, |times| {
+            let samples: Vec<f64> =
+                with_float_slice(py, "accel", accel, |a| a.iter().map(|a| a * scale).collect())?;
+            RecordedPulse::from_time_series(file, channel, times, samples, recorded_unit)
+                .map_err(|e| PyValueError::new_err(e.to_string()))
+        })??;
         pulse.v0_mps = v0;
         Ok(Self {
             inner: Arc::new(pulse),

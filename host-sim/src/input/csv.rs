@@ -324,6 +324,21 @@ impl TimeAxis {
         found
     }
 
+    /// Whether every time of `times` (finite) is after the one before and
+    /// every step within 1 % of the first: [`TimeAxis::push`]'s rule over a
+    /// whole axis, with the same arithmetic, branch-free (it vectorises).
+    /// `true` means `push` would return [`Step::Uniform`] for every time.
+    pub(crate) fn uniform(times: &[f64]) -> bool {
+        let [t0, t1, ..] = *times else {
+            return true;
+        };
+        let first_step = t1 - t0;
+        times.iter().zip(&times[1..]).fold(true, |ok, (&last, &t)| {
+            let deviation = ((t - last) - first_step).abs();
+            ok & (t > last) & !(deviation > 0.01 * first_step)
+        })
+    }
+
     /// The error for a time `t` that [`TimeAxis::push`] found not after the
     /// previous one.
     fn not_after(&self, t: f64) -> InputErrorKind {
@@ -794,5 +809,56 @@ mod tests {
         assert_eq!(parse_cfc_class("none"), Ok(None));
         assert_eq!(parse_cfc_class("NOVALUE"), Ok(None));
         assert!(parse_cfc_class("soft").is_err());
+    }
+}
+
+#[cfg(test)]
+mod time_axis_screen {
+    use super::{Step, TimeAxis};
+    use proptest::prelude::*;
+
+    /// `TimeAxis::push` over a whole axis: whether every step is uniform.
+    fn step_by_step(times: &[f64]) -> bool {
+        let mut axis = TimeAxis::default();
+        times
+            .iter()
+            .enumerate()
+            .all(|(i, &t)| axis.push(i, t) == Step::Uniform)
+    }
+
+    #[test]
+    fn screen_of_hand_made_axes() {
+        assert!(TimeAxis::uniform(&[0.0, 1.0, 2.0, 3.0]));
+        assert!(TimeAxis::uniform(&[0.0, 1.0, 2.0099]));
+        assert!(!TimeAxis::uniform(&[0.0, 1.0, 2.0101]), "a stray step");
+        assert!(!TimeAxis::uniform(&[0.0, 1.0, 1.0]), "a repeated time");
+        assert!(!TimeAxis::uniform(&[1.0, 0.0]), "decreasing");
+        assert!(TimeAxis::uniform(&[5.0]));
+    }
+
+    proptest! {
+        /// The branch-free screen says uniform exactly where the reader's
+        /// step-by-step rule finds every step uniform: axes with jitter
+        /// around 1 % of the step, repeated and reversed times.
+        #[test]
+        fn screen_is_the_step_rule(
+            t0 in -1.0f64..1.0,
+            h in 1e-6f64..1e-2,
+            jitter in proptest::collection::vec(-0.012f64..0.012, 1..200),
+            fault in proptest::option::of((0usize..200, prop_oneof![Just(0.0), Just(-1.0), Just(-2.0)])),
+        ) {
+            let mut times = vec![t0];
+            for j in &jitter {
+                let last = *times.last().unwrap();
+                times.push(last + h * (1.0 + j));
+            }
+            if let Some((at, step)) = fault {
+                let at = at % times.len();
+                if at > 0 {
+                    times[at] = times[at - 1] + step * h;
+                }
+            }
+            prop_assert_eq!(TimeAxis::uniform(&times), step_by_step(&times));
+        }
     }
 }
