@@ -14,8 +14,9 @@
 //! (the quality measurements, the summary, the core, the JSON line).
 
 use std::hint::black_box;
+use std::time::Duration;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Bencher, Criterion, criterion_group, criterion_main};
 use rttf_core::cfc::CfcClass;
 use rttf_core::models::ModelKind;
 use rttf_core::summary::{ImpactSpeed, summarize, summarize_signed};
@@ -157,22 +158,43 @@ fn kelvin_record() -> RecordedPulse {
     p
 }
 
+/// The calling thread's CPU time.
+fn thread_cpu_time() -> Duration {
+    let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+    Duration::new(t.tv_sec.unsigned_abs(), t.tv_nsec as u32)
+}
+
+/// `f` timed on the thread's CPU clock, not the wall clock: on a loaded
+/// machine the wall clock also counts the time the thread waits for a core.
+fn on_cpu_clock<R>(b: &mut Bencher<'_>, mut f: impl FnMut() -> R) {
+    b.iter_custom(|iters| {
+        let start = thread_cpu_time();
+        for _ in 0..iters {
+            black_box(f());
+        }
+        thread_cpu_time() - start
+    });
+}
+
+/// Timed on the thread's CPU clock ([`on_cpu_clock`]).
 fn bench_unfiltered(c: &mut Criterion) {
     let pulse = kelvin_record();
     let options = EvalOptions::default();
     let h = pulse.sample_period_s;
     let mut g = c.benchmark_group("unfiltered_kelvin_6000");
     g.bench_function("evaluate", |b| {
-        b.iter(|| evaluate(black_box(pulse.clone()), &options).unwrap());
+        on_cpu_clock(b, || evaluate(black_box(pulse.clone()), &options).unwrap());
     });
     g.bench_function("evaluate_json", |b| {
-        b.iter(|| json_line(&evaluate(black_box(pulse.clone()), &options).unwrap()));
+        on_cpu_clock(b, || {
+            json_line(&evaluate(black_box(pulse.clone()), &options).unwrap())
+        });
     });
     g.bench_function("raw_facts", |b| {
-        b.iter(|| RawFacts::measure(black_box(&pulse), false));
+        on_cpu_clock(b, || RawFacts::measure(black_box(&pulse), false));
     });
     g.bench_function("summary", |b| {
-        b.iter(|| {
+        on_cpu_clock(b, || {
             summarize_signed(
                 black_box(&pulse.samples_mps2[..]),
                 rttf_core::SignConvention::SaeJ211,
@@ -182,13 +204,65 @@ fn bench_unfiltered(c: &mut Criterion) {
             .unwrap()
         });
     });
+    g.bench_function("old_velocity_drop", |b| {
+        on_cpu_clock(b, || old_vd(black_box(&pulse.samples_mps2), h));
+    });
+    g.bench_function("old_peak", |b| {
+        on_cpu_clock(b, || old_peak(black_box(&pulse.samples_mps2), h, 0.0));
+    });
+    g.bench_function("new_peak", |b| {
+        on_cpu_clock(b, || rttf_sim::quality::Peak::of_biased(black_box(&pulse.samples_mps2), h, 0.0));
+    });
     g.bench_function("largest_velocity_drop", |b| {
-        b.iter(|| largest_velocity_drop(black_box(&pulse.samples_mps2), h));
+        on_cpu_clock(b, || largest_velocity_drop(black_box(&pulse.samples_mps2), h));
+    });
+    let config = Config::<8>::new(h as f32)
+        .with_unit(AccelUnit::MetrePerSecondSquared)
+        .with_impact_speed(15.6464)
+        .with_event_end(1.0, 1.0);
+    let stream: Vec<f32> = pulse.samples_mps2.iter().map(|&a| a as f32).collect();
+    g.bench_function("core_step_block", |b| {
+        on_cpu_clock(b, || {
+            let mut ev = Evaluator::new(&config).unwrap();
+            ev.step_block(black_box(&stream));
+            ev
+        });
     });
     let e = evaluate(pulse.clone(), &options).unwrap();
-    g.bench_function("json_line", |b| b.iter(|| json_line(black_box(&e))));
+    g.bench_function("json_line", |b| on_cpu_clock(b, || json_line(black_box(&e))));
     g.finish();
 }
 
 criterion_group!(benches, bench, bench_unfiltered);
 criterion_main!(benches);
+
+fn old_peak(accel: &[f64], h: f64, bias: f64) -> (f64, f64) {
+    accel.iter().enumerate().fold((0.0, 0.0), |best, (i, &a)| {
+        let d = bias - a;
+        if d > best.0 { (d, i as f64 * h) } else { best }
+    })
+}
+fn old_vd(accel: &[f64], h: f64) -> (f64, f64, f64) {
+    let w = ((0.01 / h).round() as usize).max(1);
+    let mut window: std::collections::VecDeque<(usize, f64)> = std::collections::VecDeque::new();
+    let mut best = (0.0, 0.0, 0.0);
+    let mut d = 0.0;
+    for i in 0..accel.len() {
+        if i > 0 {
+            d -= 0.5 * h * (accel[i - 1] + accel[i]);
+        }
+        while window.back().is_some_and(|&(_, v)| v <= d) {
+            window.pop_back();
+        }
+        window.push_back((i, d));
+        while window.front().is_some_and(|&(j, _)| j + w < i) {
+            window.pop_front();
+        }
+        let (top, v) = window.front().copied().unwrap_or((i, d));
+        let fall = v - d;
+        if fall > best.0 {
+            best = (fall, top as f64 * h, i as f64 * h);
+        }
+    }
+    best
+}

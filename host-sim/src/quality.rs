@@ -438,24 +438,13 @@ pub fn largest_velocity_drop(accel: &[f64], h: f64) -> (f64, f64, f64) {
     let n = accel.len();
     let w = ((VELOCITY_DROP_WINDOW_S / h).round() as usize).clamp(1, n.max(1));
     let span = w + 1;
-    // dv at each sample, and the running maximum of dv from its block's
-    // start to the sample.
     let mut dv = Vec::with_capacity(n);
-    let mut from_start = Vec::with_capacity(n);
-    let (mut d, mut top) = (0.0_f64, f64::NEG_INFINITY);
-    let mut to_block_end = 0;
+    let mut d = 0.0_f64;
     for i in 0..n {
         if i > 0 {
             d -= 0.5 * h * (accel[i - 1] + accel[i]);
         }
-        if to_block_end == 0 {
-            to_block_end = span;
-            top = d;
-        }
-        to_block_end -= 1;
-        top = if d > top { d } else { top };
         dv.push(d);
-        from_start.push(top);
     }
     // The running maximum of dv from each sample to its block's end.
     let mut to_end = vec![0.0_f64; n];
@@ -466,27 +455,35 @@ pub fn largest_velocity_drop(accel: &[f64], h: f64) -> (f64, f64, f64) {
             *o = top;
         }
     }
-    // The window's largest dv at sample `i`: over samples `i - w ..= i`.
-    let window_top = |i: usize| {
-        if i < w {
-            from_start[i]
-        } else {
-            let (a, b) = (to_end[i - w], from_start[i]);
-            if a > b { a } else { b }
+    // Forward, the running maximum from each block's start, and the
+    // window's largest dv at sample `i` (over `i - w ..= i`): the larger of
+    // the two maxima that meet in it. A new largest fall is rare, so its
+    // branch is one the processor predicts.
+    let mut best = (0.0_f64, 0_usize, 0.0_f64);
+    for (block_start, block) in (0..n).step_by(span).zip(dv.chunks(span)) {
+        let mut from_start = f64::NEG_INFINITY;
+        for (k, &d) in block.iter().enumerate() {
+            from_start = if d > from_start { d } else { from_start };
+            let i = block_start + k;
+            let top = match i.checked_sub(w) {
+                Some(j) if to_end[j] > from_start => to_end[j],
+                _ => from_start,
+            };
+            let fall = top - d;
+            if fall > best.0 {
+                best = (fall, i, top);
+            }
         }
-    };
-    let falls: Vec<f64> = (0..n).map(|i| window_top(i) - dv[i]).collect();
-    let largest = largest_of(&falls, |f| f);
-    if !(largest > 0.0) {
+    }
+    let (fall, i, top) = best;
+    if !(fall > 0.0) {
         return (0.0, 0.0, 0.0);
     }
-    let i = falls.iter().position(|&f| f == largest).unwrap_or(0);
-    let top = window_top(i);
     let from = (i.saturating_sub(w)..=i)
         .rev()
         .find(|&j| dv[j] == top)
         .unwrap_or(i);
-    (largest, from as f64 * h, i as f64 * h)
+    (fall, from as f64 * h, i as f64 * h)
 }
 
 /// The flags of one evaluated record: `raw` measured on it as read,
