@@ -114,9 +114,64 @@ pub enum V0Source {
     /// The file's metadata (ISO-MME test object velocity, EV5 closing speed,
     /// CSV `# v0_mps:`).
     File,
+    /// The file's `v0`, which the file itself says was guessed (CSV
+    /// `# v0_source: guess`, which `scale` writes when its record had no
+    /// impact speed).
+    FileGuess,
     /// The largest velocity change of the record: overestimates `v0` when
-    /// the vehicle rebounds (docs/method.md section 4).
+    /// the vehicle rebounds (docs/method.md section 1).
     MaxDeltaV,
+}
+
+impl V0Source {
+    /// Whether `v0` is a guess (not a measured or given impact speed).
+    pub fn is_guess(self) -> bool {
+        matches!(self, Self::FileGuess | Self::MaxDeltaV)
+    }
+
+    /// Where it came from, in words (the reports' text).
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Option => "from --v0",
+            Self::File => "from the file",
+            Self::FileGuess => "from the file, which says it was guessed",
+            Self::MaxDeltaV => "taken as the largest velocity change",
+        }
+    }
+}
+
+/// The impact speed's rule, the one every command follows
+/// (docs/cli.md, "Units, signs and time"): `--v0`, else the file's (marked
+/// a guess where the file says it was one), else the record's largest
+/// velocity change, a guess. `Err(())` is the last case: the caller takes
+/// the largest `dv` from the summary ([`ImpactSpeed::LargestDeltaV`]).
+#[allow(clippy::result_unit_err)]
+pub fn resolve_v0(
+    option: Option<f64>,
+    file: Option<f64>,
+    file_guessed: bool,
+) -> Result<(f64, V0Source), ()> {
+    match (option, file) {
+        (Some(v), _) => Ok((v, V0Source::Option)),
+        (None, Some(v)) if file_guessed => Ok((v, V0Source::FileGuess)),
+        (None, Some(v)) => Ok((v, V0Source::File)),
+        (None, None) => Err(()),
+    }
+}
+
+/// The warning every command gives when `v0` is a guess, `None` when it
+/// is not.
+pub fn v0_guess_warning(v0: f64, source: V0Source) -> Option<String> {
+    match source {
+        V0Source::Option | V0Source::File => None,
+        V0Source::FileGuess => Some(format!(
+            "the file's impact speed, {v0:.3} m/s, was itself guessed (the file says so): give the test's --v0"
+        )),
+        V0Source::MaxDeltaV => Some(format!(
+            "no impact speed in the file or --v0: using the largest velocity change, {v0:.3} m/s, \
+             which overestimates v0 if the vehicle rebounds: give the test's --v0"
+        )),
+    }
 }
 
 /// Evaluation errors: they name the file.
@@ -425,13 +480,9 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     // The summary reads the record as recorded (SAE J211 accelerations).
     let accel = &pulse.samples_mps2[zero..];
 
-    // Impact speed: given, from the file, or the largest velocity change
-    // (found in the summary's own pass).
-    let given = match (options.v0_mps, pulse_v0) {
-        (Some(v), _) => Some((v, V0Source::Option)),
-        (None, Some(v)) => Some((v, V0Source::File)),
-        (None, None) => None,
-    };
+    // Impact speed: the one rule (resolve_v0); the largest velocity change
+    // is found in the summary's own pass.
+    let given = resolve_v0(options.v0_mps, pulse_v0, pulse.v0_guessed).ok();
     let impact = match given {
         Some((v, _)) if v > 0.0 => ImpactSpeed::Known(v),
         Some(_) => ImpactSpeed::Unknown,
@@ -439,14 +490,8 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     };
     let summary = summarize_signed(accel, SignConvention::SaeJ211, period, impact);
     let summary: PulseSummary = summary.map_err(|e| config_error(&file, e.to_string()))?;
-    let (v0, v0_source) = given.unwrap_or_else(|| {
-        let max_dv = summary.max_delta_v_mps;
-        warnings.push(format!(
-            "no impact speed in the file or --v0: using the largest velocity change, {max_dv:.3} m/s, \
-             which overestimates v0 if the vehicle rebounds"
-        ));
-        (max_dv, V0Source::MaxDeltaV)
-    });
+    let (v0, v0_source) = given.unwrap_or((summary.max_delta_v_mps, V0Source::MaxDeltaV));
+    warnings.extend(v0_guess_warning(v0, v0_source));
 
     // The streaming core: the whole record is one event.
     let duration = (stream_len as f64 * period) as f32 + 1.0;

@@ -1,42 +1,68 @@
 //! Fitting the closed-form and impact models to a recorded pulse
 //! (`rttf-sim fit`, and the vehicle of `v2v --vehicle1-from`).
 //!
-//! The record gives `v0`, the dynamic crush `C`, its time `tm` and
-//! `tc/tm` (the pulse summary of `evaluate`). Each model is fitted from
-//! these where its parameters are fixed by them, and by least squares on
-//! the velocity change `dv(t)` over `[0, tm]` where it has a shape
-//! parameter they leave free:
+//! The record gives `v0`, the dynamic crush `C`, its time `tm`, `tc/tm`
+//! and its restitution `e` (the pulse summary of `evaluate`). Each model is
+//! fitted from these where its parameters are fixed by them, and by least
+//! squares where it has shape parameters they leave free:
 //!
 //! | model | parameters | fitted from |
 //! |---|---|---|
 //! | `sine` | `v0`, `w = v0/C` | `v0`, `C` (the chapter's use) |
 //! | `esw` | `v0`, `A = v0^2/(2C)` | `v0`, `C` |
 //! | `tesw` | `v0`, `d0`, `d1` | `v0`, `C`, `tm` (needs `tc/tm` in `[1/3, 2/3]`) |
-//! | `kelvin` | `v0`, `z`, `f` | `v0`, `C`, `tm` ([`Kelvin::from_barrier_test`]); least squares on `z`, `f` when `tc/tm` is outside `(0.368, 0.637]` |
-//! | `maxwell` | `v0`, `z`, `f` | least squares on `z`, `f` |
-//! | `halfsine`, `haversine`, `front-triangle`, `rear-triangle` | `dv = v0`, `T` | least squares on `T` |
+//! | `kelvin` | `v0`, `z`, `f` | least squares on `dv` up to `tm` and on `e` |
+//! | `standard-solid` | `v0`, `k1/m`, `k2/m`, `c/m` | least squares on `dv` up to `tm` and on `e` |
+//! | `maxwell` | `v0`, `z`, `f` | least squares on `dv` up to `tm` |
+//! | `halfsine`, `haversine`, `front-triangle`, `rear-triangle` | `dv = v0`, `T` | least squares on `dv` up to `tm` |
+//!
+//! The least squares are Levenberg–Marquardt ([`crate::least_squares`])
+//! on the `dv` residuals at [`LS_POINTS`] samples spread over `[0, tm]`;
+//! the restitution-aware fits add one row, the rebound velocity's error
+//! `v0 (e_model - e_record)` weighted by `sqrt(N)` ([`RESTITUTION_WEIGHT`]):
+//! the rebound counts as much as the whole loading curve, so a Kelvin
+//! front identified from a test rebounds as the test did (the loading
+//! alone gives `z` near 0 and `e` near 0.9 on real tests). A record that
+//! shows no rebound (`e = 0`: cut at `tm`, or a front that does not spring
+//! back) is fitted on `dv` alone, and the method says so.
 //!
 //! The record's `dv` and `s` are the exact integrals of its first-order
 //! hold (the core's rule). Each fit reports its RMS error on `dv` and on
-//! `s` over the samples in `[0, tm]`, and its RTTF beside the record's.
-//! The least squares use a Nelder–Mead simplex (bounded iterations) on
-//! the RMS `dv` error; every evaluation is a closed form.
+//! `s` over the samples in `[0, tm]`, its parameters' standard errors
+//! (`sigma^2 (J^T J)^-1` of the `dv` residuals; for the models identified
+//! from `v0`, `C`, `tm` the same formula at the identified point), its
+//! ISO/TS 18571 rating against the record ([`crate::rating`]) and its
+//! RTTF beside the record's.
 
 use rttf_core::models::{
     Esw, FrontTriangle, Halfsine, Haversine, Kelvin, MAX_DAMPING_RATIO, Maxwell, Model, ModelError,
-    ModelKind, PulseModel, RearTriangle, SpringMass, Tesw,
+    ModelKind, PulseModel, RearTriangle, SpringMass, StandardSolid, Tesw,
 };
 use serde::Serialize;
 
-/// Most samples the least-squares cost is taken over.
+use crate::evaluate::V0Source;
+use crate::least_squares::{Coordinate, Solution};
+use crate::rating::FitRating;
+
+/// Most samples the least-squares residuals are taken at.
 pub const LS_POINTS: usize = 100;
 
+/// Weight of the restitution row, times `sqrt(N)` (`N` the `dv`
+/// residuals): 1 makes the squared rebound-velocity error count as much as
+/// the same error at every `dv` sample up to `tm`.
+pub const RESTITUTION_WEIGHT: f64 = 1.0;
+
+/// The mass a fitted standard solid carries, kg: a barrier pulse fixes
+/// only `k1/m`, `k2/m` and `c/m`, so the elements are per kilogram.
+pub const SOLID_FIT_MASS_KG: f64 = 1.0;
+
 /// The models `fit` knows, in the order it reports them.
-pub const FIT_KINDS: [ModelKind; 9] = [
+pub const FIT_KINDS: [ModelKind; 10] = [
     ModelKind::Sine,
     ModelKind::Esw,
     ModelKind::Tesw,
     ModelKind::Kelvin,
+    ModelKind::StandardSolid,
     ModelKind::Maxwell,
     ModelKind::Halfsine,
     ModelKind::Haversine,
@@ -50,16 +76,26 @@ pub const FIT_KINDS: [ModelKind; 9] = [
 pub struct Record {
     /// Sample period, s.
     pub period_s: f64,
+    /// Deceleration at each sample (`-a_x`, positive while slowing), m/s^2.
+    pub decel: Vec<f64>,
     /// Velocity change at each sample, m/s.
     pub delta_v: Vec<f64>,
     /// Sled displacement at each sample, m.
     pub sled: Vec<f64>,
     /// Impact speed, m/s.
     pub v0: f64,
+    /// Where `v0` came from ([`crate::evaluate::resolve_v0`]).
+    pub v0_source: V0Source,
     /// Dynamic crush, m.
     pub crush: f64,
     /// Time of dynamic crush, s.
     pub tm: f64,
+    /// The record's restitution `e = (max dv - v0) / v0` (0 without
+    /// rebound), as `evaluate` reports it.
+    pub restitution: f64,
+    /// Time of the largest `dv`, s (the end of the rebound): the end of the
+    /// rated interval.
+    pub t_max_delta_v: f64,
 }
 
 /// Why a record cannot be fitted.
@@ -90,8 +126,9 @@ pub enum FitError {
 
 impl Record {
     /// From SAE J211 accelerations `accel` (m/s^2, from time zero, period
-    /// `h`) and the impact speed `v0`; the summary's `C` and `tm` must be
-    /// known.
+    /// `h`) and the impact speed `v0` (taken as given: [`V0Source::Option`];
+    /// set [`Record::v0_source`] otherwise); the summary's `C` and `tm`
+    /// must be known.
     pub fn new(
         accel: &[f64],
         h: f64,
@@ -100,19 +137,25 @@ impl Record {
         tm: Option<f64>,
     ) -> Result<Self, FitError> {
         let (delta_v, sled) = integrate(accel, h);
+        let (k_max, max_dv) = delta_v
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, 0.0), |b, (k, v)| if v > b.1 { (k, v) } else { b });
         let (Some(crush), Some(tm)) = (crush, tm) else {
-            return Err(FitError::NoDynamicCrush {
-                v0,
-                max_dv: delta_v.iter().copied().fold(0.0, f64::max),
-            });
+            return Err(FitError::NoDynamicCrush { v0, max_dv });
         };
         let r = Self {
             period_s: h,
+            decel: accel.iter().map(|a| -a).collect(),
             delta_v,
             sled,
             v0,
+            v0_source: V0Source::Option,
             crush,
             tm,
+            restitution: (max_dv - v0).max(0.0) / v0,
+            t_max_delta_v: (k_max as f64 * h).max(tm),
         };
         let n = r.samples_to_tm();
         if n < 8 {
@@ -146,19 +189,23 @@ impl Record {
         ((e_dv / n).sqrt(), (e_s / n).sqrt())
     }
 
-    /// RMS `dv` error on at most [`LS_POINTS`] samples evenly spread over
-    /// `[0, tm]`: the least-squares cost (each impact-model evaluation is a
-    /// matrix exponential).
-    fn rms_dv(&self, model: &dyn PulseModel) -> f64 {
+    /// The `dv` residuals `model - record` (m/s) at at most [`LS_POINTS`]
+    /// samples evenly spread over `[0, tm]` (each impact-model evaluation
+    /// is a matrix exponential), and with `restitution` the weighted
+    /// rebound row (module docs).
+    fn residuals(&self, model: &dyn PulseModel, restitution: bool) -> Vec<f64> {
         let n = self.samples_to_tm();
         let stride = n.div_ceil(LS_POINTS).max(1);
-        let (mut e, mut count) = (0.0, 0.0);
-        for k in (0..n).step_by(stride) {
-            let t = k as f64 * self.period_s;
-            e += (model.delta_v(t) - self.delta_v[k]).powi(2);
-            count += 1.0;
+        let mut r: Vec<f64> = (0..n)
+            .step_by(stride)
+            .map(|k| model.delta_v(k as f64 * self.period_s) - self.delta_v[k])
+            .collect();
+        if restitution {
+            let e = model.restitution().unwrap_or(0.0);
+            let w = RESTITUTION_WEIGHT * (r.len() as f64).sqrt();
+            r.push(w * self.v0 * (e - self.restitution));
         }
-        (e / count).sqrt()
+        r
     }
 }
 
@@ -177,12 +224,23 @@ pub struct Fit {
     /// The model.
     pub model: Model,
     /// How its parameters were found: `v0, C`, `v0, C, tm` or
-    /// `least squares on dv`.
+    /// `least squares on ...`.
     pub method: &'static str,
     /// RMS error on `dv` up to `tm`, m/s.
     pub rms_delta_v_mps: f64,
     /// RMS error on `s` up to `tm`, m.
     pub rms_sled_m: f64,
+    /// Each shape parameter's standard error, by its [`parameters`] name
+    /// (same unit), `None` where the Jacobian is singular there.
+    pub standard_errors: Vec<(&'static str, Option<f64>)>,
+    /// Residual evaluations of the least squares (0 for an identification).
+    pub evaluations: usize,
+    /// Whether the least squares met a convergence test (an identification
+    /// is exact: `true`); when not, the model is the best point found.
+    pub converged: bool,
+    /// The ISO/TS 18571 rating of the model against the record, on the
+    /// pulse and on `dv`.
+    pub rating: FitRating,
 }
 
 /// A model's parameters by name (SI units), as `fit` reports them.
@@ -232,178 +290,258 @@ pub fn parameters(model: &Model) -> Vec<(&'static str, f64)> {
     p
 }
 
-/// Minimises `f` over `n` (1 or 2) coordinates from `start` with initial
-/// steps `step` (Nelder–Mead, at most 300 iterations, stopping when the
-/// simplex's values agree to `1e-12` relative). Returns the best point.
-fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, start: &[f64], step: &[f64]) -> Vec<f64> {
-    let n = start.len();
-    let mut pts: Vec<(Vec<f64>, f64)> = (0..=n)
-        .map(|i| {
-            let mut p = start.to_vec();
-            if i > 0 {
-                p[i - 1] += step[i - 1];
-            }
-            let v = f(&p);
-            (p, v)
-        })
-        .collect();
-    for _ in 0..300 {
-        pts.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let (best, worst) = (pts[0].1, pts[n].1);
-        if (worst - best).abs() <= 1e-12 * best.abs().max(1e-300) {
-            break;
-        }
-        let centroid: Vec<f64> = (0..n)
-            .map(|j| pts[..n].iter().map(|p| p.0[j]).sum::<f64>() / n as f64)
-            .collect();
-        let along = |t: f64| -> Vec<f64> {
-            (0..n)
-                .map(|j| centroid[j] + t * (pts[n].0[j] - centroid[j]))
-                .collect()
-        };
-        let r = along(-1.0);
-        let fr = f(&r);
-        if fr < pts[0].1 {
-            let e = along(-2.0);
-            let fe = f(&e);
-            pts[n] = if fe < fr { (e, fe) } else { (r, fr) };
-        } else if fr < pts[n - 1].1 {
-            pts[n] = (r, fr);
+/// A model built from its shape parameters (natural units) at the record's
+/// `v0`.
+type Build<'a> = dyn Fn(&[f64]) -> Result<Model, ModelError> + 'a;
+
+/// One model's shape parameters: their [`parameters`] names, coordinates
+/// and builder.
+struct Shape<'a> {
+    names: &'static [&'static str],
+    coords: &'static [Coordinate],
+    build: &'a Build<'a>,
+    /// Whether the restitution row is part of the residuals.
+    restitution: bool,
+}
+
+impl Shape<'_> {
+    fn residuals(&self, r: &Record, x: &[f64]) -> Option<Vec<f64>> {
+        (self.build)(x)
+            .ok()
+            .map(|m| r.residuals(&m, self.restitution))
+    }
+
+    /// Least squares from `starts`: the model, its solution.
+    fn solve(&self, r: &Record, starts: &[Vec<f64>]) -> Option<(Model, Solution)> {
+        let f = |x: &[f64]| self.residuals(r, x);
+        let s = crate::least_squares::solve(&f, self.coords, starts)?;
+        Some(((self.build)(&s.params).ok()?, s))
+    }
+
+    /// The standard errors at an identified point `x` (no minimisation).
+    fn errors_at(&self, r: &Record, x: &[f64]) -> Vec<(&'static str, Option<f64>)> {
+        let f = |x: &[f64]| self.residuals(r, x);
+        let se = crate::least_squares::standard_errors_at(&f, self.coords, x);
+        self.names.iter().copied().zip(se).collect()
+    }
+}
+
+const Z_F: [Coordinate; 2] = [
+    Coordinate::Logistic {
+        hi: MAX_DAMPING_RATIO,
+    },
+    Coordinate::Log,
+];
+const Z_F_NAMES: [&str; 2] = ["damping_ratio", "frequency_hz"];
+
+/// The Kelvin damping ratio whose restitution is `e`
+/// (`e = exp(-2 z acos z / sqrt(1 - z^2))`, falling in `z`), by bisection.
+fn kelvin_damping_for_restitution(e: f64) -> f64 {
+    let e_of = |z: f64| (-2.0 * z * z.acos() / (1.0 - z * z).sqrt()).exp();
+    let (mut lo, mut hi) = (0.0, MAX_DAMPING_RATIO);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if e_of(mid) > e {
+            lo = mid;
         } else {
-            let c = along(if fr < pts[n].1 { -0.5 } else { 0.5 });
-            let fc = f(&c);
-            if fc < fr.min(pts[n].1) {
-                pts[n] = (c, fc);
-            } else {
-                let b = pts[0].0.clone();
-                for p in pts.iter_mut().skip(1) {
-                    for (x, bj) in p.0.iter_mut().zip(&b) {
-                        *x = bj + 0.5 * (*x - bj);
-                    }
-                    p.1 = f(&p.0);
-                }
-            }
+            hi = mid;
         }
     }
-    pts.sort_by(|a, b| a.1.total_cmp(&b.1));
-    pts.swap_remove(0).0
-}
-
-/// A damped model's `(z, f)` by least squares on `dv`, `z` kept in
-/// `[0, MAX_DAMPING_RATIO]` (a point outside costs infinity).
-fn fit_zf(
-    r: &Record,
-    build: &dyn Fn(f64, f64, f64) -> Result<Model, ModelError>,
-    f_start: f64,
-) -> Option<Model> {
-    // Coordinates: z and ln f (f stays positive, steps are relative).
-    let cost = |p: &[f64]| {
-        if !(0.0..=MAX_DAMPING_RATIO).contains(&p[0]) {
-            return f64::INFINITY;
-        }
-        build(r.v0, p[0], p[1].exp()).map_or(f64::INFINITY, |m| r.rms_dv(&m))
-    };
-    let mut best: Option<(Vec<f64>, f64)> = None;
-    // A few starts in z: the cost has a shallow valley along z and f.
-    for z0 in [0.1, 0.5] {
-        let p = nelder_mead(&cost, &[z0, f_start.ln()], &[0.1, 0.2]);
-        let v = cost(&p);
-        if best.as_ref().is_none_or(|b| v < b.1) {
-            best = Some((p, v));
-        }
-    }
-    let (p, v) = best?;
-    v.is_finite().then(|| build(r.v0, p[0], p[1].exp()).ok())?
-}
-
-/// A shape's duration `T` (with `dv = v0`) by least squares on `dv`.
-fn fit_duration(
-    r: &Record,
-    build: &dyn Fn(f64, f64) -> Result<Model, ModelError>,
-) -> Option<Model> {
-    let cost = |p: &[f64]| {
-        if p[0] <= 0.0 {
-            return f64::INFINITY;
-        }
-        build(r.v0, p[0]).map_or(f64::INFINITY, |m| r.rms_dv(&m))
-    };
-    let p = nelder_mead(&cost, &[r.tm], &[0.1 * r.tm]);
-    cost(&p).is_finite().then(|| build(r.v0, p[0]).ok())?
+    0.5 * (lo + hi)
 }
 
 /// Fits `kind` to the record.
 pub fn fit(r: &Record, kind: ModelKind) -> Result<Fit, FitError> {
     let bad = |why: String| FitError::Model { kind, why };
     let me = |e: ModelError| bad(e.to_string());
-    let (model, method): (Model, &'static str) = match kind {
-        ModelKind::Sine => (SpringMass::new(r.v0, r.crush).map_err(me)?.into(), "v0, C"),
-        ModelKind::Esw => (Esw::new(r.v0, r.crush).map_err(me)?.into(), "v0, C"),
-        ModelKind::Tesw => (
-            Tesw::new(r.v0, r.crush, r.tm).map_err(me)?.into(),
-            "v0, C, tm",
-        ),
-        ModelKind::Kelvin => match Kelvin::from_barrier_test(r.v0, r.crush, r.tm) {
-            Ok(k) => (k.into(), "v0, C, tm"),
-            Err(ModelError::KelvinCentroidRatio) => (
-                fit_zf(
-                    r,
-                    &|v, z, f| Kelvin::new(v, z, f).map(Model::from),
-                    1.0 / (4.0 * r.tm),
-                )
-                .ok_or_else(|| bad("least squares found no underdamped model".into()))?,
-                "least squares on dv (tc/tm outside 0.368..0.637)",
-            ),
-            Err(e) => return Err(me(e)),
-        },
-        ModelKind::Maxwell => (
-            fit_zf(
-                r,
-                &|v, z, f| Maxwell::new(v, z, f).map(Model::from),
-                1.0 / (4.0 * r.tm),
-            )
-            .ok_or_else(|| bad("least squares found no model".into()))?,
-            "least squares on dv",
-        ),
-        ModelKind::Halfsine => shape(r, kind, |v, t| Halfsine::new(v, t).map(Model::from))?,
-        ModelKind::Haversine => shape(r, kind, |v, t| Haversine::new(v, t).map(Model::from))?,
-        ModelKind::FrontTriangle => {
-            shape(r, kind, |v, t| FrontTriangle::new(v, t).map(Model::from))?
+    let v0 = r.v0;
+    let f_start = 1.0 / (4.0 * r.tm);
+    // The restitution row needs a rebound to match (a record cut at tm, or
+    // of a structure that does not spring back, has e = 0).
+    let rebounds = r.restitution > 0.0;
+    let none = || bad("least squares found no model the record accepts".into());
+    // An identified model: exact, with the errors at its point.
+    let identified = |model: Model, method, shape: &Shape<'_>, x: &[f64]| {
+        (model, method, shape.errors_at(r, x), 0, true)
+    };
+    let solved = |shape: &Shape<'_>, starts: &[Vec<f64>], method| {
+        let (model, s) = shape.solve(r, starts).ok_or_else(none)?;
+        let se = shape.names.iter().copied().zip(s.standard_errors).collect();
+        Ok::<_, FitError>((model, method, se, s.evaluations, s.converged))
+    };
+    let kelvin = |x: &[f64]| Kelvin::new(v0, x[0], x[1]).map(Model::from);
+    let maxwell = |x: &[f64]| Maxwell::new(v0, x[0], x[1]).map(Model::from);
+    let solid = |x: &[f64]| {
+        StandardSolid::from_elements(v0, SOLID_FIT_MASS_KG, x[0], x[1], x[2]).map(Model::from)
+    };
+    let (model, method, standard_errors, evaluations, converged) = match kind {
+        ModelKind::Sine => {
+            let m = SpringMass::new(v0, r.crush).map_err(me)?;
+            let w = m.omega();
+            let b = |x: &[f64]| SpringMass::new(v0, v0 / x[0]).map(Model::from);
+            let shape = Shape {
+                names: &["omega_rad_s"],
+                coords: &[Coordinate::Log],
+                build: &b,
+                restitution: false,
+            };
+            identified(m.into(), "v0, C", &shape, &[w])
         }
-        ModelKind::RearTriangle => shape(r, kind, |v, t| RearTriangle::new(v, t).map(Model::from))?,
+        ModelKind::Esw => {
+            let m = Esw::new(v0, r.crush).map_err(me)?;
+            let a = m.level();
+            let b = |x: &[f64]| Esw::new(v0, v0 * v0 / (2.0 * x[0])).map(Model::from);
+            let shape = Shape {
+                names: &["level_mps2"],
+                coords: &[Coordinate::Log],
+                build: &b,
+                restitution: false,
+            };
+            identified(m.into(), "v0, C", &shape, &[a])
+        }
+        ModelKind::Tesw => {
+            let m = Tesw::new(v0, r.crush, r.tm).map_err(me)?;
+            let (d0, d1) = (m.d0(), m.d1());
+            // From (d0, d1): tm = 2 v0/(d0 + d1), d1 - d0 = (v0/tm)(12 r - 6).
+            let b = |x: &[f64]| {
+                let tm = 2.0 * v0 / (x[0] + x[1]);
+                let ratio = ((x[1] - x[0]) * tm / v0 + 6.0) / 12.0;
+                Tesw::new(v0, ratio * v0 * tm, tm).map(Model::from)
+            };
+            let shape = Shape {
+                names: &["d0_mps2", "d1_mps2"],
+                coords: &[Coordinate::Linear, Coordinate::Linear],
+                build: &b,
+                restitution: false,
+            };
+            identified(m.into(), "v0, C, tm", &shape, &[d0, d1])
+        }
+        ModelKind::Kelvin => {
+            let shape = Shape {
+                names: &Z_F_NAMES,
+                coords: &Z_F,
+                build: &kelvin,
+                restitution: rebounds,
+            };
+            let mut starts = vec![
+                vec![
+                    kelvin_damping_for_restitution(r.restitution.max(1e-3)),
+                    f_start,
+                ],
+                vec![0.1, f_start],
+                vec![0.5, f_start],
+            ];
+            if let Ok(k) = Kelvin::from_barrier_test(v0, r.crush, r.tm) {
+                starts.insert(0, vec![k.damping_ratio(), k.frequency_hz()]);
+            }
+            let method = if rebounds {
+                "least squares on dv to tm and e"
+            } else {
+                "least squares on dv to tm (the record shows no rebound)"
+            };
+            solved(&shape, &starts, method)?
+        }
         ModelKind::StandardSolid => {
-            return Err(bad(
-                "not fitted (three shape parameters): synth it from its elements".into(),
-            ));
+            let shape = Shape {
+                names: &["k1_n_per_m", "k2_n_per_m", "damper_n_s_per_m"],
+                coords: &[Coordinate::Log, Coordinate::Log, Coordinate::Log],
+                build: &solid,
+                restitution: rebounds,
+            };
+            // Starts near Kelvin fronts (k2 -> inf at fixed c is Kelvin):
+            // k1 = wn^2, c = 2 z wn, a stiff and a soft Maxwell spring.
+            let wn = 2.0 * std::f64::consts::PI * f_start;
+            let mut starts = Vec::new();
+            for z in [kelvin_damping_for_restitution(r.restitution.max(1e-3)), 0.3] {
+                for k2 in [3.0, 0.5] {
+                    starts.push(vec![wn * wn, k2 * wn * wn, 2.0 * z * wn]);
+                }
+            }
+            let method = if rebounds {
+                "least squares on dv to tm and e (per kg)"
+            } else {
+                "least squares on dv to tm (per kg; the record shows no rebound)"
+            };
+            solved(&shape, &starts, method)?
+        }
+        ModelKind::Maxwell => {
+            let shape = Shape {
+                names: &Z_F_NAMES,
+                coords: &Z_F,
+                build: &maxwell,
+                restitution: false,
+            };
+            solved(
+                &shape,
+                &[vec![0.1, f_start], vec![0.5, f_start]],
+                "least squares on dv",
+            )?
+        }
+        ModelKind::Halfsine => duration_fit(r, |t| Halfsine::new(v0, t).map(Model::from), none)?,
+        ModelKind::Haversine => duration_fit(r, |t| Haversine::new(v0, t).map(Model::from), none)?,
+        ModelKind::FrontTriangle => {
+            duration_fit(r, |t| FrontTriangle::new(v0, t).map(Model::from), none)?
+        }
+        ModelKind::RearTriangle => {
+            duration_fit(r, |t| RearTriangle::new(v0, t).map(Model::from), none)?
         }
     };
     let (rms_delta_v_mps, rms_sled_m) = r.rms_errors(&model);
+    let rating = crate::rating::rate_fit(r, &model);
     Ok(Fit {
         model,
         method,
         rms_delta_v_mps,
         rms_sled_m,
+        standard_errors,
+        evaluations,
+        converged,
+        rating,
     })
 }
 
-fn shape(
+/// What one fitting route gives: model, method, standard errors,
+/// evaluations, converged.
+type Fitted = (
+    Model,
+    &'static str,
+    Vec<(&'static str, Option<f64>)>,
+    usize,
+    bool,
+);
+
+/// A shape's duration `T` (with `dv = v0`) by least squares on `dv`.
+fn duration_fit(
     r: &Record,
-    kind: ModelKind,
-    build: impl Fn(f64, f64) -> Result<Model, ModelError>,
-) -> Result<(Model, &'static str), FitError> {
-    fit_duration(r, &build)
-        .map(|m| (m, "least squares on dv (T; dv = v0)"))
-        .ok_or_else(|| FitError::Model {
-            kind,
-            why: "least squares found no duration".into(),
-        })
+    build: impl Fn(f64) -> Result<Model, ModelError>,
+    none: impl Fn() -> FitError,
+) -> Result<Fitted, FitError> {
+    let b = |x: &[f64]| build(x[0]);
+    let shape = Shape {
+        names: &["duration_s"],
+        coords: &[Coordinate::Log],
+        build: &b,
+        restitution: false,
+    };
+    let (model, s) = shape
+        .solve(r, &[vec![r.tm], vec![1.4 * r.tm]])
+        .ok_or_else(none)?;
+    let se = shape.names.iter().copied().zip(s.standard_errors).collect();
+    Ok((
+        model,
+        "least squares on dv (T; dv = v0)",
+        se,
+        s.evaluations,
+        s.converged,
+    ))
 }
 
 /// The vehicle front a barrier record gives `v2v --vehicle1-from`: its
-/// Kelvin fit ([`fit`] with `kelvin`).
-pub fn kelvin_front(r: &Record) -> Result<(Kelvin, &'static str), FitError> {
+/// restitution-aware Kelvin fit ([`fit`] with `kelvin`).
+pub fn kelvin_front(r: &Record) -> Result<(Kelvin, Fit), FitError> {
     let f = fit(r, ModelKind::Kelvin)?;
     match f.model {
-        Model::Kelvin(k) => Ok((k, f.method)),
+        Model::Kelvin(k) => Ok((k, f)),
         _ => unreachable!("fit(kelvin) gives a Kelvin model"),
     }
 }
@@ -476,6 +614,13 @@ pub fn normalized_spread(curves: &[Vec<NormalizedPoint>]) -> Option<f64> {
     Some(spread)
 }
 
+/// The warning a command gives when the record's `v0` is a guess (the one
+/// rule, [`crate::evaluate::resolve_v0`]), naming the file; `None` when it
+/// is not.
+pub fn v0_warning(file: &std::path::Path, r: &Record) -> Option<String> {
+    crate::evaluate::v0_guess_warning(r.v0, r.v0_source).map(|w| format!("{}: {w}", file.display()))
+}
+
 /// Each clearance (m) with the record's RTTF (s).
 pub type RecordedRttf = Vec<(f64, Option<f64>)>;
 
@@ -505,8 +650,9 @@ pub fn read_record(
         }
         _ => (None, None),
     };
-    let record = Record::new(accel, h, prepared.v0, crush, tm)
+    let mut record = Record::new(accel, h, prepared.v0, crush, tm)
         .map_err(|err| anyhow::anyhow!("{}: {err}", file.display()))?;
+    record.v0_source = prepared.v0_source;
     let recorded = e
         .clearances
         .iter()
@@ -601,15 +747,54 @@ mod tests {
     }
 
     #[test]
-    fn kelvin_falls_back_to_least_squares_outside_its_ratio_range() {
-        // A rear-loaded triangle has tc/tm = 2/3 > 2/pi: no barrier
-        // identification, but a least-squares Kelvin near z = 0.
+    fn a_record_without_rebound_is_fitted_on_dv_alone() {
+        // A rear-loaded triangle (tc/tm = 2/3 > 2/pi) does not rebound: no
+        // restitution row (a Kelvin front cannot have e below 0.135).
         let tri = RearTriangle::new(15.0, 0.08).unwrap();
         let r = record_of(&tri);
-        assert!(r.centroid_ratio() > 0.64);
+        assert_eq!(r.restitution, 0.0);
         let f = fit(&r, ModelKind::Kelvin).unwrap();
-        assert!(f.method.starts_with("least squares"), "{}", f.method);
+        assert!(f.method.contains("no rebound"), "{}", f.method);
         assert!(f.rms_delta_v_mps < 1.0, "{f:?}");
+    }
+
+    #[test]
+    fn the_standard_solid_is_fitted_and_recovers_its_elements() {
+        // Per kg: k1 = 300 N/m, k2 = 900 N/m, c = 25 N s/m.
+        let m = StandardSolid::from_elements(15.0, 1.0, 300.0, 900.0, 25.0).unwrap();
+        let r = record_of(&m);
+        assert!(r.restitution > 0.0);
+        let f = fit(&r, ModelKind::StandardSolid).unwrap();
+        let Model::StandardSolid(g) = f.model else {
+            panic!()
+        };
+        let (k1, k2, c) = g.elements();
+        for (got, want) in [(k1, 300.0), (k2, 900.0), (c, 25.0)] {
+            assert!((got - want).abs() < 2e-3 * want, "{:?} {f:?}", g.elements());
+        }
+        assert!(f.converged && f.rms_delta_v_mps < 1e-3, "{f:?}");
+        assert!((f.model.restitution().unwrap() - r.restitution).abs() < 1e-3);
+        assert_eq!(f.standard_errors.len(), 3);
+    }
+
+    #[test]
+    fn kelvin_matches_the_records_restitution() {
+        // A Kelvin record's rebound is its own: the joint fit is exact.
+        let k = Kelvin::new(15.0, 0.45, 3.0).unwrap();
+        let r = record_of(&k);
+        assert!((r.restitution - k.restitution().unwrap()).abs() < 1e-3);
+        let f = fit(&r, ModelKind::Kelvin).unwrap();
+        let Model::Kelvin(g) = f.model else { panic!() };
+        assert!((g.damping_ratio() - 0.45).abs() < 1e-3, "{f:?}");
+        assert!(f.rating.delta_v.unwrap().overall > 0.99, "{:?}", f.rating);
+    }
+
+    #[test]
+    fn kelvin_damping_for_restitution_inverts_the_closed_form() {
+        for z in [0.05, 0.2835, 0.6, 0.9] {
+            let e = Kelvin::new(15.0, z, 3.0).unwrap().restitution().unwrap();
+            assert!((kelvin_damping_for_restitution(e) - z).abs() < 1e-9);
+        }
     }
 
     #[test]

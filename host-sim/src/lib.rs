@@ -11,7 +11,9 @@
 //! * [`evaluate`]: one pulse through `rttf-core` (the same evaluator the
 //!   firmware runs), with the pulse summary and closed-form estimates.
 //! * [`fit`]: the models fitted to a recorded pulse (`rttf-sim fit`,
-//!   `v2v --vehicle1-from`).
+//!   `v2v --vehicle1-from`); [`least_squares`]: the Levenberg–Marquardt
+//!   solve and standard errors they use; [`rating`]: the ISO/TS 18571
+//!   rating of a model's curve against the record's.
 //! * [`quality`]: data-quality flags of a record (codes, thresholds).
 //! * [`report`], [`plot`]: text, JSON and CSV reports; SVG plots.
 //! * [`review`]: the self-contained HTML review report (`rttf-sim report`,
@@ -35,12 +37,14 @@ pub mod filter;
 pub mod fit;
 pub mod hil;
 pub mod input;
+pub mod least_squares;
 pub mod output;
 pub mod plot;
 pub mod plugin;
 pub mod pulse;
 pub mod quality;
 pub mod quantity;
+pub mod rating;
 pub mod report;
 pub mod review;
 pub mod scorecard;

@@ -131,6 +131,9 @@ pub struct RecordedPulse {
     pub cfc: Option<CfcClass>,
     /// Impact speed, m/s, from the test's metadata, if it has one.
     pub v0_mps: Option<f64>,
+    /// Whether the file says its `v0_mps` was itself a guess (CSV
+    /// `# v0_source: guess`, as `scale` writes it).
+    pub v0_guessed: bool,
     /// Free-form metadata (test number, vehicle, ...), in file order.
     pub metadata: Vec<(String, String)>,
     /// What the channel measures, as the file describes it (EV5 `INSCOM`,
@@ -197,6 +200,7 @@ impl RecordedPulse {
             recorded_unit,
             cfc: None,
             v0_mps: None,
+            v0_guessed: false,
             metadata: Vec::new(),
             channel_description: String::new(),
             channel_place: None,

@@ -478,7 +478,7 @@ pub fn flags(
             ),
         ));
     }
-    if e.v0_source != V0Source::MaxDeltaV && e.restitution > RESTITUTION_BOUND {
+    if !e.v0_source.is_guess() && e.restitution > RESTITUTION_BOUND {
         out.push(Flag::new(
             Code::ReboundBeyondBound,
             Some(e.restitution),

@@ -56,11 +56,7 @@ pub fn text(e: &Evaluation) -> String {
         }
         let _ = writeln!(s, "{line}");
     }
-    let source = match e.v0_source {
-        V0Source::Option => "from --v0",
-        V0Source::File => "from the file",
-        V0Source::MaxDeltaV => "taken as the largest velocity change",
-    };
+    let source = e.v0_source.describe();
     let _ = writeln!(
         s,
         "  impact speed v0    {:.3} m/s ({:.2} mph), {source}",

@@ -171,9 +171,9 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
                 ..crate::evaluate::EvalOptions::default()
             };
             let p = crate::evaluate::prepare(pulse, &opts)?;
-            if p.v0_source == crate::evaluate::V0Source::MaxDeltaV {
+            if p.v0_source.is_guess() {
                 anyhow::bail!(
-                    "{}: the file gives no impact speed: give it with --from-v0",
+                    "{}: the file gives no impact speed (or says its own was guessed): give it with --from-v0",
                     path.display()
                 );
             }

@@ -106,6 +106,14 @@ pub fn run(args: &ScaleArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     let _ = writeln!(s, "# speed_ratio: {q}");
     let _ = writeln!(s, "# source_v0_mps: {v0}");
     let _ = writeln!(s, "# v0_mps: {v1}");
+    // A guessed source v0 makes the output's a guess too (its pulse was
+    // scaled by v'/v0 with that v0): the next read must not take it as
+    // measured.
+    let guess = crate::evaluate::v0_guess_warning(v0, prepared.v0_source);
+    if let Some(w) = &guess {
+        let _ = writeln!(s, "# v0_source: guess");
+        let _ = writeln!(s, "# warning: source v0 guessed: {w}");
+    }
     let _ = writeln!(s, "# warning: {LINEAR_WARNING}");
     s.push_str("time_s,accel_g\n");
     for (k, a) in out.iter().enumerate() {
@@ -119,6 +127,12 @@ pub fn run(args: &ScaleArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     std::fs::write(&args.output, s)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     eprintln!("rttf-sim: warning: {LINEAR_WARNING}");
+    if let Some(w) = &guess {
+        eprintln!(
+            "rttf-sim: warning: {}: {w} (recorded in the output as `# v0_source: guess`)",
+            args.file.display()
+        );
+    }
     eprintln!(
         "rttf-sim: wrote {} ({n} samples; mass ratio {r}, speed {v0:.3} -> {v1:.3} m/s)",
         args.output.display()

@@ -251,7 +251,23 @@ pub struct V2vCli {
     pub html: Option<PathBuf>,
 }
 
-/// The Kelvin front of a recorded barrier test (`v2v --vehicleN-from`).
+/// Largest difference between a front's implied barrier restitution and
+/// its record's that `v2v` accepts without a warning.
+pub const RESTITUTION_TOLERANCE: f64 = 0.05;
+
+/// The warning for vehicle `n`'s front whose implied barrier restitution
+/// `e_model` is more than [`RESTITUTION_TOLERANCE`] from its record's
+/// `e_record`; `None` within it.
+pub fn restitution_warning(n: usize, e_model: f64, e_record: f64) -> Option<String> {
+    ((e_model - e_record).abs() > RESTITUTION_TOLERANCE).then(|| {
+        format!(
+            "vehicle {n}: the front rebounds from a barrier with e {e_model:.3}, its record with {e_record:.3} (more than {RESTITUTION_TOLERANCE} apart): its dv in this crash is off by up to that share of (1 + e)"
+        )
+    })
+}
+
+/// The Kelvin front of a recorded barrier test (`v2v --vehicleN-from`):
+/// the restitution-aware fit ([`crate::fit::kelvin_front`]).
 fn front_from_record(n: usize, file: &std::path::Path, v0: Option<Speed>) -> anyhow::Result<Front> {
     let options = EvalOptions {
         v0_mps: v0.map(Speed::si),
@@ -260,17 +276,32 @@ fn front_from_record(n: usize, file: &std::path::Path, v0: Option<Speed>) -> any
     let (record, _) =
         crate::fit::read_record(file, &crate::input::ReadOptions::default(), &options)
             .map_err(|e| anyhow::anyhow!("--vehicle{n}-from: {e}"))?;
-    let (k, method) = crate::fit::kelvin_front(&record)
+    if let Some(w) = crate::fit::v0_warning(file, &record) {
+        eprintln!("rttf-sim: warning: --vehicle{n}-from {w}");
+    }
+    let (k, fit) = crate::fit::kelvin_front(&record)
         .map_err(|e| anyhow::anyhow!("--vehicle{n}-from {}: {e}", file.display()))?;
+    let e_model = k.restitution().unwrap_or(0.0);
     eprintln!(
-        "rttf-sim: vehicle {n} from {}: v0 {:.3} m/s, C {:.1} mm, tm {:.2} ms -> z {:.4}, f {:.3} Hz ({method})",
+        "rttf-sim: vehicle {n} from {}: v0 {:.3} m/s, C {:.1} mm, tm {:.2} ms, e {:.3} -> z {:.4}, f {:.3} Hz, barrier e {:.3} ({})",
         file.display(),
         record.v0,
         record.crush * 1e3,
         record.tm * 1e3,
+        record.restitution,
         k.damping_ratio(),
-        k.frequency_hz()
+        k.frequency_hz(),
+        e_model,
+        fit.method
     );
+    if let Some(w) = restitution_warning(n, e_model, record.restitution) {
+        eprintln!("rttf-sim: warning: {w}");
+    }
+    if !fit.converged {
+        eprintln!(
+            "rttf-sim: warning: vehicle {n}: the least squares did not converge; its best point is used"
+        );
+    }
     Ok(Front::Kelvin {
         damping: k.damping_ratio(),
         frequency_hz: k.frequency_hz(),

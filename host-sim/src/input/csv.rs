@@ -14,7 +14,9 @@
 //!   header; a comment `# key: value` becomes a metadata pair (in order).
 //!   `# v0_mps: 6.2589` (also `v0_kmh`, `v0_mph`, `impact_speed_mps`,
 //!   `impact_velocity [km/h]`, or a unit after the value: `# v0: 56 km/h`)
-//!   sets the impact speed; `# static_crush_mm: 518` (or `_m`, `_in`) the
+//!   sets the impact speed, and `# v0_source: guess` says it was itself
+//!   guessed (`scale` writes it; any other value, or none, a measured one);
+//!   `# static_crush_mm: 518` (or `_m`, `_in`) the
 //!   static crush; `# cfc: 60` (or `none`) says which CFC filter
 //!   was already applied. Other keys (`# model: sine`, the `synth` command's
 //!   parameters...) are kept as metadata only. After the header, `#` lines
@@ -382,6 +384,7 @@ fn finish(
     pulse.time_step_deviation = Some(p.largest_step_deviation / pulse.sample_period_s);
     pulse.cfc = meta.cfc;
     pulse.v0_mps = meta.v0_mps;
+    pulse.v0_guessed = meta.v0_guessed;
     pulse.static_crush_m = meta.static_crush_m;
     pulse.metadata = metadata;
     Ok(pulse)
@@ -642,6 +645,7 @@ impl Columns {
 struct Preamble {
     pairs: Vec<(String, String)>,
     v0_mps: Option<f64>,
+    v0_guessed: bool,
     static_crush_m: Option<f64>,
     cfc: Option<CfcClass>,
 }
@@ -667,6 +671,17 @@ impl Preamble {
                 },
             )
         };
+        let whole: String = key
+            .chars()
+            .filter(|c| !matches!(c, '_' | ' ' | '-'))
+            .collect::<String>()
+            .to_ascii_lowercase();
+        if whole == "v0source" {
+            // `scale` writes `guess` when its record's v0 was one.
+            self.v0_guessed = value.eq_ignore_ascii_case("guess");
+            self.pairs.push((key.to_owned(), value.to_owned()));
+            return Ok(());
+        }
         let (name, key_unit) = split_unit(key);
         let name: String = name
             .chars()

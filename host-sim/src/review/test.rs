@@ -208,6 +208,7 @@ fn provenance(e: &Evaluation, format: Option<Format>) -> String {
     let source = match e.v0_source {
         V0Source::Option => "given with --v0",
         V0Source::File => "the file's impact speed",
+        V0Source::FileGuess => "guessed: the file's, which says it was guessed",
         V0Source::MaxDeltaV => "guessed: the largest velocity change (no impact speed in the file)",
     };
     kv(

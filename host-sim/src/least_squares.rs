@@ -1,0 +1,316 @@
+//! Nonlinear least squares for the model fits: Levenberg–Marquardt (the
+//! `levenberg-marquardt` crate, MINPACK's `lmder` on nalgebra), with the
+//! parameters' standard errors at the solution.
+//!
+//! Each parameter has a natural value (what the model takes: a damping
+//! ratio, a frequency in Hz, a duration in s) and an unbounded coordinate
+//! the solver moves in ([`Coordinate`]): `ln x` for a positive parameter,
+//! a logistic for one bounded on both sides, so that no step leaves the
+//! model's domain. The Jacobian is taken by central differences in the
+//! coordinates (step `1e-6`). A residual vector the model cannot give (its
+//! constructor refuses the point) is replaced by a large constant one, so
+//! the solver rejects the step.
+//!
+//! **Standard errors** are `sqrt(diag(sigma^2 (J^T J)^-1))` at the
+//! solution, `sigma^2 = SSR / (m - n)` (`m` residuals, `n` parameters), in
+//! the coordinates, then carried to the natural parameters by the
+//! coordinate's derivative (the delta method; each coordinate maps one
+//! parameter). They are the errors of the weighted problem as posed: with
+//! correlated residuals (the samples of a smooth record are) they are a
+//! lower bound, a measure of how well the record fixes each parameter, not
+//! a confidence interval.
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::{DMatrix, DVector, Dyn, Owned};
+
+/// How the solver moves one parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Coordinate {
+    /// Any real parameter: the solver moves it as it is.
+    Linear,
+    /// A positive parameter: the solver moves `ln x`.
+    Log,
+    /// A parameter in `(0, hi)`: the solver moves `p`, `x = hi / (1 + exp(-p))`.
+    Logistic {
+        /// The upper bound (exclusive).
+        hi: f64,
+    },
+}
+
+impl Coordinate {
+    /// The natural value of coordinate `p`.
+    fn natural(self, p: f64) -> f64 {
+        match self {
+            Self::Linear => p,
+            Self::Log => p.exp(),
+            Self::Logistic { hi } => hi / (1.0 + (-p).exp()),
+        }
+    }
+
+    /// The coordinate of natural value `x` (clamped into the domain).
+    fn coordinate(self, x: f64) -> f64 {
+        match self {
+            Self::Linear => x,
+            Self::Log => x.max(1e-300).ln(),
+            Self::Logistic { hi } => {
+                let u = (x / hi).clamp(1e-9, 1.0 - 1e-9);
+                (u / (1.0 - u)).ln()
+            }
+        }
+    }
+
+    /// `dx/dp` at coordinate `p`.
+    fn derivative(self, p: f64) -> f64 {
+        match self {
+            Self::Linear => 1.0,
+            Self::Log => p.exp(),
+            Self::Logistic { hi } => {
+                let u = 1.0 / (1.0 + (-p).exp());
+                hi * u * (1.0 - u)
+            }
+        }
+    }
+}
+
+/// The residual vector at natural parameters, `None` where the model
+/// refuses them.
+pub type Residuals<'a> = dyn Fn(&[f64]) -> Option<Vec<f64>> + 'a;
+
+/// A least-squares solution.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// The natural parameters at the solution.
+    pub params: Vec<f64>,
+    /// Their standard errors (module docs), `None` where `J^T J` is
+    /// singular there or there are no more residuals than parameters.
+    pub standard_errors: Vec<Option<f64>>,
+    /// `sqrt(SSR / m)`: the RMS of the (weighted) residuals.
+    pub rms: f64,
+    /// Residual evaluations the solver made (the Jacobian's included).
+    pub evaluations: usize,
+    /// Whether the solver met a convergence test (MINPACK's `ftol`, `xtol`
+    /// or `gtol`).
+    pub converged: bool,
+    /// Why the solver stopped, in its words.
+    pub termination: String,
+}
+
+/// Value of each residual where the model refuses a point.
+const REFUSED: f64 = 1e6;
+/// Central-difference step in the coordinates.
+const STEP: f64 = 1e-6;
+
+struct Problem<'a, 'b> {
+    f: &'b Residuals<'a>,
+    coords: &'b [Coordinate],
+    p: DVector<f64>,
+    m: usize,
+    evaluations: std::cell::Cell<usize>,
+}
+
+impl Problem<'_, '_> {
+    fn natural(&self, p: &DVector<f64>) -> Vec<f64> {
+        p.iter()
+            .zip(self.coords)
+            .map(|(&p, c)| c.natural(p))
+            .collect()
+    }
+
+    fn eval(&self, p: &DVector<f64>) -> DVector<f64> {
+        self.evaluations.set(self.evaluations.get() + 1);
+        match (self.f)(&self.natural(p)) {
+            Some(r) if r.len() == self.m && r.iter().all(|x| x.is_finite()) => DVector::from_vec(r),
+            _ => DVector::from_element(self.m, REFUSED),
+        }
+    }
+
+    fn jacobian_at(&self, p: &DVector<f64>) -> DMatrix<f64> {
+        let n = p.len();
+        let mut j = DMatrix::zeros(self.m, n);
+        for k in 0..n {
+            let (mut a, mut b) = (p.clone(), p.clone());
+            a[k] += STEP;
+            b[k] -= STEP;
+            let d = (self.eval(&a) - self.eval(&b)) / (2.0 * STEP);
+            j.set_column(k, &d);
+        }
+        j
+    }
+}
+
+impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, x: &DVector<f64>) {
+        self.p.copy_from(x);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.p.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        Some(self.eval(&self.p))
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        Some(self.jacobian_at(&self.p))
+    }
+}
+
+/// Minimises `|f(x)|^2` from each of `starts` (natural parameters, one
+/// [`Coordinate`] each) by Levenberg–Marquardt with the crate's default
+/// tolerances (MINPACK's, `1e-8` scaled by machine precision) and at most
+/// `100 (n + 1)` evaluations a start; returns the best solution found, or
+/// `None` when no start gave a residual vector the model accepts.
+pub fn solve(f: &Residuals<'_>, coords: &[Coordinate], starts: &[Vec<f64>]) -> Option<Solution> {
+    let m = starts.iter().find_map(|s| f(s)).map(|r| r.len())?;
+    let n = coords.len();
+    let mut best: Option<(f64, Solution)> = None;
+    let mut evaluations = 0;
+    for start in starts {
+        let p: DVector<f64> =
+            DVector::from_iterator(n, start.iter().zip(coords).map(|(&x, c)| c.coordinate(x)));
+        let problem = Problem {
+            f,
+            coords,
+            p,
+            m,
+            evaluations: std::cell::Cell::new(0),
+        };
+        let (problem, report) = LevenbergMarquardt::new().minimize(problem);
+        evaluations += problem.evaluations.get();
+        let r = problem.eval(&problem.p);
+        let ssr = r.norm_squared();
+        if !ssr.is_finite() || r.iter().all(|&x| x == REFUSED) {
+            continue;
+        }
+        if best.as_ref().is_some_and(|(b, _)| *b <= ssr) {
+            continue;
+        }
+        let standard_errors = standard_errors(&problem, ssr);
+        let solution = Solution {
+            params: problem.natural(&problem.p),
+            standard_errors,
+            rms: (ssr / m as f64).sqrt(),
+            evaluations: 0,
+            converged: report.termination.was_successful(),
+            termination: format!("{:?}", report.termination),
+        };
+        best = Some((ssr, solution));
+    }
+    best.map(|(_, mut s)| {
+        s.evaluations = evaluations;
+        s
+    })
+}
+
+/// The standard errors (module docs) of `f`'s parameters at the natural
+/// point `x`, which need not be its minimum (a model identified from a
+/// record's summary); `None` each where `f` refuses `x`.
+pub fn standard_errors_at(f: &Residuals<'_>, coords: &[Coordinate], x: &[f64]) -> Vec<Option<f64>> {
+    let Some(r) = f(x) else {
+        return vec![None; coords.len()];
+    };
+    let problem = Problem {
+        f,
+        coords,
+        p: DVector::from_iterator(
+            coords.len(),
+            x.iter().zip(coords).map(|(&x, c)| c.coordinate(x)),
+        ),
+        m: r.len(),
+        evaluations: std::cell::Cell::new(0),
+    };
+    let ssr = r.iter().map(|v| v * v).sum();
+    standard_errors(&problem, ssr)
+}
+
+/// `sqrt(diag(sigma^2 (J^T J)^-1))` in the natural parameters (module docs).
+fn standard_errors(problem: &Problem<'_, '_>, ssr: f64) -> Vec<Option<f64>> {
+    let (m, n) = (problem.m, problem.coords.len());
+    if m <= n {
+        return vec![None; n];
+    }
+    let j = problem.jacobian_at(&problem.p);
+    let sigma2 = ssr / (m - n) as f64;
+    let Some(inv) = (j.transpose() * &j).try_inverse() else {
+        return vec![None; n];
+    };
+    (0..n)
+        .map(|k| {
+            let var = sigma2 * inv[(k, k)];
+            (var.is_finite() && var >= 0.0)
+                .then(|| var.sqrt() * problem.coords[k].derivative(problem.p[k]).abs())
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recovers_an_exponential_and_its_standard_errors_match_the_closed_form() {
+        // y = a exp(-b t) + noise-free: the solution is exact; with a known
+        // perturbation the standard errors follow sigma^2 (J^T J)^-1.
+        let t: Vec<f64> = (0..50).map(|k| f64::from(k) * 0.02).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| 2.0 * (-1.5 * t).exp() + if k % 2 == 0 { 1e-3 } else { -1e-3 })
+            .collect();
+        let f = |x: &[f64]| {
+            Some(
+                t.iter()
+                    .zip(&y)
+                    .map(|(&t, &y)| x[0] * (-x[1] * t).exp() - y)
+                    .collect(),
+            )
+        };
+        let s = solve(&f, &[Coordinate::Log, Coordinate::Log], &[vec![1.0, 1.0]]).unwrap();
+        assert!(s.converged, "{s:?}");
+        assert!((s.params[0] - 2.0).abs() < 2e-3, "{s:?}");
+        assert!((s.params[1] - 1.5).abs() < 2e-3, "{s:?}");
+        // Independent: J in the natural parameters, by hand.
+        let (a, b) = (s.params[0], s.params[1]);
+        let mut jtj = [[0.0; 2]; 2];
+        let mut ssr = 0.0;
+        for (&t, &y) in t.iter().zip(&y) {
+            let g = [(-b * t).exp(), -a * t * (-b * t).exp()];
+            for i in 0..2 {
+                for k in 0..2 {
+                    jtj[i][k] += g[i] * g[k];
+                }
+            }
+            ssr += (a * (-b * t).exp() - y).powi(2);
+        }
+        let det = jtj[0][0] * jtj[1][1] - jtj[0][1] * jtj[1][0];
+        let sigma2 = ssr / 48.0;
+        let se = [
+            (sigma2 * jtj[1][1] / det).sqrt(),
+            (sigma2 * jtj[0][0] / det).sqrt(),
+        ];
+        for k in 0..2 {
+            let got = s.standard_errors[k].unwrap();
+            assert!(
+                (got - se[k]).abs() < 1e-3 * se[k],
+                "{k}: {got} vs {}",
+                se[k]
+            );
+        }
+    }
+
+    #[test]
+    fn a_bounded_parameter_stays_in_its_domain_and_refused_points_are_avoided() {
+        // Minimum of (x - 2)^2 with x in (0, 1): the solver ends near 1.
+        let f = |x: &[f64]| (x[0] < 1.0).then(|| vec![x[0] - 2.0, 0.0]);
+        let s = solve(&f, &[Coordinate::Logistic { hi: 1.0 }], &[vec![0.5]]).unwrap();
+        assert!(s.params[0] > 0.99 && s.params[0] < 1.0, "{s:?}");
+        // A model that refuses every point gives no solution.
+        let none = |_: &[f64]| None;
+        assert!(solve(&none, &[Coordinate::Log], &[vec![1.0]]).is_none());
+    }
+}
