@@ -76,7 +76,9 @@ pub const FIT_KINDS: [ModelKind; 10] = [
 pub struct Record {
     /// Sample period, s.
     pub period_s: f64,
-    /// Deceleration at each sample (`-a_x`, positive while slowing), m/s^2.
+    /// Deceleration at each sample (`-a_x`, positive while slowing), m/s^2:
+    /// the pulse the rating compares ([`read_record`] filters an
+    /// unfiltered record's at CFC 60 for it).
     pub decel: Vec<f64>,
     /// Velocity change at each sample, m/s.
     pub delta_v: Vec<f64>,
@@ -653,6 +655,14 @@ pub fn read_record(
     let mut record = Record::new(accel, h, prepared.v0, crush, tm)
         .map_err(|err| anyhow::anyhow!("{}: {err}", file.display()))?;
     record.v0_source = prepared.v0_source;
+    if options.cfc.is_none() {
+        // ISO/TS 18571 rates filtered signals: an unfiltered record's pulse
+        // is rated at CFC 60 (SAE J211's class for a vehicle's structure).
+        let cfc60 = crate::filter::CfcFilter::j211(rttf_core::cfc::CfcClass::Cfc60);
+        if let Ok(f) = crate::filter::filter_phaseless(&prepared.pulse.samples_mps2, h, cfc60) {
+            record.decel = f[prepared.zero..].iter().map(|a| -a).collect();
+        }
+    }
     let recorded = e
         .clearances
         .iter()

@@ -81,8 +81,9 @@ pub type Residuals<'a> = dyn Fn(&[f64]) -> Option<Vec<f64>> + 'a;
 pub struct Solution {
     /// The natural parameters at the solution.
     pub params: Vec<f64>,
-    /// Their standard errors (module docs), `None` where `J^T J` is
-    /// singular there or there are no more residuals than parameters.
+    /// Their standard errors (module docs), `None` for a parameter the
+    /// residuals do not depend on there, and all `None` where `J^T J` is
+    /// singular or there are no more residuals than parameters.
     pub standard_errors: Vec<Option<f64>>,
     /// `sqrt(SSR / m)`: the RMS of the (weighted) residuals.
     pub rms: f64,
@@ -228,24 +229,32 @@ pub fn standard_errors_at(f: &Residuals<'_>, coords: &[Coordinate], x: &[f64]) -
     standard_errors(&problem, ssr)
 }
 
-/// `sqrt(diag(sigma^2 (J^T J)^-1))` in the natural parameters (module docs).
+/// `sqrt(diag(sigma^2 (J^T J)^-1))` in the natural parameters (module
+/// docs). A parameter the residuals do not depend on there (its Jacobian
+/// column below `1e-9` of the largest: a parameter run to a bound, such as
+/// a standard solid's `k1 -> 0`) has none, and the others are taken with
+/// it held.
 fn standard_errors(problem: &Problem<'_, '_>, ssr: f64) -> Vec<Option<f64>> {
-    let (m, n) = (problem.m, problem.coords.len());
-    if m <= n {
-        return vec![None; n];
-    }
+    let n = problem.coords.len();
     let j = problem.jacobian_at(&problem.p);
-    let sigma2 = ssr / (m - n) as f64;
-    let Some(inv) = (j.transpose() * &j).try_inverse() else {
-        return vec![None; n];
+    let norms: Vec<f64> = j.column_iter().map(|c| c.norm()).collect();
+    let largest = norms.iter().copied().fold(0.0, f64::max);
+    let free: Vec<usize> = (0..n).filter(|&k| norms[k] > 1e-9 * largest).collect();
+    let mut out = vec![None; n];
+    if problem.m <= free.len() || free.is_empty() {
+        return out;
+    }
+    let jf = j.select_columns(&free);
+    let sigma2 = ssr / (problem.m - free.len()) as f64;
+    let Some(inv) = (jf.transpose() * &jf).try_inverse() else {
+        return out;
     };
-    (0..n)
-        .map(|k| {
-            let var = sigma2 * inv[(k, k)];
-            (var.is_finite() && var >= 0.0)
-                .then(|| var.sqrt() * problem.coords[k].derivative(problem.p[k]).abs())
-        })
-        .collect()
+    for (i, &k) in free.iter().enumerate() {
+        let var = sigma2 * inv[(i, i)];
+        out[k] = (var.is_finite() && var >= 0.0)
+            .then(|| var.sqrt() * problem.coords[k].derivative(problem.p[k]).abs());
+    }
+    out
 }
 
 #[cfg(test)]

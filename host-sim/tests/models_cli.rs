@@ -383,7 +383,14 @@ fn fit_recovers_the_parameters_of_synthetic_pulses() {
     );
     let r = &json(&["fit", s(&kelvin), "--model", "kelvin", "--model", "sine"])[0];
     let k = fit_of(r, "kelvin");
-    assert_eq!(k["method"], "v0, C, tm");
+    assert_eq!(k["method"], "least squares on dv to tm and e");
+    assert!(k["converged"].as_bool().unwrap(), "{k}");
+    // A synthetic Kelvin rebounds as its model: e of the fit is the record's.
+    assert!(
+        (f(&k["restitution"]) - f(&r["restitution"])).abs() < 1e-3,
+        "{k}"
+    );
+    assert!(f(&k["rating"]["delta_v"]["overall"]) > 0.99, "{k}");
     assert!(
         (f(&k["parameters"]["damping_ratio"]) - 0.2835).abs() < 1e-3,
         "{k}"
@@ -553,11 +560,58 @@ fn fit_on_the_real_camry_and_neon() {
             let want = f(&fit["clearances"][0]["rttf_s"]) - rttf_ms / 1e3;
             assert!((e - want).abs() < 0.01e-3, "{fit}");
         }
-        // The damped fits are the closest in dv of the two-parameter ones:
-        // better than the sine (z = 0) they contain.
+        // The restitution-aware fits rebound as the test did (issue 19:
+        // within 0.03 of the record's e, about 0.16 on both); the standard
+        // solid's third element buys back the loading the Kelvin gives up.
+        assert_eq!(r["v0_guessed"], false, "{r}");
+        let e_rec = f(&r["restitution"]);
+        assert!((0.14..0.18).contains(&e_rec), "{e_rec}");
         let kelvin = fit_of(r, "kelvin");
-        assert!(f(&kelvin["rms_delta_v_mps"]) <= f(&sine["rms_delta_v_mps"]) + 1e-9);
+        let solid = fit_of(r, "standard-solid");
+        for fit in [kelvin, solid] {
+            assert!((f(&fit["restitution"]) - e_rec).abs() < 0.03, "{fit}");
+            assert!(fit["converged"].as_bool().unwrap(), "{fit}");
+        }
+        assert!(f(&solid["rms_delta_v_mps"]) < f(&kelvin["rms_delta_v_mps"]));
+        // Every fit carries its standard errors and its ISO/TS 18571
+        // ratings, each score in [0, 1] and the overall their weighted sum.
+        for fit in r["fits"].as_array().unwrap() {
+            assert!(fit["standard_errors"].as_object().is_some(), "{fit}");
+            for curve in ["pulse", "delta_v"] {
+                let g = &fit["rating"][curve];
+                let sc = ["corridor", "phase", "magnitude", "slope"].map(|k| f(&g[k]));
+                assert!(sc.iter().all(|x| (0.0..=1.0).contains(x)), "{g}");
+                let overall = 0.4 * sc[0] + 0.2 * (sc[1] + sc[2] + sc[3]);
+                assert!((f(&g["overall"]) - overall).abs() < 1e-12, "{g}");
+            }
+        }
     }
+    // Issue 19: the Neon TSV has no impact speed; without --v0 the fit
+    // guesses it (the largest dv) and says so, in text and in JSON.
+    let out = sim()
+        .args(["fit", s(&neon), "--model", "kelvin", "--format", "json"])
+        .assert()
+        .success();
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    assert!(
+        stderr.contains("warning") && stderr.contains("give the test's --v0"),
+        "{stderr}"
+    );
+    let r: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(r["v0_guessed"], true, "{r}");
+    assert_eq!(r["v0_source"], "max_delta_v", "{r}");
+    assert!(
+        r["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("largest velocity change")
+    );
+    let text = sim()
+        .args(["fit", s(&neon), "--model", "kelvin"])
+        .assert()
+        .success();
+    let stdout = String::from_utf8_lossy(&text.get_output().stdout).to_string();
+    assert!(stdout.contains("m/s (guessed)"), "{stdout}");
 }
 
 /// The `sensitivity --format json` table's derivative of `parameter`, s per
@@ -746,6 +800,43 @@ fn scale_gives_method_md_weight_and_speed_scaling_of_a_linear_pulse() {
         let text = std::fs::read_to_string(file).unwrap();
         assert!(text.contains("# warning: scaled on the assumption of a linear structure"));
     }
+    // A record without an impact speed: scale guesses it, says so, and
+    // records it; the next read does not take it as the file's own.
+    let bare = dir.path().join("bare.csv");
+    let rows: String = (0..=1200)
+        .map(|k| {
+            let t = f64::from(k) * 1e-4;
+            let a = if t < 0.1 {
+                -(std::f64::consts::PI * t / 0.1).sin() * 15.0 * std::f64::consts::PI / 0.2
+            } else {
+                0.0
+            };
+            format!("{t},{}\n", a / 9.80665)
+        })
+        .collect();
+    std::fs::write(&bare, format!("time_s,accel_g\n{rows}")).unwrap();
+    let guessed = dir.path().join("guessed.csv");
+    sim()
+        .args(["scale", s(&bare), "--mass-ratio", "2", "-o", s(&guessed)])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("largest velocity change"))
+        .stderr(predicate::str::contains("# v0_source: guess"));
+    assert!(
+        std::fs::read_to_string(&guessed)
+            .unwrap()
+            .contains("\n# v0_source: guess\n")
+    );
+    let e = &json(&["evaluate", s(&guessed)])[0];
+    assert_eq!(e["v0_source"], "file_guess", "{e}");
+    let text = sim().args(["evaluate", s(&guessed)]).assert().success();
+    let out = String::from_utf8_lossy(&text.get_output().stdout).to_string();
+    assert!(
+        !out.contains("mph), from the file\n") && out.contains("which says it was guessed"),
+        "{out}"
+    );
+    // A file scaled from a measured v0 stays measured.
+    assert_eq!(json(&["evaluate", s(&heavy)])[0]["v0_source"], "file");
     sim()
         .args(["scale", s(&sine), "--mass-ratio=-1", "-o", s(&heavy)])
         .assert()

@@ -5,7 +5,7 @@
 use serde_json::Value;
 
 mod common;
-use common::sim;
+use common::{recorded, sim};
 
 const CHECK: [&str; 18] = [
     "v2v",
@@ -130,4 +130,59 @@ fn v2v_text_and_errors() {
         .assert()
         .code(2)
         .stderr(predicates::str::contains("damping ratio"));
+}
+
+/// Issue 19's test 4429 as far as the shared data goes: 2873 kg into the
+/// 1378 kg Neon at 97 km/h, the Camry's barrier test standing in for the
+/// striking SUV's (no SUV test is shared). The fronts are the
+/// restitution-aware Kelvin fits: each rebounds from a barrier as its test
+/// did, and momentum fixes dv_i = (1 + e) vr mu / m_i.
+#[test]
+fn v2v_fronts_from_real_tests_rebound_as_their_records() {
+    let Some(dir) = recorded("v2v_fronts_from_real_tests_rebound_as_their_records") else {
+        return;
+    };
+    let camry = dir.join("nhtsa-10146-camry-2018-ncap/v10146.EV5");
+    let neon = dir.join("nhtsa-2320-neon-1996-ncap/v02320tsv.078");
+    let out = sim()
+        .args(["v2v", "--mass1", "2873kg", "--mass2", "1378kg"])
+        .args(["--closing-speed", "97km/h", "--vehicle1-from"])
+        .arg(&camry)
+        .arg("--vehicle2-from")
+        .arg(&neon)
+        .args(["--vehicle2-v0", "56.5km/h", "--format", "json"])
+        .assert()
+        .success();
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    // Each front's barrier e beside its record's, and no warning: they
+    // agree within 0.03 (the warning's tolerance is 0.05).
+    for line in stderr.lines().filter(|l| l.contains(" from ")) {
+        let num = |key: &str| -> f64 {
+            let at = line.find(key).unwrap() + key.len();
+            line[at..]
+                .split([' ', ','])
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        };
+        assert!((num("barrier e ") - num(", e ")).abs() < 0.03, "{line}");
+    }
+    assert!(!stderr.contains("warning"), "{stderr}");
+    let r: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let e = r["restitution"].as_f64().unwrap();
+    assert!((0.1..0.25).contains(&e), "{r}");
+    let (m1, m2, vr) = (2873.0, 1378.0, 97.0 / 3.6);
+    let mu = m1 * m2 / (m1 + m2);
+    for (i, m) in [m1, m2].into_iter().enumerate() {
+        let dv = r["vehicles"][i]["delta_v_mps"].as_f64().unwrap();
+        let want = (1.0 + e) * vr * mu / m;
+        assert!((dv - want).abs() < 2e-3 * want, "{i}: {dv} vs {want}");
+    }
+    // Test 4429 measured 9.9 and 19.6 m/s; the fronts that fitted dv alone
+    // gave 16.4 and 34.1 (e 0.87). These are within 10 %.
+    for (i, measured) in [9.9, 19.6].into_iter().enumerate() {
+        let dv = r["vehicles"][i]["delta_v_mps"].as_f64().unwrap();
+        assert!((dv - measured).abs() < 0.1 * measured, "{i}: {dv}");
+    }
 }

@@ -11,12 +11,12 @@ use rttf_core::models::{ModelKind, PulseModel};
 use serde::Serialize;
 
 use crate::args::{CriterionArgs, RecordArgs, TextOrJson, parse_model};
-use crate::evaluate::EvalOptions;
-use crate::evaluate::EvalPlan;
+use crate::evaluate::{EvalOptions, EvalPlan, V0Source};
 use crate::fit::{
     FIT_KINDS, Fit, NormalizedPoint, Record, RecordedRttf, fit, normalized, normalized_spread,
     read_record,
 };
+use crate::rating::{FitRating, Rating};
 use crate::report::OutputFormat;
 
 /// The `fit` inputs.
@@ -64,6 +64,15 @@ pub struct FitReport {
     pub centroid_ratio: Option<f64>,
     /// Its coefficient of restitution.
     pub restitution: Option<f64>,
+    /// Its shape parameters' standard errors, by parameter name (same
+    /// units; `null` where the Jacobian is singular).
+    pub standard_errors: serde_json::Map<String, serde_json::Value>,
+    /// Residual evaluations of the least squares (0: identified).
+    pub evaluations: usize,
+    /// Whether the least squares converged (when not, the best point).
+    pub converged: bool,
+    /// The ISO/TS 18571 rating against the record, pulse and dv.
+    pub rating: FitRating,
     /// Per clearance.
     pub clearances: Vec<FitClearance>,
 }
@@ -79,8 +88,18 @@ pub struct FileFit {
     pub dynamic_crush_m: f64,
     /// Its time, s.
     pub t_dynamic_crush_s: f64,
+    /// Where `v0` came from (`option`, `file`, `file_guess`,
+    /// `max_delta_v`).
+    pub v0_source: V0Source,
+    /// Whether `v0` is a guess (then `warnings` says so).
+    pub v0_guessed: bool,
     /// `tc/tm`.
     pub centroid_ratio: f64,
+    /// The record's restitution `e` (0 without rebound).
+    pub restitution: f64,
+    /// What the user should know (a guessed `v0`, a fit that did not
+    /// converge).
+    pub warnings: Vec<String>,
     /// The record's RTTF per clearance (the core's, as `evaluate`).
     pub recorded: RecordedRttf,
     /// The fits.
@@ -110,9 +129,16 @@ pub fn fit_file(
     let mut fits = Vec::new();
     let mut reports = Vec::new();
     let mut not_fitted = Vec::new();
+    let mut warnings: Vec<String> = crate::fit::v0_warning(file, &record).into_iter().collect();
     for &kind in kinds {
         match fit(&record, kind) {
             Ok(f) => {
+                if !f.converged {
+                    warnings.push(format!(
+                        "{}: {kind}: the least squares did not converge; the best point found is reported",
+                        file.display()
+                    ));
+                }
                 reports.push(FitReport {
                     model: kind.name(),
                     method: f.method,
@@ -124,6 +150,14 @@ pub fn fit_file(
                     rms_sled_m: f.rms_sled_m,
                     centroid_ratio: f.model.centroid_ratio(),
                     restitution: f.model.restitution(),
+                    standard_errors: f
+                        .standard_errors
+                        .iter()
+                        .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
+                        .collect(),
+                    evaluations: f.evaluations,
+                    converged: f.converged,
+                    rating: f.rating,
                     clearances: recorded
                         .iter()
                         .map(|&(c, rec)| {
@@ -147,7 +181,11 @@ pub fn fit_file(
             v0_mps: record.v0,
             dynamic_crush_m: record.crush,
             t_dynamic_crush_s: record.tm,
+            v0_source: record.v0_source,
+            v0_guessed: record.v0_source.is_guess(),
             centroid_ratio: record.centroid_ratio(),
+            restitution: record.restitution,
+            warnings,
             recorded,
             fits: reports,
             not_fitted,
@@ -224,6 +262,9 @@ pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
             .and_then(|read| fit_file(file, &read, &options, kinds));
         match result {
             Ok(f) => {
+                for w in &f.report.warnings {
+                    eprintln!("rttf-sim: warning: {w}");
+                }
                 match args.format {
                     OutputFormat::Json => println!("{}", serde_json::to_string(&f.report)?),
                     OutputFormat::Text | OutputFormat::Csv => {
@@ -318,14 +359,83 @@ pub fn run(args: &FitArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     }
 }
 
+/// One parameter's value in the text table (`z 0.2835`, `f 2.840 Hz`).
+fn parameter_text(k: &str, v: f64) -> String {
+    match k {
+        "damping_ratio" => format!("z {v:.4}"),
+        "frequency_hz" => format!("f {v:.3} Hz"),
+        "omega_rad_s" => format!("w {v:.2} rad/s"),
+        "level_mps2" => format!("A {:.1} g", v / rttf_core::units::G0),
+        "d0_mps2" => format!("d0 {:.1} g", v / rttf_core::units::G0),
+        "d1_mps2" => format!("d1 {:.1} g", v / rttf_core::units::G0),
+        "ratio" => format!("r {v:.3}"),
+        "delta_v_mps" => format!("dv {v:.2} m/s"),
+        "duration_s" => format!("T {:.2} ms", v * 1e3),
+        "k1_n_per_m" => format!("k1/m {v:.1} 1/s^2"),
+        "k2_n_per_m" => format!("k2/m {v:.1} 1/s^2"),
+        "damper_n_s_per_m" => format!("c/m {v:.3} 1/s"),
+        _ => format!("{k} {}", crate::quantity::readable(v)),
+    }
+}
+
+/// A standard error in the parameter's text unit (`0.0012`, `0.004 Hz`;
+/// `k1/m -` where there is none).
+fn error_text(k: &str, v: Option<f64>) -> String {
+    let t = parameter_text(k, v.unwrap_or(0.0));
+    match (t.split_once(' '), v) {
+        // Keep the unit, drop the symbol: "f 0.004 Hz" -> "0.004 Hz".
+        (Some((_, rest)), Some(_)) => rest.to_string(),
+        (Some((symbol, _)), None) => format!("{symbol} -"),
+        (None, _) => t,
+    }
+}
+
+/// The text table's order of parameters (JSON objects are sorted by key).
+const TEXT_ORDER: [&str; 12] = [
+    "omega_rad_s",
+    "level_mps2",
+    "d0_mps2",
+    "d1_mps2",
+    "ratio",
+    "damping_ratio",
+    "frequency_hz",
+    "delta_v_mps",
+    "duration_s",
+    "k1_n_per_m",
+    "k2_n_per_m",
+    "damper_n_s_per_m",
+];
+
+/// A parameter map's entries in [`TEXT_ORDER`] (`v0_mps` and the fitted
+/// standard solid's unit `mass_kg` left out).
+fn in_text_order(
+    map: &serde_json::Map<String, serde_json::Value>,
+) -> impl Iterator<Item = (&'static str, Option<f64>)> + '_ {
+    TEXT_ORDER
+        .iter()
+        .filter_map(move |&k| map.get(k).map(|v| (k, v.as_f64())))
+}
+
+/// `0.62 (Z 0.55, P 0.90, M 0.41, S 0.60)`, or `-`.
+fn rating_text(r: Option<&Rating>) -> String {
+    r.map_or("-".into(), |r| {
+        format!(
+            "{:.3} {} (Z {:.3}, P {:.3}, M {:.3}, S {:.3})",
+            r.overall, r.grade, r.corridor, r.phase, r.magnitude, r.slope
+        )
+    })
+}
+
 fn print_text(r: &FileFit) {
     println!(
-        "{}: v0 {:.2} m/s, C {:.1} mm, tm {:.2} ms, tc/tm {:.3}",
+        "{}: v0 {:.2} m/s{}, C {:.1} mm, tm {:.2} ms, tc/tm {:.3}, e {:.3}",
         r.file,
         r.v0_mps,
+        if r.v0_guessed { " (guessed)" } else { "" },
         r.dynamic_crush_m * 1e3,
         r.t_dynamic_crush_s * 1e3,
-        r.centroid_ratio
+        r.centroid_ratio,
+        r.restitution
     );
     for (c, rttf) in &r.recorded {
         println!(
@@ -339,25 +449,8 @@ fn print_text(r: &FileFit) {
         "model", "parameters", "RMS dv", "RMS s"
     );
     for f in &r.fits {
-        let params: Vec<String> = f
-            .parameters
-            .iter()
-            .filter(|(k, _)| k.as_str() != "v0_mps")
-            .map(|(k, v)| {
-                let v = v.as_f64().unwrap_or(f64::NAN);
-                match k.as_str() {
-                    "damping_ratio" => format!("z {v:.4}"),
-                    "frequency_hz" => format!("f {v:.3} Hz"),
-                    "omega_rad_s" => format!("w {v:.2} rad/s"),
-                    "level_mps2" => format!("A {:.1} g", v / rttf_core::units::G0),
-                    "d0_mps2" => format!("d0 {:.1} g", v / rttf_core::units::G0),
-                    "d1_mps2" => format!("d1 {:.1} g", v / rttf_core::units::G0),
-                    "ratio" => format!("r {v:.3}"),
-                    "delta_v_mps" => format!("dv {v:.2} m/s"),
-                    "duration_s" => format!("T {:.2} ms", v * 1e3),
-                    _ => format!("{k} {}", crate::quantity::readable(v)),
-                }
-            })
+        let params: Vec<String> = in_text_order(&f.parameters)
+            .map(|(k, v)| parameter_text(k, v.unwrap_or(f64::NAN)))
             .collect();
         let rttf: Vec<String> = f
             .clearances
@@ -379,6 +472,17 @@ fn print_text(r: &FileFit) {
         if f.method.starts_with("least squares (") || f.method.contains("outside") {
             println!("  {:<15} ({})", "", f.method);
         }
+        let errors: Vec<String> = in_text_order(&f.standard_errors)
+            .map(|(k, v)| error_text(k, v))
+            .collect();
+        println!(
+            "  {:<15} +/- {}; e {}; ISO 18571 pulse {}, dv {}",
+            "",
+            errors.join(", "),
+            f.restitution.map_or("-".into(), |e| format!("{e:.3}")),
+            rating_text(f.rating.pulse.as_ref()),
+            rating_text(f.rating.delta_v.as_ref())
+        );
     }
     for why in &r.not_fitted {
         println!("  not fitted: {why}");

@@ -86,6 +86,13 @@ pub struct SensitivityReport {
     pub file: Option<String>,
     /// The model.
     pub model: &'static str,
+    /// Where the file's `v0` came from (`option`, `file`, `file_guess`,
+    /// `max_delta_v`); `option` without a file.
+    pub v0_source: crate::evaluate::V0Source,
+    /// Whether `v0` is a guess (then `warnings` says so).
+    pub v0_guessed: bool,
+    /// What the user should know (a guessed `v0`).
+    pub warnings: Vec<String>,
     /// Per clearance.
     pub tables: Vec<Table>,
 }
@@ -328,9 +335,16 @@ impl SensitivityCli {
 /// Runs `sensitivity`.
 pub fn run(args: &SensitivityArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> {
     let options = plan.options.clone();
+    let mut v0_source = crate::evaluate::V0Source::Option;
+    let mut warnings = Vec::new();
     let (kind, params, file) = match (&args.file, args.params) {
         (Some(file), None) => {
             let (r, _) = crate::fit::read_record(file, &plan.read, &options)?;
+            v0_source = r.v0_source;
+            if let Some(w) = crate::fit::v0_warning(file, &r) {
+                eprintln!("rttf-sim: warning: {w}");
+                warnings.push(w);
+            }
             let p = Params::SpeedCrushTm(r.v0, r.crush, r.tm);
             let kind = args.model.unwrap_or_else(|| {
                 if Kelvin::from_barrier_test(r.v0, r.crush, r.tm).is_ok() {
@@ -364,6 +378,9 @@ pub fn run(args: &SensitivityArgs, plan: &EvalPlan) -> anyhow::Result<ExitCode> 
     let report = SensitivityReport {
         file,
         model: kind.name(),
+        v0_source,
+        v0_guessed: v0_source.is_guess(),
+        warnings,
         tables,
     };
     match args.format {

@@ -528,3 +528,19 @@ fn print_text(r: &V2vReport) {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_front_whose_barrier_restitution_strays_is_warned_about() {
+        // Issue 19: a dv-only Camry front rebounds at 0.95 against its
+        // record's 0.158.
+        let w = restitution_warning(1, 0.95, 0.158).unwrap();
+        assert!(w.contains("e 0.950") && w.contains("0.158"), "{w}");
+        assert!(restitution_warning(2, 0.20, 0.158).is_none());
+        assert!(restitution_warning(2, 0.158 + 0.049, 0.158).is_none());
+        assert!(restitution_warning(2, 0.158 + 0.051, 0.158).is_some());
+    }
+}

@@ -1,5 +1,6 @@
 //! The fit's page (`fit --html`): per file, the record's v0, c, tm and RTTF,
-//! each model's parameters, RMS errors to tm and RTTF beside the record's,
+//! each model's parameters with their standard errors, RMS errors to tm,
+//! ISO/TS 18571 ratings and RTTF beside the record's,
 //! and the record with every fit (dv; occupant travel with the clearances).
 
 use std::fmt::Write as _;
@@ -17,19 +18,25 @@ const FIT_CLASS: [&str; 9] = ["s0", "s1", "s2", "s3", "s4", "s5", "ref", "ref2",
 fn section(n: usize, f: &Fitted) -> String {
     let r = &f.report;
     let mut s = format!(
-        "<section class=\"test\" id=\"fit-{n}\"><details open><summary><h2>{}</h2></summary><p>v0 {} m/s, dynamic crush c {} mm at tm {} ms, tc/tm {}; the record's RTTF: {}.</p>",
+        "<section class=\"test\" id=\"fit-{n}\"><details open><summary><h2>{}</h2></summary><p>v0 {} m/s{}, dynamic crush c {} mm at tm {} ms, tc/tm {}, e {}; the record's RTTF: {}.</p>",
         esc(&format!("{n}. {}", r.file)),
         Q::Speed.text(r.v0_mps),
+        if r.v0_guessed {
+            " (guessed: give the test's --v0)"
+        } else {
+            ""
+        },
         Q::Length.text(r.dynamic_crush_m),
         Q::Time.text(r.t_dynamic_crush_s),
         Q::Ratio.text(r.centroid_ratio),
+        Q::Ratio.text(r.restitution),
         r.recorded
             .iter()
             .map(|(c, t)| format!("{} ms at {} mm", opt(Q::Time, *t), Q::Length.text(*c)))
             .collect::<Vec<_>>()
             .join(", ")
     );
-    s.push_str("<table><tr><th>model</th><th>method</th><th>parameters</th><th class=\"n\">RMS dv to tm (m/s)</th><th class=\"n\">RMS travel to tm (mm)</th><th class=\"n\">tc/tm</th><th class=\"n\">e</th>");
+    s.push_str("<table><tr><th>model</th><th>method</th><th>parameters</th><th class=\"n\">RMS dv to tm (m/s)</th><th class=\"n\">RMS travel to tm (mm)</th><th class=\"n\">tc/tm</th><th class=\"n\">e</th><th class=\"n\">ISO 18571 pulse</th><th class=\"n\">ISO 18571 dv</th>");
     for (c, _) in &r.recorded {
         let _ = write!(
             s,
@@ -42,22 +49,35 @@ fn section(n: usize, f: &Fitted) -> String {
         let params = fit
             .parameters
             .iter()
-            .map(|(k, v)| match v.as_f64() {
-                Some(x) => format!("{k} = {x:.5}"),
-                None => format!("{k} = {v}"),
+            .map(|(k, v)| {
+                let se = fit
+                    .standard_errors
+                    .get(k)
+                    .and_then(serde_json::Value::as_f64)
+                    .map_or(String::new(), |e| format!(" ± {e:.3e}"));
+                match v.as_f64() {
+                    Some(x) => format!("{k} = {x:.5}{se}"),
+                    None => format!("{k} = {v}"),
+                }
             })
             .collect::<Vec<_>>()
             .join(", ");
         let _ = write!(
             s,
-            "<tr><td>{}</td><td>{}</td><td class=\"w\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>",
+            "<tr><td>{}</td><td>{}</td><td class=\"w\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>",
             fit.model,
             fit.method,
             esc(&params),
             Q::Speed.text(fit.rms_delta_v_mps),
             Q::Length.text(fit.rms_sled_m),
             opt(Q::Ratio, fit.centroid_ratio),
-            opt(Q::Ratio, fit.restitution)
+            opt(Q::Ratio, fit.restitution),
+            fit.rating
+                .pulse
+                .map_or("-".into(), |r| format!("{:.3} {}", r.overall, r.grade)),
+            fit.rating
+                .delta_v
+                .map_or("-".into(), |r| format!("{:.3} {}", r.overall, r.grade))
         );
         for c in &fit.clearances {
             let _ = write!(

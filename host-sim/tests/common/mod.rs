@@ -68,11 +68,15 @@ pub fn window_plugin(dir: &Path) -> PathBuf {
     )
 }
 
-/// The shared recorded-data folder (beside the repository), or `None`
-/// (after saying why) when it is absent; panics then if
+/// The shared recorded-data folder (beside the repository, or where
+/// `RTTF_RECORDED_DIR` says: a checkout elsewhere), or `None` (after
+/// saying why) when it is absent; panics then if
 /// `RTTF_REQUIRE_SHARED_DATA` is set (CI sets it).
 pub fn recorded(test: &str) -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/recorded");
+    let dir = std::env::var_os("RTTF_RECORDED_DIR").map_or_else(
+        || Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/recorded"),
+        PathBuf::from,
+    );
     if dir.join("nhtsa-10146-camry-2018-ncap/v10146.EV5").exists() {
         return Some(dir);
     }
