@@ -446,18 +446,17 @@ pub fn fit(r: &Record, kind: ModelKind) -> Result<Fit, FitError> {
         ModelKind::StandardSolid => {
             let shape = Shape {
                 names: &["k1_n_per_m", "k2_n_per_m", "damper_n_s_per_m"],
-                coords: &[Coordinate::Log, Coordinate::Log, Coordinate::Log],
+                coords: &[Coordinate::Square, Coordinate::Log, Coordinate::Log],
                 build: &solid,
                 restitution: rebounds,
             };
             // Starts near Kelvin fronts (k2 -> inf at fixed c is Kelvin):
-            // k1 = wn^2, c = 2 z wn, a stiff and a soft Maxwell spring.
+            // k1 = wn^2, c = 2 z wn, a stiff Maxwell spring; k1 may go to 0
+            // (the Maxwell model).
             let wn = 2.0 * std::f64::consts::PI * f_start;
             let mut starts = Vec::new();
             for z in [kelvin_damping_for_restitution(r.restitution.max(1e-3)), 0.3] {
-                for k2 in [3.0, 0.5] {
-                    starts.push(vec![wn * wn, k2 * wn * wn, 2.0 * z * wn]);
-                }
+                starts.push(vec![wn * wn, 3.0 * wn * wn, 2.0 * z * wn]);
             }
             let method = if rebounds {
                 "least squares on dv to tm and e (per kg)"

@@ -30,6 +30,9 @@ pub enum Coordinate {
     Linear,
     /// A positive parameter: the solver moves `ln x`.
     Log,
+    /// A parameter `x >= 0` that may sit at 0 (a standard solid's `k1`):
+    /// the solver moves `p`, `x = p^2`.
+    Square,
     /// A parameter in `(0, hi)`: the solver moves `p`, `x = hi / (1 + exp(-p))`.
     Logistic {
         /// The upper bound (exclusive).
@@ -43,6 +46,7 @@ impl Coordinate {
         match self {
             Self::Linear => p,
             Self::Log => p.exp(),
+            Self::Square => p * p,
             Self::Logistic { hi } => hi / (1.0 + (-p).exp()),
         }
     }
@@ -52,6 +56,7 @@ impl Coordinate {
         match self {
             Self::Linear => x,
             Self::Log => x.max(1e-300).ln(),
+            Self::Square => x.max(0.0).sqrt(),
             Self::Logistic { hi } => {
                 let u = (x / hi).clamp(1e-9, 1.0 - 1e-9);
                 (u / (1.0 - u)).ln()
@@ -64,6 +69,7 @@ impl Coordinate {
         match self {
             Self::Linear => 1.0,
             Self::Log => p.exp(),
+            Self::Square => 2.0 * p,
             Self::Logistic { hi } => {
                 let u = 1.0 / (1.0 + (-p).exp());
                 hi * u * (1.0 - u)
@@ -100,6 +106,11 @@ pub struct Solution {
 const REFUSED: f64 = 1e6;
 /// Central-difference step in the coordinates.
 const STEP: f64 = 1e-6;
+/// MINPACK's `ftol` and `xtol` (`lmder1`'s `sqrt(eps)`): the relative
+/// reduction of the sum of squares, and of the step, below which the
+/// solver stops. The crate's default (`30 eps`) asks more digits than a
+/// central-difference Jacobian (about `1e-10` relative) can give.
+const TOLERANCE: f64 = 1.490_116_119_384_765_6e-8;
 
 struct Problem<'a, 'b> {
     f: &'b Residuals<'a>,
@@ -162,9 +173,9 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
 }
 
 /// Minimises `|f(x)|^2` from each of `starts` (natural parameters, one
-/// [`Coordinate`] each) by Levenberg–Marquardt with the crate's default
-/// tolerances (MINPACK's, `1e-8` scaled by machine precision) and at most
-/// `100 (n + 1)` evaluations a start; returns the best solution found, or
+/// [`Coordinate`] each) by Levenberg–Marquardt with MINPACK's tolerances
+/// (`ftol = xtol = sqrt(eps)`, `gtol = 30 eps`) and at most `100 (n + 1)`
+/// residual evaluations a start (the Jacobian's not counted); returns the best solution found, or
 /// `None` when no start gave a residual vector the model accepts.
 pub fn solve(f: &Residuals<'_>, coords: &[Coordinate], starts: &[Vec<f64>]) -> Option<Solution> {
     let m = starts.iter().find_map(|s| f(s)).map(|r| r.len())?;
@@ -181,7 +192,10 @@ pub fn solve(f: &Residuals<'_>, coords: &[Coordinate], starts: &[Vec<f64>]) -> O
             m,
             evaluations: std::cell::Cell::new(0),
         };
-        let (problem, report) = LevenbergMarquardt::new().minimize(problem);
+        let (problem, report) = LevenbergMarquardt::new()
+            .with_ftol(TOLERANCE)
+            .with_xtol(TOLERANCE)
+            .minimize(problem);
         evaluations += problem.evaluations.get();
         let r = problem.eval(&problem.p);
         let ssr = r.norm_squared();
@@ -231,15 +245,20 @@ pub fn standard_errors_at(f: &Residuals<'_>, coords: &[Coordinate], x: &[f64]) -
 
 /// `sqrt(diag(sigma^2 (J^T J)^-1))` in the natural parameters (module
 /// docs). A parameter the residuals do not depend on there (its Jacobian
-/// column below `1e-9` of the largest: a parameter run to a bound, such as
-/// a standard solid's `k1 -> 0`) has none, and the others are taken with
-/// it held.
+/// column below `1e-9` of the largest), or one at its bound (a
+/// [`Coordinate::Square`] below `1e-9` of the largest parameter: a standard
+/// solid's `k1` run to 0) has none, and the others are taken with it held.
 fn standard_errors(problem: &Problem<'_, '_>, ssr: f64) -> Vec<Option<f64>> {
     let n = problem.coords.len();
     let j = problem.jacobian_at(&problem.p);
     let norms: Vec<f64> = j.column_iter().map(|c| c.norm()).collect();
     let largest = norms.iter().copied().fold(0.0, f64::max);
-    let free: Vec<usize> = (0..n).filter(|&k| norms[k] > 1e-9 * largest).collect();
+    let x = problem.natural(&problem.p);
+    let scale = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let at_bound = |k: usize| problem.coords[k] == Coordinate::Square && x[k] <= 1e-9 * scale;
+    let free: Vec<usize> = (0..n)
+        .filter(|&k| norms[k] > 1e-9 * largest && !at_bound(k))
+        .collect();
     let mut out = vec![None; n];
     if problem.m <= free.len() || free.is_empty() {
         return out;
@@ -302,13 +321,9 @@ mod tests {
             (sigma2 * jtj[1][1] / det).sqrt(),
             (sigma2 * jtj[0][0] / det).sqrt(),
         ];
-        for k in 0..2 {
+        for (k, want) in se.iter().enumerate() {
             let got = s.standard_errors[k].unwrap();
-            assert!(
-                (got - se[k]).abs() < 1e-3 * se[k],
-                "{k}: {got} vs {}",
-                se[k]
-            );
+            assert!((got - want).abs() < 1e-3 * want, "{k}: {got} vs {want}");
         }
     }
 

@@ -4,6 +4,7 @@
 //! against an independent value: docs/method.md's check values, the models'
 //! closed forms (written out here), or a hand calculation.
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use predicates::prelude::*;
@@ -803,18 +804,18 @@ fn scale_gives_method_md_weight_and_speed_scaling_of_a_linear_pulse() {
     // A record without an impact speed: scale guesses it, says so, and
     // records it; the next read does not take it as the file's own.
     let bare = dir.path().join("bare.csv");
-    let rows: String = (0..=1200)
-        .map(|k| {
-            let t = f64::from(k) * 1e-4;
-            let a = if t < 0.1 {
-                -(std::f64::consts::PI * t / 0.1).sin() * 15.0 * std::f64::consts::PI / 0.2
-            } else {
-                0.0
-            };
-            format!("{t},{}\n", a / 9.80665)
-        })
-        .collect();
-    std::fs::write(&bare, format!("time_s,accel_g\n{rows}")).unwrap();
+    let mut rows = String::from("time_s,accel_g\n");
+    for k in 0..=1200 {
+        // A 15 m/s halfsine of 100 ms, in g (SAE J211: negative).
+        let t = f64::from(k) * 1e-4;
+        let a = if t < 0.1 {
+            -(std::f64::consts::PI * t / 0.1).sin() * 15.0 * std::f64::consts::PI / 0.2
+        } else {
+            0.0
+        };
+        writeln!(rows, "{t},{}", a / 9.80665).unwrap();
+    }
+    std::fs::write(&bare, rows).unwrap();
     let guessed = dir.path().join("guessed.csv");
     sim()
         .args(["scale", s(&bare), "--mass-ratio", "2", "-o", s(&guessed)])

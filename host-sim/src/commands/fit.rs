@@ -445,7 +445,7 @@ fn print_text(r: &FileFit) {
         );
     }
     println!(
-        "  {:<15} {:<44} {:>9} {:>8}  RTTF per clearance (fit - record)",
+        "  {:<15} {:<48} {:>9} {:>8}  RTTF per clearance (fit - record)",
         "model", "parameters", "RMS dv", "RMS s"
     );
     for f in &r.fits {
@@ -456,13 +456,17 @@ fn print_text(r: &FileFit) {
             .clearances
             .iter()
             .map(|c| match (c.rttf_s, c.error_s) {
-                (Some(t), Some(e)) => format!("{:.2} ms ({:+.2})", t * 1e3, e * 1e3),
+                (Some(t), Some(e)) => {
+                    // Rounded first, so that a tiny negative error prints +0.00.
+                    let e = (e * 1e5).round() / 100.0 + 0.0;
+                    format!("{:.2} ms ({e:+.2})", t * 1e3)
+                }
                 (Some(t), None) => format!("{:.2} ms", t * 1e3),
                 _ => "-".into(),
             })
             .collect();
         println!(
-            "  {:<15} {:<44} {:>5.3} m/s {:>5.1} mm  {}",
+            "  {:<15} {:<48} {:>5.3} m/s {:>5.1} mm  {}",
             f.model,
             params.join(", "),
             f.rms_delta_v_mps,
