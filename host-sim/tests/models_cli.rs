@@ -613,6 +613,13 @@ fn fit_on_the_real_camry_and_neon() {
         .success();
     let stdout = String::from_utf8_lossy(&text.get_output().stdout).to_string();
     assert!(stdout.contains("m/s (guessed)"), "{stdout}");
+    // sensitivity follows the same rule.
+    let r = &json(&["sensitivity", s(&neon)])[0];
+    assert_eq!(r["v0_guessed"], true, "{r}");
+    assert_eq!(r["v0_source"], "max_delta_v", "{r}");
+    let r = &json(&["sensitivity", s(&neon), "--v0", "56.5km/h"])[0];
+    assert_eq!(r["v0_guessed"], false, "{r}");
+    assert_eq!(r["v0_source"], "option", "{r}");
 }
 
 /// The `sensitivity --format json` table's derivative of `parameter`, s per

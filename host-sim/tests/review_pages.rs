@@ -38,7 +38,7 @@ fn fit_page_holds_each_fit() {
     let html = std::fs::read_to_string(&page).unwrap();
     self_contained(&html);
     let fits = json["fits"].as_array().unwrap();
-    assert_eq!(fits.len(), 9);
+    assert_eq!(fits.len(), 10);
     for f in fits {
         let model = f["model"].as_str().unwrap();
         assert!(html.contains(&format!("<td>{model}</td>")), "{model}");
@@ -51,6 +51,16 @@ fn fit_page_holds_each_fit() {
         }
         let rttf = Quantity::Time.text(f["clearances"][0]["rttf_s"].as_f64().unwrap());
         assert!(html.contains(&format!(">{rttf}<")), "{model} RTTF {rttf}");
+        // The ISO/TS 18571 ratings, pulse and dv, as the JSON has them.
+        for curve in ["pulse", "delta_v"] {
+            let g = &f["rating"][curve];
+            let text = format!(
+                ">{:.3} {}<",
+                g["overall"].as_f64().unwrap(),
+                g["grade"].as_str().unwrap()
+            );
+            assert!(html.contains(&text), "{model} {curve} {text}");
+        }
     }
     assert_eq!(html.matches("<svg").count(), 2);
 }
@@ -91,6 +101,7 @@ fn v2v_page_holds_both_vehicles() {
             ("delta_v_mps", Quantity::Speed),
             ("peak_decel_mps2", Quantity::Accel),
             ("crush_m", Quantity::Length),
+            ("barrier_restitution", Quantity::Ratio),
         ] {
             let text = q.text(v[key].as_f64().unwrap());
             assert!(html.contains(&format!(">{text}<")), "{key} {text}");

@@ -185,4 +185,19 @@ fn v2v_fronts_from_real_tests_rebound_as_their_records() {
         let dv = r["vehicles"][i]["delta_v_mps"].as_f64().unwrap();
         assert!((dv - measured).abs() < 0.1 * measured, "{i}: {dv}");
     }
+    // The Neon TSV has no impact speed: without --vehicle2-v0 the front is
+    // identified from a guessed v0, and v2v says so.
+    let out = sim()
+        .args(["v2v", "--mass1", "2873kg", "--mass2", "1378kg"])
+        .args(["--closing-speed", "97km/h", "--vehicle1-from"])
+        .arg(&camry)
+        .arg("--vehicle2-from")
+        .arg(&neon)
+        .assert()
+        .success();
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    assert!(
+        stderr.contains("warning: --vehicle2-from") && stderr.contains("largest velocity change"),
+        "{stderr}"
+    );
 }

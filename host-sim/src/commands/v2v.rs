@@ -83,6 +83,9 @@ pub struct VehicleReport {
     pub damping_ratio: f64,
     /// Front natural frequency, Hz.
     pub frequency_hz: f64,
+    /// The front's restitution against a rigid barrier (its Kelvin
+    /// element's `e`), to hold beside its barrier test's.
+    pub barrier_restitution: Option<f64>,
     /// Velocity change, m/s.
     pub delta_v_mps: f64,
     /// Peak deceleration, m/s^2.
@@ -404,6 +407,7 @@ pub fn solve(args: &V2vArgs) -> anyhow::Result<(V2vReport, [V2vPulse; 2])> {
             mass_kg: v.mass_kg,
             damping_ratio: k.damping_ratio(),
             frequency_hz: k.frequency_hz(),
+            barrier_restitution: k.restitution(),
             delta_v_mps: v.delta_v_mps,
             peak_decel_mps2: v.peak_decel_mps2,
             t_peak_s: v.t_peak_s,

@@ -1,5 +1,6 @@
 //! The vehicle-to-vehicle page (`v2v --html`): the crash (masses, closing
-//! speed, restitution, separation), each vehicle's front, velocity change,
+//! speed, restitution, separation), each vehicle's front (with its barrier
+//! restitution), velocity change,
 //! peak, crush and RTTF per clearance, and both pulses, dv and occupant
 //! travel with the clearances and each vehicle's RTTF.
 
@@ -39,7 +40,7 @@ pub fn page(report: &V2vReport, pulses: &[V2vPulse; 2], inflation_s: f64, comman
             q.text(x)
         );
     }
-    s.push_str("</table><h3>Each vehicle</h3><table><tr><th>vehicle</th><th class=\"n\">mass (kg)</th><th class=\"n\">damping ratio</th><th class=\"n\">frequency (Hz)</th><th class=\"n\">dv (m/s)</th><th class=\"n\">peak deceleration (g)</th><th class=\"n\">at (ms)</th><th class=\"n\">crush (mm)</th><th class=\"n\">crush share</th><th class=\"n\">energy (kJ)</th><th class=\"n\">EBS (m/s)</th><th>RTTF per clearance (ms)</th></tr>");
+    s.push_str("</table><h3>Each vehicle</h3><table><tr><th>vehicle</th><th class=\"n\">mass (kg)</th><th class=\"n\">damping ratio</th><th class=\"n\">frequency (Hz)</th><th class=\"n\">barrier e</th><th class=\"n\">dv (m/s)</th><th class=\"n\">peak deceleration (g)</th><th class=\"n\">at (ms)</th><th class=\"n\">crush (mm)</th><th class=\"n\">crush share</th><th class=\"n\">energy (kJ)</th><th class=\"n\">EBS (m/s)</th><th>RTTF per clearance (ms)</th></tr>");
     for (i, x) in v.iter().enumerate() {
         let rttf = x
             .clearances
@@ -56,11 +57,12 @@ pub fn page(report: &V2vReport, pulses: &[V2vPulse; 2], inflation_s: f64, comman
             .join("; ");
         let _ = write!(
             s,
-            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{:.1}</td><td class=\"n\">{}</td><td>{rttf}</td></tr>",
+            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{:.1}</td><td class=\"n\">{}</td><td>{rttf}</td></tr>",
             i + 1,
             Q::Count.text(x.mass_kg),
             Q::Ratio.text(x.damping_ratio),
             Q::Ratio.text(x.frequency_hz),
+            opt(Q::Ratio, x.barrier_restitution),
             Q::Speed.text(x.delta_v_mps),
             Q::Accel.text(x.peak_decel_mps2),
             Q::Time.text(x.t_peak_s),
