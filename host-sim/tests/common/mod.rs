@@ -89,9 +89,9 @@ pub fn window_plugin(dir: &Path) -> PathBuf {
     )
 }
 
-/// The shared recorded-data folder (beside the repository, or the folder
-/// `RTTF_RECORDED_DIR` names, for a checkout that is not beside it), or
-/// `None` (after saying why) when it is absent; panics then if
+/// The shared recorded-data folder (beside the repository, or where
+/// `RTTF_RECORDED_DIR` says: a checkout elsewhere), or `None` (after
+/// saying why) when it is absent; panics then if
 /// `RTTF_REQUIRE_SHARED_DATA` is set (CI sets it).
 pub fn recorded(test: &str) -> Option<PathBuf> {
     let dir = std::env::var_os("RTTF_RECORDED_DIR").map_or_else(
