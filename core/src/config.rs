@@ -4,6 +4,7 @@
 //! which never fail; [`crate::Evaluator::new`] validates it and returns a
 //! [`ConfigError`] naming the first field that is out of range.
 
+use crate::occupant::{OccupantError, Restraint};
 use crate::units::G0_F32;
 
 /// Lowest accepted sample rate, Hz.
@@ -93,11 +94,20 @@ pub enum ConfigError {
     EventTiming = 7,
     /// Fire gate (velocity change) not finite or negative.
     FireGate = 8,
+    /// Restraint slack NaN, negative, or finite above
+    /// [`crate::occupant::MAX_SLACK_M`].
+    RestraintSlack = 9,
+    /// Restraint natural frequency not finite or outside
+    /// [`crate::occupant::MIN_FREQUENCY_HZ`] to
+    /// [`crate::occupant::MAX_FREQUENCY_HZ`].
+    RestraintFrequency = 10,
+    /// Restraint damping ratio not finite or outside `0..`[`crate::occupant::MAX_DAMPING`].
+    RestraintDamping = 11,
 }
 
 impl ConfigError {
     /// Every variant, in code order.
-    pub const ALL: [ConfigError; 9] = [
+    pub const ALL: [ConfigError; 12] = [
         ConfigError::SamplePeriod,
         ConfigError::Clearance,
         ConfigError::TooManyClearances,
@@ -107,9 +117,12 @@ impl ConfigError {
         ConfigError::EventThreshold,
         ConfigError::EventTiming,
         ConfigError::FireGate,
+        ConfigError::RestraintSlack,
+        ConfigError::RestraintFrequency,
+        ConfigError::RestraintDamping,
     ];
 
-    /// The error's stable code (its explicit discriminant, 0 to 8): what
+    /// The error's stable code (its explicit discriminant, 0 to 11): what
     /// the replay link and the C interface carry. Codes are never reused
     /// or renumbered; a new variant takes the next code.
     pub const fn code(self) -> u8 {
@@ -144,6 +157,9 @@ impl ConfigError {
                 "debounce must be 0 to 0.5 s, end-quiet time and maximum event length 0 to 60 s, in order"
             }
             ConfigError::FireGate => "fire gate velocity change must be finite and non-negative",
+            ConfigError::RestraintSlack => OccupantError::Slack.message(),
+            ConfigError::RestraintFrequency => OccupantError::Frequency.message(),
+            ConfigError::RestraintDamping => OccupantError::Damping.message(),
         }
     }
 }
@@ -156,12 +172,27 @@ impl core::fmt::Display for ConfigError {
 
 impl core::error::Error for ConfigError {}
 
+impl From<OccupantError> for ConfigError {
+    /// The configuration field an occupant's error names.
+    fn from(e: OccupantError) -> Self {
+        match e {
+            OccupantError::Slack => ConfigError::RestraintSlack,
+            OccupantError::Frequency => ConfigError::RestraintFrequency,
+            OccupantError::Damping => ConfigError::RestraintDamping,
+            OccupantError::SamplePeriod => ConfigError::SamplePeriod,
+            OccupantError::Clearance => ConfigError::Clearance,
+            OccupantError::ImpactSpeed => ConfigError::ImpactSpeed,
+        }
+    }
+}
+
 /// Evaluator configuration for up to `N` clearances.
 ///
 /// Defaults: SAE J211 signs, samples in g, one clearance of 127 mm, 30 ms
 /// inflation, no full scale, no impact speed, time zero at the first sample,
 /// event threshold 3 g for 1 ms, event end after 20 ms below it or 300 ms in
-/// all, fire gate [`DEFAULT_FIRE_GATE_MPS`].
+/// all, fire gate [`DEFAULT_FIRE_GATE_MPS`], no restraint (the unbelted
+/// occupant in free flight).
 ///
 /// ```
 /// use rttf_core::{AccelUnit, Config, ConfigError, TimeOrigin};
@@ -211,6 +242,12 @@ pub struct Config<const N: usize> {
     /// before it flags: a pulse whose velocity change stays at or below it
     /// never flags.
     pub fire_gate_mps: f32,
+    /// The occupant's restraint: `None` for the unbelted occupant in free
+    /// flight (the classic criterion); `Some` for the belted occupant of
+    /// [`crate::occupant`], whose travel then gives the requirement (the
+    /// clearance times, RTTFs and reached masks the evaluator reports; the
+    /// free-flight figures are reported beside them: docs/core.md).
+    pub occupant: Option<Restraint>,
 }
 
 impl<const N: usize> Config<N> {
@@ -235,6 +272,7 @@ impl<const N: usize> Config<N> {
             end_quiet_s: 20.0e-3,
             max_event_s: 0.3,
             fire_gate_mps: DEFAULT_FIRE_GATE_MPS,
+            occupant: None,
         }
     }
 
@@ -294,6 +332,7 @@ impl<const N: usize> Config<N> {
             end_quiet_s,
             max_event_s,
             fire_gate_mps,
+            occupant,
         } = *self;
         let mut clearances_m = [0.0; M];
         for (d, s) in clearances_m.iter_mut().zip(self.clearances()) {
@@ -318,6 +357,7 @@ impl<const N: usize> Config<N> {
             end_quiet_s,
             max_event_s,
             fire_gate_mps,
+            occupant,
         }
     }
 
@@ -386,6 +426,13 @@ impl<const N: usize> Config<N> {
         self
     }
 
+    /// Sets the occupant's restraint (`None`: unbelted, free flight).
+    #[must_use]
+    pub fn with_occupant(mut self, occupant: Option<Restraint>) -> Self {
+        self.occupant = occupant;
+        self
+    }
+
     /// The clearances in use, m.
     pub fn clearances(&self) -> &[f32] {
         &self.clearances_m[..self.clearance_count.min(N)]
@@ -434,6 +481,12 @@ impl<const N: usize> Config<N> {
         }
         if !(self.fire_gate_mps.is_finite() && self.fire_gate_mps >= 0.0) {
             return Err(ConfigError::FireGate);
+        }
+        if let Some(r) = self.occupant {
+            // A `Restraint` is checked when it is built; checked again here
+            // (the one place the configuration is), so that every field of
+            // a configuration is validated by `validate`.
+            Restraint::new(r.slack_m(), r.frequency_hz(), r.damping())?;
         }
         Ok(())
     }

@@ -3,6 +3,7 @@
 use crate::config::{Config, ConfigError, TimeOrigin};
 use crate::faults::{FaultCounters, SampleFault};
 use crate::kinematics::{Kinematics, Segment};
+use crate::occupant::RestrainedOccupant;
 use crate::predictor::Projection;
 
 /// Sentinel for "no step yet" in step fields.
@@ -29,7 +30,9 @@ pub enum Phase {
 /// What one step changed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct StepOutcome {
-    /// Bit `i` set: clearance `i` was reached in this step (its RTTF became known).
+    /// Bit `i` set: clearance `i` was reached in this step (its RTTF became
+    /// known), by the configured occupant's travel (the belted one when a
+    /// restraint is configured, else free flight).
     pub reached: u8,
     /// Bit `i` set: the reference predictor raised fire-required for clearance `i`.
     pub fire_required: u8,
@@ -92,12 +95,21 @@ fn count_quiet(
 }
 
 /// Result for one clearance of the current (or latched) event.
+///
+/// The requirement (`t_clearance_s`, `rttf_s`, `known_step`, `margin_s`,
+/// `contact_velocity_mps`) is the configured occupant's: the belted
+/// occupant's travel when [`Config::occupant`] is set, else the unbelted
+/// occupant's free flight. The free-flight crossing is reported beside it
+/// (`free_flight_t_s`, equal to `t_clearance_s` without a restraint), and the
+/// reference predictor (`fire_required_step`) always projects free flight
+/// (docs/core.md, "The occupant").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ClearanceResult {
     /// The clearance, m.
     pub clearance_m: f32,
-    /// Time the travel reached the clearance, s from time zero, interpolated
-    /// inside the sample interval; `None` while not reached.
+    /// Time the configured occupant's travel reached the clearance, s from
+    /// time zero, solved inside the sample interval; `None` while not
+    /// reached.
     pub t_clearance_s: Option<f32>,
     /// Required time to fire, `t_clearance - inflation`, s from time zero
     /// (negative when the bag could not be in time even if fired at zero).
@@ -108,6 +120,16 @@ pub struct ClearanceResult {
     pub fire_required_step: Option<u32>,
     /// `rttf - t_fire`, s, once both are known; negative is late.
     pub margin_s: Option<f32>,
+    /// The occupant's velocity relative to the vehicle when it reached the
+    /// clearance, m/s (the speed it meets the deployed bag at); `None` while
+    /// not reached.
+    pub contact_velocity_mps: Option<f32>,
+    /// Time the unbelted occupant's free flight reached the clearance, s
+    /// from time zero; `None` while not reached. Without a restraint it is
+    /// `t_clearance_s`.
+    pub free_flight_t_s: Option<f32>,
+    /// Free flight's required time to fire, `free_flight_t_s - inflation`, s.
+    pub free_flight_rttf_s: Option<f32>,
 }
 
 /// Streaming RTTF evaluator for up to `N` clearances (`N` at most 8).
@@ -158,6 +180,15 @@ pub struct Evaluator<const N: usize> {
     fire_step: u32,
     events: u32,
     faults: FaultCounters,
+    /// Relative velocity at each free-flight crossing, m/s.
+    v_cross: [f32; N],
+    /// The belted occupant, streamed with the kinematics when a restraint
+    /// is configured: reset, stepped and held where they are.
+    occupant: Option<RestrainedOccupant<N>>,
+    /// Clearances the belted occupant has reached, as its mask was last seen.
+    belted_reached: u8,
+    /// Step at which each belted crossing became known.
+    belted_step: [u32; N],
 }
 
 /// Largest deceleration magnitude the evaluator integrates, m/s^2 (about
@@ -210,6 +241,15 @@ impl<const N: usize> Evaluator<N> {
         let mut clearances = [0.0; N];
         let n = config.clearance_count.min(N);
         clearances[..n].copy_from_slice(&config.clearances_m[..n]);
+        let occupant = match &config.occupant {
+            Some(r) => Some(RestrainedOccupant::new(
+                r,
+                t,
+                &clearances[..n],
+                config.impact_speed_mps,
+            )?),
+            None => None,
+        };
         let mut ev = Self {
             period: t,
             to_decel: config.deceleration_factor(),
@@ -241,6 +281,10 @@ impl<const N: usize> Evaluator<N> {
             fire_step: NO_STEP,
             events: 0,
             faults: FaultCounters::default(),
+            v_cross: [0.0; N],
+            occupant,
+            belted_reached: 0,
+            belted_step: [NO_STEP; N],
         };
         ev.reset();
         Ok(ev)
@@ -272,6 +316,11 @@ impl<const N: usize> Evaluator<N> {
         self.known_step = [NO_STEP; N];
         self.flag_step = [NO_STEP; N];
         self.fire_step = NO_STEP;
+        if let Some(o) = &mut self.occupant {
+            o.reset(0.0);
+        }
+        self.belted_reached = 0;
+        self.belted_step = [NO_STEP; N];
     }
 
     /// How [`Evaluator::step`] (and [`Evaluator::step_block`]) treats
@@ -395,8 +444,11 @@ impl<const N: usize> Evaluator<N> {
     pub fn step_block(&mut self, samples: &[f32]) -> StepOutcome {
         let mut out = StepOutcome::default();
         let mut rest = samples;
+        // The belted occupant is stepped sample by sample (`step`); the fast
+        // path is free flight's.
+        let fast = self.occupant.is_none();
         while let Some((&x, tail)) = rest.split_first() {
-            if self.phase == Phase::InEvent {
+            if fast && self.phase == Phase::InEvent {
                 let done = self.run_in_event(rest, &mut out);
                 rest = &rest[done.min(rest.len())..];
                 if done > 0 {
@@ -578,6 +630,9 @@ impl<const N: usize> Evaluator<N> {
         self.degraded = degraded;
         self.phase = phase;
         self.kin = Kinematics::at_rest(d);
+        if let Some(o) = &mut self.occupant {
+            o.reset(d);
+        }
     }
 
     #[cold]
@@ -624,9 +679,39 @@ impl<const N: usize> Evaluator<N> {
         if s >= self.next_clearance {
             self.record_crossings(seg.s_a, seg.dv_a, seg.d_a, d, s, step_a, out);
         }
+        if let Some(o) = &mut self.occupant {
+            // The same segment: `d` is conditioned, and over a gap (`n > 1`)
+            // it is the last deceleration, which `hold` holds.
+            if n == 1 {
+                o.step(d);
+            } else {
+                o.hold(n);
+            }
+            if o.reached_mask() != self.belted_reached {
+                self.record_belted(out);
+            }
+        }
         if self.flagged != self.all && self.kin.delta_v > self.gate {
             self.predict(d, out);
         }
+    }
+
+    /// Notes the belted crossings that became known in this step.
+    #[cold]
+    #[inline(never)]
+    fn record_belted(&mut self, out: &mut StepOutcome) {
+        let mask = self
+            .occupant
+            .as_ref()
+            .map_or(0, RestrainedOccupant::reached_mask);
+        let new = mask & !self.belted_reached;
+        for (i, step) in self.belted_step.iter_mut().enumerate() {
+            if new & (1 << i) != 0 {
+                *step = self.step;
+            }
+        }
+        self.belted_reached = mask;
+        out.reached |= new;
     }
 
     /// The reference predictor ([`crate::predictor`]), once the gate is open.
@@ -692,9 +777,12 @@ impl<const N: usize> Evaluator<N> {
                     seg.crossing(delta, s_b)
                 };
                 self.t_cross[i] = t_a + tau;
+                self.v_cross[i] = seg.rate_at(tau, (d_b - d_a) / h);
                 self.known_step[i] = self.step;
                 self.reached |= bit;
-                out.reached |= bit;
+                if self.occupant.is_none() {
+                    out.reached |= bit;
+                }
             }
         }
         self.next_clearance = self.lowest_pending(!self.reached & self.all);
@@ -789,19 +877,33 @@ impl<const N: usize> Evaluator<N> {
             return None;
         }
         let bit = 1u8 << i;
-        let t = (self.reached & bit != 0).then_some(self.t_cross[i]);
+        let free = (self.reached & bit != 0).then_some(self.t_cross[i]);
+        let (t, velocity, known) = match &self.occupant {
+            Some(o) => {
+                let c = o.crossing(i);
+                (
+                    c.and_then(|c| c.t_s),
+                    c.and_then(|c| c.velocity_mps),
+                    self.belted_step[i],
+                )
+            }
+            None => (free, free.map(|_| self.v_cross[i]), self.known_step[i]),
+        };
         let rttf = t.map(|t| t - self.inflation);
         let fire = (self.fire_step != NO_STEP).then_some(self.fire_step as f32 * self.period);
         Some(ClearanceResult {
             clearance_m: self.clearances[i],
             t_clearance_s: t,
             rttf_s: rttf,
-            known_step: (self.known_step[i] != NO_STEP).then_some(self.known_step[i]),
+            known_step: (known != NO_STEP).then_some(known),
             fire_required_step: (self.flag_step[i] != NO_STEP).then_some(self.flag_step[i]),
             margin_s: match (rttf, fire) {
                 (Some(r), Some(f)) => Some(r - f),
                 _ => None,
             },
+            contact_velocity_mps: velocity,
+            free_flight_t_s: free,
+            free_flight_rttf_s: free.map(|t| t - self.inflation),
         })
     }
 
@@ -815,9 +917,28 @@ impl<const N: usize> Evaluator<N> {
         (self.fire_step != NO_STEP).then_some(self.fire_step)
     }
 
-    /// Bit `i` set when clearance `i` has been reached.
+    /// Bit `i` set when clearance `i` has been reached by the configured
+    /// occupant (the belted one when a restraint is configured).
     pub fn reached_mask(&self) -> u8 {
+        if self.occupant.is_some() {
+            self.belted_reached
+        } else {
+            self.reached
+        }
+    }
+
+    /// Bit `i` set when clearance `i` has been reached by the free flight
+    /// (what the event's latch follows: docs/core.md).
+    pub fn free_flight_reached_mask(&self) -> u8 {
         self.reached
+    }
+
+    /// The belted occupant of the current event, when a restraint is
+    /// configured: its travel, deceleration (the model's chest estimate),
+    /// peak, contact, release and ridedown efficiency, from the event's time
+    /// zero (at rest outside an event).
+    pub fn occupant(&self) -> Option<&RestrainedOccupant<N>> {
+        self.occupant.as_ref()
     }
 
     /// Bit `i` set when the reference predictor requires fire for clearance `i`.

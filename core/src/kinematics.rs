@@ -57,7 +57,7 @@ impl Segment {
 
     /// Travel rate (`dv`) at `tau` into the segment, m/s.
     #[inline]
-    fn rate_at(&self, tau: f32, slope: f32) -> f32 {
+    pub(crate) fn rate_at(&self, tau: f32, slope: f32) -> f32 {
         self.dv_a + tau * (self.d_a + 0.5 * tau * slope)
     }
 

@@ -110,18 +110,32 @@ pub enum OccupantError {
     ImpactSpeed,
 }
 
-impl core::fmt::Display for OccupantError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(match self {
-            OccupantError::Slack => "restraint slack must be 0 to 1000 m, or infinite (free flight)",
+impl OccupantError {
+    /// What is wrong, in words: the one text of each error, which
+    /// [`Display`](core::fmt::Display) writes and
+    /// [`crate::ConfigError::message`] returns for the restraint's errors
+    /// (a `const fn`, as that one is).
+    pub const fn message(self) -> &'static str {
+        match self {
+            OccupantError::Slack => {
+                "restraint slack must be 0 to 1000 m, or infinite (free flight)"
+            }
             OccupantError::Frequency => "restraint frequency must be finite, 0.5 to 100 Hz",
-            OccupantError::Damping => "restraint damping ratio must be finite, at least 0 and below 2",
+            OccupantError::Damping => {
+                "restraint damping ratio must be finite, at least 0 and below 2"
+            }
             OccupantError::SamplePeriod => "sample period must be 10 us to 1 ms (100 kHz to 1 kHz)",
             OccupantError::Clearance => {
                 "each clearance must be finite, positive and at most 10 m, and no more than the occupant holds"
             }
             OccupantError::ImpactSpeed => "impact speed must be finite, 0 to 1000 m/s",
-        })
+        }
+    }
+}
+
+impl core::fmt::Display for OccupantError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.message())
     }
 }
 
@@ -898,6 +912,11 @@ impl<const N: usize> RestrainedOccupant<N> {
     /// Number of clearances.
     pub fn clearance_count(&self) -> usize {
         self.count
+    }
+
+    /// Bit `i` set when clearance `i` has been reached by the belted travel.
+    pub fn reached_mask(&self) -> u8 {
+        self.reached
     }
 
     /// Crossing of clearance `i` by the belted travel; `None` past the end.

@@ -422,11 +422,14 @@ fn config_error_codes_are_stable() {
         (E::EventThreshold, 6),
         (E::EventTiming, 7),
         (E::FireGate, 8),
+        (E::RestraintSlack, 9),
+        (E::RestraintFrequency, 10),
+        (E::RestraintDamping, 11),
     ];
     assert_eq!(codes.len(), E::ALL.len());
     for (e, code) in codes {
         assert_eq!(e.code(), code);
         assert_eq!(E::from_code(code), Some(e));
     }
-    assert_eq!(E::from_code(9), None);
+    assert_eq!(E::from_code(12), None);
 }

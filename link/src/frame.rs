@@ -2,7 +2,7 @@
 //! decoder fed one byte at a time (see the crate docs for the layout).
 
 /// Protocol version carried in byte 0 of every frame.
-pub const VERSION: u8 = 3;
+pub const VERSION: u8 = 4;
 /// Version, kind and sequence number.
 pub const HEADER_LEN: usize = 4;
 /// CRC-32C at the end of the frame.
@@ -14,7 +14,7 @@ pub const MAX_FRAME_LEN: usize = HEADER_LEN + MAX_PAYLOAD_LEN + CRC_LEN;
 /// Longest payload a frame carries, bytes: the longest message, a `Status`
 /// with 8 clearances (the message layer asserts at compile time that its
 /// longest message is exactly this).
-pub const MAX_PAYLOAD_LEN: usize = 240;
+pub const MAX_PAYLOAD_LEN: usize = 244;
 /// Longest frame on the wire: COBS overhead (one byte below 254 bytes) and
 /// the `0x00` delimiter.
 pub const MAX_WIRE_LEN: usize = cobs::max_encoding_length(MAX_FRAME_LEN) + 1;

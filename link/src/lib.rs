@@ -37,7 +37,7 @@
 //!
 //! | kind | message     | payload                                                          |
 //! |------|-------------|------------------------------------------------------------------|
-//! | 0x01 | `Configure` | session `u32`, then [`LinkConfig`]: 9 `f32` (period, inflation, full scale, impact speed, threshold, debounce, end quiet, max event, fire gate), unit, sign, origin, flags (bit 0 impact speed given, bit 1 fire on predictor, bit 2 fire on command), clearance count `k` (1..=8), `k` `f32` clearances, then the fire algorithm ([`LinkAlgorithm`]): its code (0 none, 1 `dv-gate`, 2 `window`, 3 `predicted`, 4 `immunity`, 5 `vt-boundary`, 6 `combined`: [`rttf_core::sensing::AlgorithmKind::code`]), parameter count `p` (the length of that algorithm's table, 0 for none), `p` `f32` parameters in table order ([`rttf_core::sensing::AlgorithmKind::params`]): `47 + 4k + 4p` bytes |
+//! | 0x01 | `Configure` | session `u32`, then [`LinkConfig`]: 12 `f32` (period, inflation, full scale, impact speed, threshold, debounce, end quiet, max event, fire gate, then the restraint: slack m, natural frequency Hz, damping ratio, all 0 without one), unit, sign, origin, flags (bit 0 impact speed given, bit 1 fire on predictor, bit 2 fire on command, bit 3 restraint given: the belted occupant, `rttf_core::occupant`), clearance count `k` (1..=8), `k` `f32` clearances, then the fire algorithm ([`LinkAlgorithm`]): its code (0 none, 1 `dv-gate`, 2 `window`, 3 `predicted`, 4 `immunity`, 5 `vt-boundary`, 6 `combined`: [`rttf_core::sensing::AlgorithmKind::code`]), parameter count `p` (the length of that algorithm's table, 0 for none), `p` `f32` parameters in table order ([`rttf_core::sensing::AlgorithmKind::params`]): `59 + 4k + 4p` bytes |
 //! | 0x02 | `Samples`   | [`SampleBlock`]: first sample index `u32`, count `m` (1..=32), `m` `f32` samples: `5 + 4m` bytes |
 //! | 0x03 | `Fire`      | empty: the sensing algorithm's fire command at the current step  |
 //! | 0x04 | `Reset`     | empty: forget the event and the core's counters, sample index back to 0 |
@@ -46,7 +46,7 @@
 //!
 //! | kind | message  | payload |
 //! |------|----------|---------|
-//! | 0x81 | `Status` | [`Status`]: ack seq `u16`, session `u32`, next sample index `u32`, sample digest `u32` ([`SampleDigest`]), step `u32`, phase, flags (bit 0 degraded, bit 1 fire line driven, bit 2 fired in this event), reached mask, fire-required mask, travel `f32`, delta-v `f32`, fire step `u32`, the algorithm's latched fire step `u32` (`Sensor::fire_step`), the algorithm's code `u8` (0 none), fire pulses `u32`, events `u32`, 5 core fault counters (NaN, infinite, saturated, gaps, missing samples), fire commands ignored, 10 link counters ([`LinkStats`], `u32` each), clearance count `k`, then per clearance t_clearance `f32`, RTTF `f32`, known step `u32`, fire-required step `u32`: `112 + 16k` bytes |
+//! | 0x81 | `Status` | [`Status`]: ack seq `u16`, session `u32`, next sample index `u32`, sample digest `u32` ([`SampleDigest`]), step `u32`, phase, flags (bit 0 degraded, bit 1 fire line driven, bit 2 fired in this event), reached mask, fire-required mask, travel `f32`, delta-v `f32`, fire step `u32`, the algorithm's latched fire step `u32` (`Sensor::fire_step`), the algorithm's code `u8` (0 none), fire pulses `u32`, events `u32`, 5 core fault counters (NaN, infinite, saturated, gaps, missing samples), fire commands ignored, 10 link counters ([`LinkStats`], `u32` each), the belted occupant's travel `f32` (NaN without a restraint), clearance count `k`, then per clearance t_clearance `f32`, RTTF `f32`, known step `u32`, fire-required step `u32` (the configured occupant's requirement: belted with a restraint): `116 + 16k` bytes |
 //! | 0x82 | `Error`  | [`ErrorReport`]: ack seq `u16`, code, detail: 4 bytes |
 //!
 //! A fire algorithm in the `Configure` runs on the device beside the
@@ -61,7 +61,7 @@
 //! detail the parameter's index).
 //!
 //! Versions: 1, the first; 2 adds the fire algorithm to `Configure` and its
-//! fire step and code to `Status`; 3 adds the sample digest to `Status`. A frame of another version is refused
+//! fire step and code to `Status`; 3 adds the sample digest to `Status`; 4 adds the restraint to `Configure` and the belted occupant's travel to `Status` (the clearance results then follow the belted occupant). A frame of another version is refused
 //! ([`ErrorCode::UnsupportedVersion`]).
 //!
 //! ## Faults

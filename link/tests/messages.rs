@@ -1,6 +1,7 @@
 //! Round trips of every message, and the configuration carried bit-exactly.
 
 use proptest::prelude::*;
+use rttf_core::occupant::Restraint;
 use rttf_core::sensing::{Algorithm, AlgorithmKind};
 use rttf_core::{AccelUnit, Config, Evaluator, FaultCounters, SignConvention, TimeOrigin};
 use rttf_link::{
@@ -52,6 +53,17 @@ prop_compose! {
     }
 }
 
+/// Any valid restraint (the only ones a `Config` can hold), free flight's
+/// infinite slack included.
+fn any_restraint() -> impl Strategy<Value = Restraint> {
+    (
+        prop_oneof![Just(0.0f32), 0.0f32..=1000.0, Just(f32::INFINITY)],
+        0.5f32..=100.0,
+        prop_oneof![Just(0.0f32), 0.0f32..1.99],
+    )
+        .prop_map(|(s, f, z)| Restraint::new(s, f, z).unwrap())
+}
+
 prop_compose! {
     fn any_link_config()(
         f in prop::array::uniform9(finite()),
@@ -61,6 +73,7 @@ prop_compose! {
         cl in prop::array::uniform8(finite()),
         on_predictor in any::<bool>(), on_command in any::<bool>(),
         algorithm in prop::option::of(any_link_algorithm()),
+        occupant in prop::option::of(any_restraint()),
     ) -> LinkConfig {
         let mut clearances_m = [0.0; MAX_CLEARANCES];
         clearances_m[..count as usize].copy_from_slice(&cl[..count as usize]);
@@ -69,7 +82,7 @@ prop_compose! {
                 sample_period_s: f[0], unit, sign, origin, clearance_count: count as usize,
                 clearances_m, inflation_s: f[1], full_scale: f[2], impact_speed_mps: v0,
                 event_threshold_mps2: f[3], debounce_s: f[4], end_quiet_s: f[5],
-                max_event_s: f[6], fire_gate_mps: f[7],
+                max_event_s: f[6], fire_gate_mps: f[7], occupant,
             },
             fire_policy: FirePolicy { on_predictor, on_command },
             algorithm,
@@ -102,6 +115,7 @@ prop_compose! {
         head in any::<(u16, u32, u32, u32)>(), phase in any_phase(),
         flags in any::<(bool, bool, bool)>(), masks in any::<(u8, u8)>(),
         kin in (finite(), finite()),
+        occupant_travel_m in prop::option::of(finite()),
         fire_step in prop::option::of(0u32..u32::MAX),
         sensor_fire_step in prop::option::of(0u32..u32::MAX),
         algorithm in prop::option::of(any_kind()),
@@ -129,6 +143,7 @@ prop_compose! {
                 out_of_order: link[6], duplicates: link[7], sample_gaps: link[8],
                 overruns: link[9],
             },
+            occupant_travel_m,
             clearance_count: cl.len() as u8,
             clearances,
         }
@@ -252,6 +267,19 @@ fn config_survives_the_link() {
     assert_eq!(LinkConfig::from_config(&d).unwrap().to_config::<1>(), d);
 }
 
+/// A frame's bytes (before COBS, CRC included) resealed: a new CRC over
+/// the edited body, COBS-encoded with its delimiter.
+fn reseal(raw: &[u8]) -> Vec<u8> {
+    let body = &raw[..raw.len() - 4];
+    let mut f = body.to_vec();
+    f.extend_from_slice(&rttf_link::frame::crc32c(body).to_le_bytes());
+    let mut enc = vec![0u8; f.len() + 2];
+    let m = cobs::try_encode(&f, &mut enc).unwrap();
+    enc.truncate(m);
+    enc.push(0);
+    enc
+}
+
 #[test]
 fn undecodable_frames() {
     // Valid CRC, bad payloads: each is a message error, not a panic.
@@ -260,16 +288,6 @@ fn undecodable_frames() {
     let n = Message::Samples(block).encode(3, &mut out).unwrap();
     let mut raw = [0u8; MAX_FRAME_LEN];
     let len = cobs::decode(&out[..n - 1], &mut raw).unwrap().frame_size();
-    let reseal = |raw: &[u8]| -> Vec<u8> {
-        let body = &raw[..raw.len() - 4];
-        let mut f = body.to_vec();
-        f.extend_from_slice(&rttf_link::frame::crc32c(body).to_le_bytes());
-        let mut enc = vec![0u8; f.len() + 2];
-        let m = cobs::try_encode(&f, &mut enc).unwrap();
-        enc.truncate(m);
-        enc.push(0);
-        enc
-    };
     // Count says 3 samples, 2 present.
     let mut bad = raw[..len].to_vec();
     bad[8] = 3;
@@ -309,9 +327,9 @@ fn undecodable_frames() {
         .encode(4, &mut out)
         .unwrap();
     let len = cobs::decode(&out[..n - 1], &mut raw).unwrap().frame_size();
-    // Layout: 4 header, 4 session, 36 f32, 5 bytes, 1 clearance, then code,
+    // Layout: 4 header, 4 session, 48 f32, 5 bytes, 1 clearance, then code,
     // count, 2 parameters, 4 CRC.
-    let code_at = 4 + 4 + 36 + 5 + 4;
+    let code_at = 4 + 4 + 48 + 5 + 4;
     assert_eq!(raw[code_at], AlgorithmKind::Window.code());
     assert_eq!(raw[code_at + 1], 2);
     assert_eq!(len, code_at + 2 + 8 + 4);
@@ -337,6 +355,64 @@ fn undecodable_frames() {
         decode_wire(&reseal(&bad)),
         Err(WireError::Message(MessageError::InvalidField))
     );
+}
+
+/// The restraint rides in `Configure` (flag bit 3 and three `f32` after the
+/// fire gate); a restraint out of range, or restraint values without the
+/// flag, are malformed; and the device's `Status` carries the belted
+/// travel and the belted requirement of its evaluator.
+#[test]
+fn the_restraint_survives_the_link() {
+    let r = Restraint::new(0.0, 7.8, 0.2).unwrap();
+    let core = Config::<1>::new(1.0e-4).with_occupant(Some(r));
+    let config = LinkConfig::from_config(&core).unwrap();
+    let (_, back) = round_trip(9, &Message::Configure { session: 2, config });
+    let Message::Configure { config: got, .. } = back else {
+        panic!("not a Configure")
+    };
+    assert_eq!(got.core.occupant, Some(r));
+    assert_eq!(got.to_config::<1>(), core);
+
+    let mut out = [0u8; MAX_WIRE_LEN];
+    let mut raw = [0u8; MAX_FRAME_LEN];
+    let n = Message::Configure { session: 2, config }
+        .encode(4, &mut out)
+        .unwrap();
+    let len = cobs::decode(&out[..n - 1], &mut raw).unwrap().frame_size();
+    // 4 header, 4 session, 9 f32, then slack, frequency, damping.
+    let freq_at = 4 + 4 + 9 * 4 + 4;
+    assert_eq!(&raw[freq_at..freq_at + 4], &7.8f32.to_le_bytes());
+    let flags_at = 4 + 4 + 12 * 4 + 3;
+    assert_eq!(raw[flags_at] & 0b1000, 0b1000);
+    let mut bad = raw[..len].to_vec();
+    bad[freq_at..freq_at + 4].copy_from_slice(&200.0f32.to_le_bytes());
+    assert_eq!(
+        decode_wire(&reseal(&bad)),
+        Err(WireError::Message(MessageError::InvalidField))
+    );
+    let mut bad = raw[..len].to_vec();
+    bad[flags_at] &= !0b1000;
+    assert_eq!(
+        decode_wire(&reseal(&bad)),
+        Err(WireError::Message(MessageError::InvalidField))
+    );
+
+    // The status of a belted evaluator: its travel, and its requirement.
+    let mut ev = Evaluator::new(&core).unwrap();
+    for _ in 0..600 {
+        ev.step(-20.0);
+    }
+    let st = Status::from_evaluator(&ev);
+    assert_eq!(st.occupant_travel_m, Some(ev.occupant().unwrap().travel()));
+    assert_eq!(
+        st.clearances()[0].t_clearance_s,
+        ev.clearance(0).unwrap().t_clearance_s
+    );
+    assert_eq!(st.reached_mask, ev.reached_mask());
+    let (_, back) = round_trip(1, &Message::Status(st));
+    assert_eq!(back, Message::Status(st));
+    let free = Status::from_evaluator(&Evaluator::new(&Config::<1>::new(1.0e-4)).unwrap());
+    assert_eq!(free.occupant_travel_m, None);
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! (the tables are in the crate's documentation). Each type's `write` and
 //! `read` are here, beside the frame's size budget they must fit.
 
+use rttf_core::occupant::Restraint;
 use rttf_core::sensing::AlgorithmKind;
 use rttf_core::{AccelUnit, Config, FaultCounters, SignConvention, TimeOrigin};
 
@@ -15,14 +16,15 @@ use crate::frame::{self, FrameError, MAX_FRAME_LEN, RawFrame, VERSION};
 use crate::stats::{LinkStats, bump};
 use crate::wire::{Reader, Writer};
 
-/// The `Configure`'s fixed part: session, 9 `f32`, unit, sign, origin,
-/// flags, clearance count, algorithm code, parameter count.
-const CONFIGURE_FIXED_LEN: usize = 4 + 9 * 4 + 5 + 2;
+/// The `Configure`'s fixed part: session, 9 `f32`, the restraint's 3 `f32`
+/// (slack, frequency, damping), unit, sign, origin, flags, clearance count,
+/// algorithm code, parameter count.
+const CONFIGURE_FIXED_LEN: usize = 4 + 12 * 4 + 5 + 2;
 const SAMPLES_FIXED_LEN: usize = 4 + 1;
 /// The `Status`'s fixed part (the sensor's fire step and algorithm code
-/// included).
+/// included, and the belted occupant's travel).
 const STATUS_FIXED_LEN: usize =
-    2 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 1 + 5 * 4 + 4 + LinkStats::WIRE_LEN + 1;
+    2 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 1 + 5 * 4 + 4 + LinkStats::WIRE_LEN + 1 + 4;
 const CLEARANCE_STATUS_LEN: usize = 16;
 const ERROR_LEN: usize = 4;
 
@@ -158,7 +160,10 @@ impl LinkConfig {
             end_quiet_s,
             max_event_s,
             fire_gate_mps,
+            occupant,
         } = self.core;
+        // No restraint: zeros, flag bit 3 clear.
+        let restraint = occupant.map_or([0.0; 3], |r| [r.slack_m(), r.frequency_hz(), r.damping()]);
         for v in [
             sample_period_s,
             inflation_s,
@@ -169,6 +174,9 @@ impl LinkConfig {
             end_quiet_s,
             max_event_s,
             fire_gate_mps,
+            restraint[0],
+            restraint[1],
+            restraint[2],
         ] {
             w.f32(v);
         }
@@ -186,7 +194,8 @@ impl LinkConfig {
         });
         w.u8(u8::from(impact_speed_mps.is_some())
             | (u8::from(self.fire_policy.on_predictor) << 1)
-            | (u8::from(self.fire_policy.on_command) << 2));
+            | (u8::from(self.fire_policy.on_command) << 2)
+            | (u8::from(occupant.is_some()) << 3));
         let used = self.clearances();
         w.u8(used.len() as u8);
         for &c in used {
@@ -196,7 +205,7 @@ impl LinkConfig {
     }
 
     fn read(r: &mut Reader<'_>) -> Result<Self, MessageError> {
-        let mut f = [0.0f32; 9];
+        let mut f = [0.0f32; 12];
         for v in &mut f {
             *v = r.f32()?;
         }
@@ -210,6 +219,9 @@ impl LinkConfig {
             end_quiet_s,
             max_event_s,
             fire_gate_mps,
+            slack_m,
+            frequency_hz,
+            damping,
         ] = f;
         let unit = match r.u8()? {
             0 => AccelUnit::G,
@@ -227,9 +239,24 @@ impl LinkConfig {
             _ => return Err(MessageError::InvalidField),
         };
         let flags = r.u8()?;
-        if flags & !0b111 != 0 {
+        if flags & !0b1111 != 0 {
             return Err(MessageError::InvalidField);
         }
+        // A restraint out of range cannot be a `Config`'s (a `Restraint` is
+        // checked when built): only a corrupt or foreign frame holds one.
+        let occupant = if flags & 0b1000 != 0 {
+            Some(
+                Restraint::new(slack_m, frequency_hz, damping)
+                    .map_err(|_| MessageError::InvalidField)?,
+            )
+        } else if [slack_m, frequency_hz, damping]
+            .iter()
+            .all(|v| v.to_bits() == 0)
+        {
+            None
+        } else {
+            return Err(MessageError::InvalidField);
+        };
         // The format's bound (the frame holds 1 to 8 clearances), not the
         // evaluator's rule, which the device's `Config::validate` applies.
         let count = r.u8()?;
@@ -257,6 +284,7 @@ impl LinkConfig {
                 end_quiet_s,
                 max_event_s,
                 fire_gate_mps,
+                occupant,
             },
             fire_policy: FirePolicy {
                 on_predictor: flags & 0b10 != 0,
@@ -334,6 +362,7 @@ impl Status {
         }
         w.u32(self.fire_ignored);
         self.link.write(w);
+        w.opt_f32(self.occupant_travel_m);
         let used = self.clearances();
         w.u8(used.len() as u8);
         for c in used {
@@ -379,6 +408,7 @@ impl Status {
         };
         let fire_ignored = r.u32()?;
         let link = LinkStats::read(r)?;
+        let occupant_travel_m = r.opt_f32()?;
         let count = r.u8()?;
         if count as usize > MAX_CLEARANCES {
             return Err(MessageError::InvalidField);
@@ -414,6 +444,7 @@ impl Status {
             faults,
             fire_ignored,
             link,
+            occupant_travel_m,
             clearance_count: count,
             clearances,
         })
@@ -584,12 +615,15 @@ mod tests {
         let msg = configure();
         let (_, seq, back) = round_trip(7, &msg);
         assert_eq!((seq, back), (7, msg));
-        // 47 + 4k + 4p bytes, k = 2 clearances, p = 2 parameters.
-        assert_eq!(payload_len(&msg), 47 + 4 * 2 + 4 * 2);
+        // 59 + 4k + 4p bytes, k = 2 clearances, p = 2 parameters.
+        assert_eq!(payload_len(&msg), 59 + 4 * 2 + 4 * 2);
     }
 
     /// The wire frame of [`configure`] at sequence 7 (COBS, delimiter).
-    const GOLDEN_CONFIGURE: &str = "0403010702010b545217b7d1388fc2f53c011b807f9a9979410f5ceb416f12833a0ad7a33c9a99993ecdcc6c4001120107024a0c023ecdcc4c3e02020ad7233c0107c03f67b31db300";
+    /// Version 4: version 3's bytes with the version byte 4, the restraint's
+    /// twelve zero bytes (no restraint; COBS `01` each) after the fire gate,
+    /// and the CRC.
+    const GOLDEN_CONFIGURE: &str = "0404010702010b545217b7d1388fc2f53c011b807f9a9979410f5ceb416f12833a0ad7a33c9a99993ecdcc6c4001010101010101010101010101120107024a0c023ecdcc4c3e02020ad7233c0107c03fa72a278e00";
 
     #[test]
     fn configure_bytes_are_fixed() {
@@ -631,7 +665,7 @@ mod tests {
         let msg = Message::Status(s);
         let (_, _, back) = round_trip(2, &msg);
         assert_eq!(back, msg);
-        assert_eq!(payload_len(&msg), 112 + 16 * 2);
+        assert_eq!(payload_len(&msg), 116 + 16 * 2);
     }
 
     #[test]

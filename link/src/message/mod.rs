@@ -197,10 +197,13 @@ impl From<Phase> for LinkPhase {
     }
 }
 
-/// One clearance's result in a [`Status`].
+/// One clearance's result in a [`Status`]: the evaluator's requirement,
+/// the configured occupant's (the belted one when the `Configure` carried a
+/// restraint; `rttf_core::ClearanceResult`).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ClearanceStatus {
-    /// Time the travel reached the clearance, s from time zero.
+    /// Time the configured occupant's travel reached the clearance, s from
+    /// time zero.
     pub t_clearance_s: Option<f32>,
     /// Required time to fire, s from time zero.
     pub rttf_s: Option<f32>,
@@ -232,7 +235,7 @@ pub struct Status {
     pub fire_line_active: bool,
     /// The fire line was driven in the current event.
     pub fired: bool,
-    /// Bit `i`: clearance `i` reached.
+    /// Bit `i`: clearance `i` reached (by the configured occupant).
     pub reached_mask: u8,
     /// Bit `i`: the reference predictor requires fire for clearance `i`.
     pub fire_required_mask: u8,
@@ -259,6 +262,11 @@ pub struct Status {
     pub fire_ignored: u32,
     /// The device's link counters.
     pub link: LinkStats,
+    /// The belted occupant's travel relative to the vehicle, m, when the
+    /// `Configure` carried a restraint (`None` without one): it is in the
+    /// comparison of every status, so the occupant's state is checked step
+    /// for step, not only its crossings.
+    pub occupant_travel_m: Option<f32>,
     /// Clearances reported.
     pub clearance_count: u8,
     /// Per clearance results; the first `clearance_count` are used.
@@ -299,6 +307,9 @@ impl Status {
             fire_required_mask: ev.fire_required_mask(),
             travel_m: ev.travel(),
             delta_v_mps: ev.delta_v(),
+            occupant_travel_m: ev
+                .occupant()
+                .map(rttf_core::occupant::RestrainedOccupant::travel),
             fire_step: ev.fire_step(),
             events: ev.events(),
             faults: *ev.faults(),
