@@ -130,6 +130,8 @@ pub struct ClearanceResult {
     pub free_flight_t_s: Option<f32>,
     /// Free flight's required time to fire, `free_flight_t_s - inflation`, s.
     pub free_flight_rttf_s: Option<f32>,
+    /// Step at which the free flight's RTTF became known.
+    pub free_flight_known_step: Option<u32>,
 }
 
 /// Streaming RTTF evaluator for up to `N` clearances (`N` at most 8).
@@ -904,6 +906,7 @@ impl<const N: usize> Evaluator<N> {
             contact_velocity_mps: velocity,
             free_flight_t_s: free,
             free_flight_rttf_s: free.map(|t| t - self.inflation),
+            free_flight_known_step: (self.known_step[i] != NO_STEP).then_some(self.known_step[i]),
         })
     }
 

@@ -84,6 +84,8 @@ fn the_requirement_is_the_belted_occupants() {
         // Free flight beside it.
         assert_eq!(b.free_flight_t_s, f.t_clearance_s);
         assert_eq!(b.free_flight_rttf_s, f.rttf_s);
+        assert_eq!(b.free_flight_known_step, f.known_step);
+        assert_eq!(f.free_flight_known_step, f.known_step);
         assert_eq!(f.free_flight_t_s, f.t_clearance_s);
         // The belt holds the occupant back.
         assert!(t > f.t_clearance_s.unwrap() + 1.0e-3, "{t}");

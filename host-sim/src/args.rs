@@ -8,8 +8,9 @@
 //! | [`FilterArgs`] | `--cfc` | every command that reads a record, the scorecard |
 //! | [`RecordArgs`] | `--cfc`, `--v0`, `--channel`, `--vehicle`, `--keep-padding`, `--remove-bias` | every command that reads a record |
 //! | [`FireArgs`] | `--fire-at`, `--fire-gate` | `evaluate`, `check`, `batch`, `replay` |
-//! | [`EvalArgs`] | all of the above | `evaluate`, `check`, `batch`, `replay` |
-//! | [`ScorecardArgs`] | the matrix, class rules, perturbations, criterion, filter, tolerance, format, plot | `score`, `calibrate` |
+//! | [`OccupantArgs`] | `--occupant` | every command that evaluates a record for its RTTF (through `EvalArgs` and `ScorecardArgs`) |
+//! | [`EvalArgs`] | all of the above | `evaluate`, `check`, `batch`, `replay`, `report` |
+//! | [`ScorecardArgs`] | the matrix, class rules, perturbations, criterion, filter, occupant, tolerance, format, plot | `score`, `calibrate` |
 //!
 //! The clearance count is not checked here: the core's configuration check
 //! is the one validator, and its error names the file.
@@ -22,6 +23,7 @@ use rttf_core::models::ModelKind;
 
 use crate::evaluate::{EvalOptions, EvalPlan};
 use crate::filter::{CfcFilter, parse_cfc};
+use crate::occupant_spec::OccupantSpec;
 use crate::quantity::{Duration, Length, Speed};
 use crate::report::OutputFormat;
 
@@ -92,13 +94,33 @@ pub struct FireArgs {
     pub fire_gate: Speed,
 }
 
-/// Everything a file command (`evaluate`, `check`, `batch`, `replay`)
-/// evaluates with.
+/// The occupant whose travel gives the requirement.
+#[derive(Debug, Clone, Args)]
+pub struct OccupantArgs {
+    /// The occupant: `unbelted` (free flight), or
+    /// `belted:slack=LEN,frequency=FREQ[,damping=Z]` (e.g.
+    /// `belted:slack=5mm,frequency=7.8Hz`), or
+    /// `dummy:driver|passenger[:chest|pelvis|head]` (identified from the
+    /// test's dummy).
+    #[arg(long, value_name = "SPEC", default_value = "unbelted",
+          value_parser = parse_occupant_arg)]
+    pub occupant: OccupantSpec,
+}
+
+fn parse_occupant_arg(s: &str) -> Result<OccupantSpec, String> {
+    s.parse()
+}
+
+/// Everything a file command (`evaluate`, `check`, `batch`, `replay`,
+/// `report`) evaluates with.
 #[derive(Debug, Clone, Args)]
 pub struct EvalArgs {
     /// Clearances and inflation time.
     #[command(flatten)]
     pub criterion: CriterionArgs,
+    /// The occupant.
+    #[command(flatten)]
+    pub occupant: OccupantArgs,
     /// How the record is read.
     #[command(flatten)]
     pub record: RecordArgs,
@@ -110,7 +132,9 @@ pub struct EvalArgs {
 impl EvalArgs {
     /// The plan of a file command.
     pub fn plan(&self) -> EvalPlan {
-        self.record.plan(Some(&self.criterion), Some(&self.fire))
+        let mut plan = self.record.plan(Some(&self.criterion), Some(&self.fire));
+        plan.options.occupant = self.occupant.occupant;
+        plan
     }
 }
 
@@ -130,6 +154,7 @@ impl RecordArgs {
                 remove_bias: self.remove_bias,
                 fire_at_s: fire.and_then(|f| f.fire_at).map(Duration::si),
                 fire_gate_mps: fire.map_or(defaults.fire_gate_mps, |f| f.fire_gate.si()),
+                occupant: defaults.occupant,
             },
             read: self.read_options(),
             every_vehicle: self.vehicle == Some(VehicleArg::All),
@@ -195,6 +220,9 @@ pub struct ScorecardArgs {
     /// CFC filter before evaluation (as for `evaluate`).
     #[command(flatten)]
     pub filter: FilterArgs,
+    /// The occupant whose requirement each event is judged by.
+    #[command(flatten)]
+    pub occupant: OccupantArgs,
     /// A must-fire event is on time up to this long after its RTTF.
     #[arg(long, value_name = "DUR", default_value = "0ms")]
     pub tolerance: Duration,
@@ -238,6 +266,7 @@ impl ScorecardArgs {
                 must_fire_above_mps: self.must_fire_above.map(Speed::si),
             },
             perturbations,
+            occupant: self.occupant.occupant,
         })
     }
 }

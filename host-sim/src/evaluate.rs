@@ -36,6 +36,10 @@ pub struct EvalOptions {
     pub fire_at_s: Option<f64>,
     /// The reference predictor's velocity-change gate, m/s.
     pub fire_gate_mps: f64,
+    /// The occupant (`--occupant`): free flight by default; a restraint
+    /// makes the core's requirement the belted occupant's, and the report
+    /// gains the belted figures beside free flight's.
+    pub occupant: crate::occupant_spec::OccupantSpec,
 }
 
 impl Default for EvalOptions {
@@ -48,6 +52,7 @@ impl Default for EvalOptions {
             remove_bias: false,
             fire_at_s: None,
             fire_gate_mps: f64::from(rttf_core::config::DEFAULT_FIRE_GATE_MPS),
+            occupant: crate::occupant_spec::OccupantSpec::Unbelted,
         }
     }
 }
@@ -191,6 +196,52 @@ pub struct ClearanceReport {
     pub clearance_crush_ratio: Option<f64>,
     /// Closed-form estimates.
     pub closed_form: ClosedForm,
+    /// The belted occupant's crossing, with `--occupant` other than
+    /// `unbelted` (its keys are absent otherwise).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub belted: Option<BeltedClearance>,
+}
+
+/// The belted occupant at one clearance (the core's requirement when a
+/// restraint is configured; docs/core.md "The occupant").
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BeltedClearance {
+    /// Time the belted occupant's travel reaches the clearance, s; `None`
+    /// when it never does in the record.
+    pub t_belted_s: Option<f64>,
+    /// Its required time to fire, `t_belted - inflation`, s (the core's).
+    pub rttf_belted_s: Option<f64>,
+    /// Step at which it became known.
+    pub rttf_belted_known_step: Option<u32>,
+    /// `rttf_belted - fire time` of `--fire-at`, s (negative: late).
+    pub margin_belted_s: Option<f64>,
+    /// The belted occupant's velocity relative to the vehicle then, m/s
+    /// (the speed it meets the bag at).
+    pub contact_velocity_mps: Option<f64>,
+}
+
+/// The belted occupant over the record, with `--occupant` other than
+/// `unbelted`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OccupantReport {
+    /// `belted`, or `dummy:SEAT:SEGMENT` for a restraint identified from
+    /// the test's dummy.
+    pub model: String,
+    /// Restraint slack, m (`null` for an infinite slack).
+    pub slack_m: Option<f64>,
+    /// Restraint natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// Restraint damping ratio.
+    pub damping: f64,
+    /// Time the slack is first taken up, s; `None` if never.
+    pub t_contact_s: Option<f64>,
+    /// Peak occupant deceleration (the model's chest x deceleration),
+    /// m/s^2, at the samples and switch instants.
+    pub peak_decel_mps2: f64,
+    /// Its time, s.
+    pub t_peak_s: f64,
+    /// Ridedown efficiency `integral a_o v dt / (v0^2 / 2)` over the record.
+    pub ridedown_efficiency: Option<f64>,
 }
 
 /// Everything `evaluate` reports for one file (SI units, times from the
@@ -290,6 +341,10 @@ pub struct Evaluation {
     pub redundant_channel: Option<String>,
     /// Data-quality flags ([`crate::quality`]).
     pub quality: Vec<crate::quality::Flag>,
+    /// The belted occupant, with `--occupant` other than `unbelted` (the key
+    /// is absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub occupant: Option<OccupantReport>,
 }
 
 /// Kinematic traces from time zero, for plots (SI units).
@@ -460,6 +515,11 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     if v0 > 0.0 {
         config = config.with_impact_speed(v0 as f32);
     }
+    let restraint = options
+        .occupant
+        .resolve(&pulse.source)
+        .map_err(|e| config_error(&file, e))?;
+    config = config.with_occupant(restraint);
     // The clearance count is checked here, by core, with every other field.
     config.validate().map_err(|e| {
         let what = match e {
@@ -485,6 +545,12 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
         fire_step,
         raw,
     })
+}
+
+/// A parameter held as `f32` by the core, as the `f64` of its shortest
+/// decimal (`7.8`, not `7.800000190734863`): the value as it was given.
+fn as_written(x: f32) -> f64 {
+    x.to_string().parse().unwrap_or(f64::from(x))
 }
 
 /// Evaluates `pulse`, and returns the traces too when `traces` is set.
@@ -560,6 +626,24 @@ pub fn evaluate_with_traces(
         ));
     }
 
+    // The fire command's time as the core computes a margin (`f32`), so
+    // that free flight's margin is the core's own without a restraint.
+    let fire_s = ev.fire_step().map(|n| n as f32 * ev.sample_period_s());
+    let margin =
+        |rttf: Option<f32>, fire: Option<f32>| rttf.zip(fire).map(|(r, f)| f64::from(r - f));
+    let occupant = match (ev.occupant(), config.occupant) {
+        (Some(o), Some(r)) => Some(OccupantReport {
+            model: options.occupant.model_name().unwrap_or_default(),
+            slack_m: Some(as_written(r.slack_m())).filter(|s| s.is_finite()),
+            frequency_hz: as_written(r.frequency_hz()),
+            damping: as_written(r.damping()),
+            t_contact_s: o.contact().map(|c| f64::from(c.t_s)),
+            peak_decel_mps2: f64::from(o.peak_decel().value),
+            t_peak_s: f64::from(o.peak_decel().t_s),
+            ridedown_efficiency: o.ridedown_efficiency().map(f64::from),
+        }),
+        _ => None,
+    };
     let models = summary
         .dynamic_crush_m
         .map(|c| (SpringMass::new(v0, c).ok(), Esw::new(v0, c).ok()));
@@ -568,7 +652,9 @@ pub fn evaluate_with_traces(
     let clearances = (0..clearances.len())
         .filter_map(|i| Some((options.clearances_m[i], ev.clearance(i)?)))
         .map(|(asked, r)| {
-            let t = r.t_clearance_s.map(f64::from);
+            // The free flight's figures, whatever the occupant: the core's
+            // requirement is the belted occupant's when one is configured.
+            let t = r.free_flight_t_s.map(f64::from);
             let estimate = |m: Option<&dyn PulseModel>| {
                 let tm = m.and_then(|m| m.time_to_travel(asked));
                 ModelEstimate {
@@ -596,12 +682,19 @@ pub fn evaluate_with_traces(
                 // The product's answer is the core's own (f32) RTTF, as the
                 // firmware computes it; `check --closed-form` holds it to the
                 // f64 closed form of the record.
-                rttf_s: r.rttf_s.map(f64::from),
-                rttf_known_step: r.known_step,
+                rttf_s: r.free_flight_rttf_s.map(f64::from),
+                rttf_known_step: r.free_flight_known_step,
                 fire_required_step: r.fire_required_step,
                 fire_required_s: r.fire_required_step.map(|n| f64::from(n) * period),
-                margin_s: r.margin_s.map(f64::from),
+                margin_s: margin(r.free_flight_rttf_s, fire_s),
                 closed_form: ClosedForm { sine, esw },
+                belted: config.occupant.map(|_| BeltedClearance {
+                    t_belted_s: r.t_clearance_s.map(f64::from),
+                    rttf_belted_s: r.rttf_s.map(f64::from),
+                    rttf_belted_known_step: r.known_step,
+                    margin_belted_s: r.margin_s.map(f64::from),
+                    contact_velocity_mps: r.contact_velocity_mps.map(f64::from),
+                }),
             }
         })
         .collect();
@@ -650,6 +743,7 @@ pub fn evaluate_with_traces(
         padding_cut: pulse.padding_cut,
         redundant_channel: pulse.redundant_channel.clone(),
         quality: Vec::new(),
+        occupant,
     };
     let mut evaluation = evaluation;
     evaluation.quality =

@@ -35,6 +35,7 @@ pub mod filter;
 pub mod fit;
 pub mod hil;
 pub mod input;
+pub mod occupant_spec;
 pub mod output;
 pub mod plot;
 pub mod plugin;

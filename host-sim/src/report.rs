@@ -164,6 +164,9 @@ pub fn text(e: &Evaluation) -> String {
             ratio(c.clearance_crush_ratio),
         );
     }
+    if let Some(o) = &e.occupant {
+        belted_text(&mut s, e, o);
+    }
     if e.degraded {
         let f = &e.faults;
         let _ = writeln!(
@@ -185,6 +188,51 @@ pub fn text(e: &Evaluation) -> String {
         );
     }
     s
+}
+
+/// The belted occupant's section of the text report: the restraint, the
+/// requirement per clearance beside free flight's, the occupant's peak
+/// deceleration and the ridedown efficiency.
+fn belted_text(s: &mut String, e: &Evaluation, o: &crate::evaluate::OccupantReport) {
+    let _ = writeln!(s);
+    let slack = o
+        .slack_m
+        .map_or_else(|| "infinite".to_string(), |d| format!("{:.1} mm", d * 1e3));
+    let _ = writeln!(
+        s,
+        "  occupant           {}: slack {slack}, frequency {} Hz, damping {}",
+        o.model,
+        crate::quantity::readable(o.frequency_hz),
+        crate::quantity::readable(o.damping)
+    );
+    let _ = writeln!(
+        s,
+        "  {:>10}  {:>12}  {:>12}  {:>12}  {:>10}  {:>16}",
+        "clearance", "t_belted", "RTTF belted", "t free", "margin", "contact velocity"
+    );
+    for c in &e.clearances {
+        let Some(b) = &c.belted else { continue };
+        let _ = writeln!(
+            s,
+            "  {:>7.1} mm  {:>12}  {:>12}  {:>12}  {:>10}  {:>16}",
+            c.clearance_m * 1e3,
+            ms(b.t_belted_s),
+            ms(b.rttf_belted_s),
+            ms(c.t_clearance_s),
+            ms(b.margin_belted_s),
+            b.contact_velocity_mps
+                .map_or_else(|| "-".to_string(), |v| format!("{v:.3} m/s")),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  slack taken up     {}; peak occupant deceleration {:.1} g at {:.2} ms; ridedown efficiency {}",
+        ms(o.t_contact_s),
+        o.peak_decel_mps2 / G0,
+        o.t_peak_s * 1e3,
+        o.ridedown_efficiency
+            .map_or_else(|| "-".to_string(), |r| format!("{r:.3}"))
+    );
 }
 
 /// One JSON object on one line: every field of [`Evaluation`], its data-quality

@@ -22,7 +22,7 @@ use rttf_sim::pulse::BiasRemoval;
 use serde_json::Value;
 
 mod common;
-use common::{json, recorded, sim};
+use common::{columns, json, recorded, sim};
 
 const IIHS: &str = "iihs_CEP1705_2017_honda_accord_small_overlap_passenger_ACXD.csv";
 const CAMRY: &str = "nhtsa-10146-camry-2018-ncap/v10146.EV5";
@@ -34,20 +34,6 @@ fn f(v: &Value) -> f64 {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-/// A curve file's `(time s, value g)` columns, read here with no help from
-/// the readers: two numbers per line split at a tab or comma, lines that
-/// do not start with a number skipped.
-fn columns(path: &Path) -> Vec<(f64, f64)> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .filter_map(|l| {
-            let mut it = l.trim().split(['\t', ',']);
-            Some((it.next()?.parse().ok()?, it.next()?.trim().parse().ok()?))
-        })
-        .collect()
 }
 
 /// Plain trapezoid integration from the first sample at `t >= 0` up to

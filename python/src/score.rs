@@ -134,6 +134,7 @@ fn score_options(
         tolerance_s: tolerance,
         rules,
         perturbations,
+        occupant: rttf_sim::occupant_spec::OccupantSpec::Unbelted,
     })
 }
 

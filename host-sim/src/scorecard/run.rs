@@ -81,6 +81,8 @@ pub struct ScoreOptions {
     pub rules: ClassRules,
     /// Perturbations, the nominal case first.
     pub perturbations: Vec<Perturbation>,
+    /// The occupant whose requirement (RTTF) each event is judged by.
+    pub occupant: crate::occupant_spec::OccupantSpec,
 }
 
 impl Default for ScoreOptions {
@@ -92,6 +94,7 @@ impl Default for ScoreOptions {
             tolerance_s: 0.0,
             rules: ClassRules::default(),
             perturbations: vec![Perturbation::NOMINAL],
+            occupant: crate::occupant_spec::OccupantSpec::Unbelted,
         }
     }
 }
@@ -201,7 +204,10 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
             let period = prepared.pulse.sample_period_s;
             let samples = &prepared.pulse.samples_mps2[prepared.zero..];
             let stream = prepared.stream();
-            let config = config_for(period, options, prepared.v0, stream.len());
+            // The occupant as `prepare` resolved it for this event's file.
+            let occupant = prepared.config.occupant;
+            let config =
+                config_for(period, options, prepared.v0, stream.len()).with_occupant(occupant);
             config
                 .validate()
                 .map_err(|e| at(format!("cannot configure the core: {e}")))?;
@@ -224,7 +230,7 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
             }];
             for &r in &rates {
                 let (s, p) = perturb::resample(samples, period, r);
-                let config = config_for(p, options, prepared.v0, s.len());
+                let config = config_for(p, options, prepared.v0, s.len()).with_occupant(occupant);
                 config.validate().map_err(|e| {
                     at(format!(
                         "--perturb rate={r} Hz cannot configure the core: {e}"
@@ -366,6 +372,7 @@ fn eval_options(row: &MatrixRow, options: &ScoreOptions) -> EvalOptions {
         inflation_s: options.inflation_s,
         cfc: options.cfc,
         v0_mps: (row.impact_speed_mps > 0.0).then_some(row.impact_speed_mps),
+        occupant: options.occupant,
         ..EvalOptions::default()
     }
 }

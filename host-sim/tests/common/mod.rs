@@ -147,3 +147,17 @@ pub fn run_chromium(chromium: &Path, page: &Path, args: &[String]) -> Vec<u8> {
     );
     out.stdout
 }
+
+/// A curve file's `(time s, value g)` columns, read with no help from
+/// the readers: two numbers per line split at a tab or comma, lines that
+/// do not start with a number skipped.
+pub fn columns(path: &Path) -> Vec<(f64, f64)> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter_map(|l| {
+            let mut it = l.trim().split(['\t', ',']);
+            Some((it.next()?.parse().ok()?, it.next()?.trim().parse().ok()?))
+        })
+        .collect()
+}
