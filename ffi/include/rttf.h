@@ -36,7 +36,7 @@
 /**
  * Clearances one evaluator can hold: 4, fewer than core's
  * `MAX_CLEARANCES` (8; checked at compile time) so that a C evaluator fits
- * `RTTF_EVALUATOR_SIZE` (256 bytes) and a status its fixed arrays; an
+ * `RTTF_EVALUATOR_SIZE` (512 bytes) and a status its fixed arrays; an
  * ECU has a full-size bag and a face bag, a few more for a sled. (A
  * literal, for the header's `#define`.)
  */
@@ -46,9 +46,10 @@
  * Bytes to reserve for one evaluator (see `rttf_evaluator_storage`).
  *
  * Covers the evaluator on every supported target (x86_64 and
- * thumbv7em-none-eabihf) with room to grow; checked at compile time.
+ * thumbv7em-none-eabihf), the belted occupant's state included, with room
+ * to grow; checked at compile time.
  */
-#define RTTF_EVALUATOR_SIZE 256
+#define RTTF_EVALUATOR_SIZE 512
 
 /**
  * Alignment, in bytes, of the storage for one evaluator.
@@ -205,6 +206,21 @@ enum rttf_status
    * Configuration: fire gate (velocity change) not finite or negative.
    */
   RTTF_E_FIRE_GATE = -18,
+  /**
+   * Configuration: restraint slack NaN, negative or finite above 1000 m,
+   * or `has_restraint` neither 0 nor 1.
+   */
+  RTTF_E_RESTRAINT_SLACK = -19,
+  /**
+   * Configuration: restraint natural frequency not finite or outside 0.5
+   * to 100 Hz.
+   */
+  RTTF_E_RESTRAINT_FREQUENCY = -20,
+  /**
+   * Configuration: restraint damping ratio not finite or outside 0 to
+   * below 2.
+   */
+  RTTF_E_RESTRAINT_DAMPING = -21,
   /**
    * Closed-form model: `kind` is not an `RTTF_MODEL_*` value.
    */
@@ -394,6 +410,26 @@ typedef struct rttf_config {
    * requires fire.
    */
   float fire_gate_mps;
+  /**
+   * 1 when the occupant is belted (the restraint below is used, and the
+   * clearance results follow the belted occupant's travel: `rttf-core`'s
+   * `occupant` module, docs/method.md section 5.1), 0 for the unbelted
+   * occupant in free flight (the default).
+   */
+  uint32_t has_restraint;
+  /**
+   * Restraint slack (free travel before the belt pulls), m: 0 to 1000,
+   * or `INFINITY` (free flight). Used only when `has_restraint` is 1.
+   */
+  float restraint_slack_m;
+  /**
+   * Restraint natural frequency, Hz (0.5 to 100).
+   */
+  float restraint_frequency_hz;
+  /**
+   * Restraint damping ratio (0 to below 2; 0 undamped).
+   */
+  float restraint_damping;
 } rttf_config;
 
 /**
@@ -496,6 +532,28 @@ typedef struct rttf_clearance {
    * `margin_s` is set (the RTTF and a fire command are both known).
    */
   bool has_margin;
+  /**
+   * The free flight reached the clearance: `t_free_flight_s` and
+   * `rttf_free_flight_s` are set (with no restraint they equal
+   * `t_clearance_s` and `rttf_s`).
+   */
+  bool has_free_flight;
+  /**
+   * The occupant's velocity relative to the vehicle when it reached the
+   * clearance (the configured occupant's: belted with a restraint), m/s;
+   * NaN while not reached.
+   */
+  float contact_velocity_mps;
+  /**
+   * Time the unbelted occupant's free flight reached the clearance, s;
+   * NaN while not reached.
+   */
+  float t_free_flight_s;
+  /**
+   * Free flight's RTTF, `t_free_flight - inflation`, s; NaN while not
+   * known.
+   */
+  float rttf_free_flight_s;
 } rttf_clearance;
 
 /**
@@ -572,6 +630,41 @@ typedef struct rttf_evaluator_status {
    * Input fault counters.
    */
   struct rttf_faults faults;
+  /**
+   * A restraint is configured: the `occupant_*` fields and
+   * `ridedown_efficiency` describe the belted occupant (else they are NaN).
+   */
+  bool has_occupant;
+  /**
+   * Belted occupant travel relative to the vehicle, m, positive forward.
+   */
+  float occupant_travel_m;
+  /**
+   * Belted occupant velocity relative to the vehicle, m/s.
+   */
+  float occupant_velocity_mps;
+  /**
+   * Belted occupant deceleration (the restraint's pull per unit mass, the
+   * model's chest x deceleration), m/s^2, positive slowing.
+   */
+  float occupant_decel_mps2;
+  /**
+   * Its largest value in this event, m/s^2.
+   */
+  float occupant_peak_decel_mps2;
+  /**
+   * Time of that peak, s from time zero.
+   */
+  float occupant_peak_s;
+  /**
+   * Time the slack was first taken up, s; NaN before.
+   */
+  float occupant_contact_s;
+  /**
+   * Ridedown efficiency so far, `integral a_o v dt / (v0^2 / 2)`; NaN
+   * without a restraint or an impact speed.
+   */
+  float ridedown_efficiency;
   /**
    * Per-clearance results, in configuration order.
    */
@@ -862,8 +955,10 @@ struct rttf_config rttf_config_default(float rate_hz);
  * Checks every field of `config` without building an evaluator; returns
  * `RTTF_OK` or the code of the first field out of range (`RTTF_E_UNIT`,
  * `RTTF_E_SIGN`, `RTTF_E_ORIGIN`, `RTTF_E_IMPACT_SPEED` for the enumerated
- * fields and the flag, then `RTTF_E_SAMPLE_PERIOD` to `RTTF_E_FIRE_GATE`
- * in the order of the header), `RTTF_E_NULL` or
+ * fields and the flag, `RTTF_E_RESTRAINT_*` for a restraint given with
+ * `has_restraint` 1 (or a `has_restraint` neither 0 nor 1), then
+ * `RTTF_E_SAMPLE_PERIOD` to `RTTF_E_FIRE_GATE` in the order of the
+ * header), `RTTF_E_NULL` or
  * `RTTF_E_ALIGNMENT`.
  *
  * # Safety

@@ -132,8 +132,10 @@ pub extern "C" fn rttf_config_default(rate_hz: f32) -> rttf_config {
 /// Checks every field of `config` without building an evaluator; returns
 /// `RTTF_OK` or the code of the first field out of range (`RTTF_E_UNIT`,
 /// `RTTF_E_SIGN`, `RTTF_E_ORIGIN`, `RTTF_E_IMPACT_SPEED` for the enumerated
-/// fields and the flag, then `RTTF_E_SAMPLE_PERIOD` to `RTTF_E_FIRE_GATE`
-/// in the order of the header), `RTTF_E_NULL` or
+/// fields and the flag, `RTTF_E_RESTRAINT_*` for a restraint given with
+/// `has_restraint` 1 (or a `has_restraint` neither 0 nor 1), then
+/// `RTTF_E_SAMPLE_PERIOD` to `RTTF_E_FIRE_GATE` in the order of the
+/// header), `RTTF_E_NULL` or
 /// `RTTF_E_ALIGNMENT`.
 ///
 /// # Safety

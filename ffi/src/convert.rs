@@ -9,6 +9,7 @@ use crate::types::{
 };
 use crate::{CoreConfig, Evaluator, RTTF_MAX_CLEARANCES, RTTF_NO_STEP};
 use rttf_core::models::{Model, ModelError, ModelKind};
+use rttf_core::occupant::Restraint;
 use rttf_core::{
     AccelUnit, ClearanceResult, ConfigError, FaultCounters, Phase, SampleFault, SignConvention,
     StepOutcome, TimeOrigin,
@@ -26,6 +27,9 @@ impl From<ConfigError> for rttf_status {
             ConfigError::EventThreshold => rttf_status::RTTF_E_EVENT_THRESHOLD,
             ConfigError::EventTiming => rttf_status::RTTF_E_EVENT_TIMING,
             ConfigError::FireGate => rttf_status::RTTF_E_FIRE_GATE,
+            ConfigError::RestraintSlack => rttf_status::RTTF_E_RESTRAINT_SLACK,
+            ConfigError::RestraintFrequency => rttf_status::RTTF_E_RESTRAINT_FREQUENCY,
+            ConfigError::RestraintDamping => rttf_status::RTTF_E_RESTRAINT_DAMPING,
         }
     }
 }
@@ -55,7 +59,11 @@ pub(crate) fn c_config(config: &CoreConfig) -> rttf_config {
         end_quiet_s,
         max_event_s,
         fire_gate_mps,
+        occupant,
     } = *config;
+    // No restraint: zeros (a caller who sets `has_restraint` gives slack and
+    // frequency; zeros are refused as a frequency).
+    let restraint = occupant.map_or([0.0; 3], |r| [r.slack_m(), r.frequency_hz(), r.damping()]);
     rttf_config {
         sample_period_s,
         unit: match unit {
@@ -81,6 +89,10 @@ pub(crate) fn c_config(config: &CoreConfig) -> rttf_config {
         end_quiet_s,
         max_event_s,
         fire_gate_mps,
+        has_restraint: u32::from(occupant.is_some()),
+        restraint_slack_m: restraint[0],
+        restraint_frequency_hz: restraint[1],
+        restraint_damping: restraint[2],
     }
 }
 
@@ -106,6 +118,19 @@ pub(crate) fn core_config(c: &rttf_config) -> Result<CoreConfig, rttf_status> {
         0 => None,
         1 => Some(c.impact_speed_mps),
         _ => return Err(rttf_status::RTTF_E_IMPACT_SPEED),
+    };
+    // Core's check and core's error (mapped as every configuration error).
+    let occupant = match c.has_restraint {
+        0 => None,
+        1 => Some(
+            Restraint::new(
+                c.restraint_slack_m,
+                c.restraint_frequency_hz,
+                c.restraint_damping,
+            )
+            .map_err(ConfigError::from)?,
+        ),
+        _ => return Err(rttf_status::RTTF_E_RESTRAINT_SLACK),
     };
     // Every field by name, with no `..`: a new core field does not compile
     // here. The count is core's to check (`with_clearance_count`, then
@@ -133,6 +158,7 @@ pub(crate) fn core_config(c: &rttf_config) -> Result<CoreConfig, rttf_status> {
         end_quiet_s: c.end_quiet_s,
         max_event_s: c.max_event_s,
         fire_gate_mps: c.fire_gate_mps,
+        occupant,
     }
     .with_clearance_count(count);
     config.validate()?;
@@ -215,6 +241,10 @@ pub(crate) fn clearance(r: &ClearanceResult) -> rttf_clearance {
         has_rttf: r.rttf_s.is_some(),
         has_fire_required_step: r.fire_required_step.is_some(),
         has_margin: r.margin_s.is_some(),
+        has_free_flight: r.free_flight_t_s.is_some(),
+        contact_velocity_mps: r.contact_velocity_mps.unwrap_or(f32::NAN),
+        t_free_flight_s: r.free_flight_t_s.unwrap_or(f32::NAN),
+        rttf_free_flight_s: r.free_flight_rttf_s.unwrap_or(f32::NAN),
     }
 }
 
@@ -228,6 +258,10 @@ const EMPTY_CLEARANCE: rttf_clearance = rttf_clearance {
     has_rttf: false,
     has_fire_required_step: false,
     has_margin: false,
+    has_free_flight: false,
+    contact_velocity_mps: f32::NAN,
+    t_free_flight_s: f32::NAN,
+    rttf_free_flight_s: f32::NAN,
 };
 
 fn phase(p: Phase) -> rttf_phase {
@@ -258,6 +292,10 @@ pub(crate) fn status(ev: &Evaluator) -> rttf_evaluator_status {
         }
     }
     let kin = ev.kinematics();
+    let occ = ev.occupant();
+    let nan_or = |f: &dyn Fn(
+        &rttf_core::occupant::RestrainedOccupant<RTTF_MAX_CLEARANCES>,
+    ) -> Option<f32>| { occ.and_then(f).unwrap_or(f32::NAN) };
     rttf_evaluator_status {
         phase: phase(ev.phase()),
         step_index: ev.step_index(),
@@ -275,6 +313,14 @@ pub(crate) fn status(ev: &Evaluator) -> rttf_evaluator_status {
         events: ev.events(),
         clearance_count: ev.clearance_count() as u32,
         faults: faults(ev.faults()),
+        has_occupant: occ.is_some(),
+        occupant_travel_m: nan_or(&|o| Some(o.travel())),
+        occupant_velocity_mps: nan_or(&|o| Some(o.velocity())),
+        occupant_decel_mps2: nan_or(&|o| Some(o.occupant_decel())),
+        occupant_peak_decel_mps2: nan_or(&|o| Some(o.peak_decel().value)),
+        occupant_peak_s: nan_or(&|o| Some(o.peak_decel().t_s)),
+        occupant_contact_s: nan_or(&|o| o.contact().map(|c| c.t_s)),
+        ridedown_efficiency: nan_or(&|o| o.ridedown_efficiency()),
         clearances,
     }
 }

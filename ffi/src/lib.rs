@@ -49,7 +49,7 @@ use core::mem::{align_of, size_of};
 
 /// Clearances one evaluator can hold: 4, fewer than core's
 /// `MAX_CLEARANCES` (8; checked at compile time) so that a C evaluator fits
-/// `RTTF_EVALUATOR_SIZE` (256 bytes) and a status its fixed arrays; an
+/// `RTTF_EVALUATOR_SIZE` (512 bytes) and a status its fixed arrays; an
 /// ECU has a full-size bag and a face bag, a few more for a sled. (A
 /// literal, for the header's `#define`.)
 pub const RTTF_MAX_CLEARANCES: usize = 4;
@@ -57,8 +57,9 @@ pub const RTTF_MAX_CLEARANCES: usize = 4;
 /// Bytes to reserve for one evaluator (see `rttf_evaluator_storage`).
 ///
 /// Covers the evaluator on every supported target (x86_64 and
-/// thumbv7em-none-eabihf) with room to grow; checked at compile time.
-pub const RTTF_EVALUATOR_SIZE: usize = 256;
+/// thumbv7em-none-eabihf), the belted occupant's state included, with room
+/// to grow; checked at compile time.
+pub const RTTF_EVALUATOR_SIZE: usize = 512;
 
 /// Alignment, in bytes, of the storage for one evaluator.
 pub const RTTF_EVALUATOR_ALIGN: usize = 8;

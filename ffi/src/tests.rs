@@ -88,7 +88,30 @@ fn default_config_is_the_core_default() {
 #[test]
 fn every_config_error_has_its_code() {
     let base = rttf_config_default(10_000.0);
-    let cases: [(fn(&mut rttf_config), S); 16] = [
+    // Without the flag the restraint fields are not read.
+    let mut c = base;
+    c.restraint_damping = f32::NAN;
+    assert_eq!(unsafe { rttf_config_validate(&c) }, S::RTTF_OK);
+    let cases: [(fn(&mut rttf_config), S); 20] = [
+        (|c| c.has_restraint = 2, S::RTTF_E_RESTRAINT_SLACK),
+        (
+            |c| {
+                c.has_restraint = 1;
+                c.restraint_frequency_hz = 7.8;
+                c.restraint_slack_m = -0.01;
+            },
+            S::RTTF_E_RESTRAINT_SLACK,
+        ),
+        // `has_restraint` 1 with the default zeros: no frequency given.
+        (|c| c.has_restraint = 1, S::RTTF_E_RESTRAINT_FREQUENCY),
+        (
+            |c| {
+                c.has_restraint = 1;
+                c.restraint_frequency_hz = 7.8;
+                c.restraint_damping = 2.0;
+            },
+            S::RTTF_E_RESTRAINT_DAMPING,
+        ),
         (|c| c.unit = 7, S::RTTF_E_UNIT),
         (|c| c.sign = 2, S::RTTF_E_SIGN),
         (|c| c.origin = u32::MAX, S::RTTF_E_ORIGIN),
@@ -130,21 +153,93 @@ fn every_config_error_has_its_code() {
     }
 }
 
+/// The belted occupant through the C interface is rttf-core's, bit for
+/// bit: the configuration carried, every clearance result (the belted
+/// requirement and free flight beside it) and the occupant's figures.
+#[test]
+fn belted_occupant_is_the_cores() {
+    let mut c = rttf_config_default(10_000.0);
+    c.clearance_count = 2;
+    c.clearances_m[1] = 0.1524;
+    c.has_impact_speed = 1;
+    c.impact_speed_mps = 15.0;
+    c.has_restraint = 1;
+    c.restraint_slack_m = 0.05;
+    c.restraint_frequency_hz = 5.0;
+    c.restraint_damping = 0.2;
+    let core = convert::core_config(&c).unwrap();
+    let r = rttf_core::occupant::Restraint::new(0.05, 5.0, 0.2).unwrap();
+    assert_eq!(core.occupant, Some(r));
+    assert_eq!(convert::c_config(&core), c);
+    let mut rust = rttf_core::Evaluator::<RTTF_MAX_CLEARANCES>::new(&core).unwrap();
+    let mut st = storage();
+    let ev = init(&mut st, &c);
+    // A 30 g halfsine of 100 ms at 10 kHz (J211: negative), then rest.
+    let samples: Vec<f32> = (0..2000)
+        .map(|k| {
+            let t = f64::from(k) * 1.0e-4;
+            if t < 0.1 {
+                (-30.0 * (core::f64::consts::PI * t / 0.1).sin()) as f32
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    for chunk in samples.chunks(37) {
+        let mut out = rttf_outcome::default();
+        let code = unsafe { rttf_step_block(ev, chunk.as_ptr(), chunk.len(), &mut out) };
+        assert_eq!(code, S::RTTF_OK);
+        let want = rust.step_block(chunk);
+        assert_eq!(out, convert::outcome(want));
+    }
+    let got = status(ev);
+    let o = rust.occupant().unwrap();
+    assert!(got.has_occupant);
+    assert_eq!(got.occupant_travel_m.to_bits(), o.travel().to_bits());
+    assert_eq!(got.occupant_peak_decel_mps2, o.peak_decel().value);
+    assert_eq!(got.occupant_contact_s, o.contact().unwrap().t_s);
+    assert_eq!(got.ridedown_efficiency, o.ridedown_efficiency().unwrap());
+    for i in 0..2 {
+        let want = rust.clearance(i).unwrap();
+        let cl = got.clearances[i];
+        // Debug text: NaN (no margin) compares unequal as a value.
+        assert_eq!(
+            format!("{cl:?}"),
+            format!("{:?}", convert::clearance(&want))
+        );
+        assert!(cl.has_rttf && cl.has_free_flight);
+        assert_eq!(cl.t_clearance_s, want.t_clearance_s.unwrap());
+        assert_eq!(cl.contact_velocity_mps, want.contact_velocity_mps.unwrap());
+        assert_eq!(cl.t_free_flight_s, want.free_flight_t_s.unwrap());
+        assert!(cl.t_clearance_s > cl.t_free_flight_s);
+    }
+    // Unbelted: no occupant, NaN figures, free flight is the requirement.
+    let mut st2 = storage();
+    let ev2 = init(&mut st2, &rttf_config_default(10_000.0));
+    let plain = status(ev2);
+    assert!(!plain.has_occupant && plain.occupant_travel_m.is_nan());
+    assert!(plain.ridedown_efficiency.is_nan());
+}
+
 #[test]
 fn pointer_errors() {
     let c = rttf_config_default(10_000.0);
     let mut st = storage();
     let p: *mut rttf_evaluator_storage = &mut *st;
     unsafe {
-        assert_eq!(rttf_init(null_mut(), 256, &c, null_mut()), S::RTTF_E_NULL);
-        assert_eq!(rttf_init(p.cast(), 256, null(), null_mut()), S::RTTF_E_NULL);
+        let size = RTTF_EVALUATOR_SIZE;
+        assert_eq!(rttf_init(null_mut(), size, &c, null_mut()), S::RTTF_E_NULL);
         assert_eq!(
-            rttf_init(p.cast(), 255, &c, null_mut()),
+            rttf_init(p.cast(), size, null(), null_mut()),
+            S::RTTF_E_NULL
+        );
+        assert_eq!(
+            rttf_init(p.cast(), size - 1, &c, null_mut()),
             S::RTTF_E_STORAGE_SIZE
         );
         let odd = p.cast::<u8>().add(4);
         assert_eq!(
-            rttf_init(odd.cast(), 256, &c, null_mut()),
+            rttf_init(odd.cast(), size, &c, null_mut()),
             S::RTTF_E_ALIGNMENT
         );
         assert_eq!(rttf_step(null_mut(), 0.0, null_mut()), S::RTTF_E_NULL);
@@ -496,7 +591,7 @@ fn every_code_has_a_message() {
             known += 1;
         }
     }
-    assert_eq!(known, 29);
+    assert_eq!(known, 32);
     let p = rttf_status_message(S::RTTF_E_NULL as i32);
     let s = unsafe { core::ffi::CStr::from_ptr(p) };
     assert_eq!(s, c"a required pointer is NULL");

@@ -72,6 +72,15 @@ pub enum rttf_status {
     RTTF_E_EVENT_TIMING = -17,
     /// Configuration: fire gate (velocity change) not finite or negative.
     RTTF_E_FIRE_GATE = -18,
+    /// Configuration: restraint slack NaN, negative or finite above 1000 m,
+    /// or `has_restraint` neither 0 nor 1.
+    RTTF_E_RESTRAINT_SLACK = -19,
+    /// Configuration: restraint natural frequency not finite or outside 0.5
+    /// to 100 Hz.
+    RTTF_E_RESTRAINT_FREQUENCY = -20,
+    /// Configuration: restraint damping ratio not finite or outside 0 to
+    /// below 2.
+    RTTF_E_RESTRAINT_DAMPING = -21,
     /// Closed-form model: `kind` is not an `RTTF_MODEL_*` value.
     RTTF_E_MODEL_KIND = -30,
     /// Closed-form model: impact speed (velocity change) not finite or
@@ -166,6 +175,18 @@ pub struct rttf_config {
     /// Velocity change, m/s, below which the reference predictor never
     /// requires fire.
     pub fire_gate_mps: f32,
+    /// 1 when the occupant is belted (the restraint below is used, and the
+    /// clearance results follow the belted occupant's travel: `rttf-core`'s
+    /// `occupant` module, docs/method.md section 5.1), 0 for the unbelted
+    /// occupant in free flight (the default).
+    pub has_restraint: u32,
+    /// Restraint slack (free travel before the belt pulls), m: 0 to 1000,
+    /// or `INFINITY` (free flight). Used only when `has_restraint` is 1.
+    pub restraint_slack_m: f32,
+    /// Restraint natural frequency, Hz (0.5 to 100).
+    pub restraint_frequency_hz: f32,
+    /// Restraint damping ratio (0 to below 2; 0 undamped).
+    pub restraint_damping: f32,
 }
 
 /// Where the evaluator is in its event cycle.
@@ -249,6 +270,20 @@ pub struct rttf_clearance {
     pub has_fire_required_step: bool,
     /// `margin_s` is set (the RTTF and a fire command are both known).
     pub has_margin: bool,
+    /// The free flight reached the clearance: `t_free_flight_s` and
+    /// `rttf_free_flight_s` are set (with no restraint they equal
+    /// `t_clearance_s` and `rttf_s`).
+    pub has_free_flight: bool,
+    /// The occupant's velocity relative to the vehicle when it reached the
+    /// clearance (the configured occupant's: belted with a restraint), m/s;
+    /// NaN while not reached.
+    pub contact_velocity_mps: f32,
+    /// Time the unbelted occupant's free flight reached the clearance, s;
+    /// NaN while not reached.
+    pub t_free_flight_s: f32,
+    /// Free flight's RTTF, `t_free_flight - inflation`, s; NaN while not
+    /// known.
+    pub rttf_free_flight_s: f32,
 }
 
 /// Snapshot of an evaluator, from `rttf_get_status`.
@@ -293,6 +328,25 @@ pub struct rttf_evaluator_status {
     pub clearance_count: u32,
     /// Input fault counters.
     pub faults: rttf_faults,
+    /// A restraint is configured: the `occupant_*` fields and
+    /// `ridedown_efficiency` describe the belted occupant (else they are NaN).
+    pub has_occupant: bool,
+    /// Belted occupant travel relative to the vehicle, m, positive forward.
+    pub occupant_travel_m: f32,
+    /// Belted occupant velocity relative to the vehicle, m/s.
+    pub occupant_velocity_mps: f32,
+    /// Belted occupant deceleration (the restraint's pull per unit mass, the
+    /// model's chest x deceleration), m/s^2, positive slowing.
+    pub occupant_decel_mps2: f32,
+    /// Its largest value in this event, m/s^2.
+    pub occupant_peak_decel_mps2: f32,
+    /// Time of that peak, s from time zero.
+    pub occupant_peak_s: f32,
+    /// Time the slack was first taken up, s; NaN before.
+    pub occupant_contact_s: f32,
+    /// Ridedown efficiency so far, `integral a_o v dt / (v0^2 / 2)`; NaN
+    /// without a restraint or an impact speed.
+    pub ridedown_efficiency: f32,
     /// Per-clearance results, in configuration order.
     pub clearances: [rttf_clearance; RTTF_MAX_CLEARANCES],
 }
@@ -344,7 +398,7 @@ fn config_error_text(status: rttf_status) -> Option<&'static core::ffi::CStr> {
 /// The description of a status code, for `rttf_status_message`.
 pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
     use rttf_status as S;
-    const CODES: [rttf_status; 29] = [
+    const CODES: [rttf_status; 32] = [
         S::RTTF_OK,
         S::RTTF_W_NON_FINITE,
         S::RTTF_W_SATURATED,
@@ -366,6 +420,9 @@ pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
         S::RTTF_E_EVENT_THRESHOLD,
         S::RTTF_E_EVENT_TIMING,
         S::RTTF_E_FIRE_GATE,
+        S::RTTF_E_RESTRAINT_SLACK,
+        S::RTTF_E_RESTRAINT_FREQUENCY,
+        S::RTTF_E_RESTRAINT_DAMPING,
         S::RTTF_E_MODEL_KIND,
         S::RTTF_E_MODEL_SPEED,
         S::RTTF_E_MODEL_CRUSH,
@@ -407,6 +464,9 @@ pub(crate) fn message(status: i32) -> &'static core::ffi::CStr {
         S::RTTF_E_ALGORITHM_RANGE => c"fire algorithm parameter not finite or outside its range",
         // Answered above, from core's texts.
         S::RTTF_E_SAMPLE_PERIOD
+        | S::RTTF_E_RESTRAINT_SLACK
+        | S::RTTF_E_RESTRAINT_FREQUENCY
+        | S::RTTF_E_RESTRAINT_DAMPING
         | S::RTTF_E_CLEARANCE
         | S::RTTF_E_TOO_MANY_CLEARANCES
         | S::RTTF_E_INFLATION_TIME

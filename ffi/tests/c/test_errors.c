@@ -273,6 +273,63 @@ static void test_square_wave(void) {
     CHECK(r.has_margin && fabsf(r.margin_s - (r.rttf_s - 1999 * 1e-4f)) < 1e-6f);
 }
 
+/* The belted occupant under a 20 g square wave, slack 50 mm, 8 Hz, no
+ * damping: free flight to the slack at t_c = sqrt(2 d / A), then
+ * x = (A/w^2)(1 - cos w t) + (v_c/w) sin w t; 127 mm is s = d + x, solved
+ * here by bisection (docs/method.md section 5.1). A bad restraint is its
+ * own error code, with core's text. */
+static void test_belted_square_wave(void) {
+    const double a = 20.0 * 9.80665, slack = 0.05, w = 2.0 * 3.14159265358979 * 8.0;
+    const double tc = sqrt(2.0 * slack / a), vc = a * tc;
+    double lo = 0.0, hi = 3.14159265358979 / w;
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        double x = a / (w * w) * (1.0 - cos(w * mid)) + vc / w * sin(w * mid);
+        if (slack + x < 0.127) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    const double t127 = tc + lo;
+    const double u127 = a / w * sin(w * lo) + vc * cos(w * lo);
+    rttf_config c = rttf_config_default(10000.0f);
+    c.has_restraint = 1;
+    c.restraint_slack_m = (float)slack;
+    c.restraint_frequency_hz = 8.0f;
+    c.restraint_damping = 0.0f;
+    rttf_evaluator *ev = NULL;
+    CHECK_CODE(rttf_init(&storage, sizeof storage, &c, &ev), RTTF_OK);
+    static float samples[1000];
+    for (size_t i = 0; i < 1000; i++) {
+        samples[i] = -20.0f;
+    }
+    rttf_outcome out;
+    CHECK_CODE(rttf_step_block(ev, samples, 1000, &out), RTTF_OK);
+    rttf_clearance r;
+    CHECK_CODE(rttf_clearance_result(ev, 0, &r), RTTF_OK);
+    CHECK(r.has_rttf && fabs(r.t_clearance_s - t127) < 2e-6);
+    CHECK(fabs(r.contact_velocity_mps - u127) < 1e-3);
+    CHECK(r.has_free_flight && fabsf(r.t_free_flight_s - 0.035987f) < 1e-5f);
+    CHECK(fabsf(r.rttf_s - (r.t_clearance_s - 0.030f)) < 1e-7f);
+    rttf_evaluator_status st;
+    CHECK_CODE(rttf_get_status(ev, &st), RTTF_OK);
+    CHECK(st.has_occupant && fabs(st.occupant_contact_s - tc) < 2e-6);
+    CHECK(isnan(st.ridedown_efficiency)); /* no impact speed configured */
+    c.restraint_frequency_hz = 200.0f;
+    CHECK_CODE(rttf_config_validate(&c), RTTF_E_RESTRAINT_FREQUENCY);
+    CHECK(strcmp(rttf_status_message(RTTF_E_RESTRAINT_FREQUENCY),
+                 "restraint frequency must be finite, 0.5 to 100 Hz") == 0);
+    c.restraint_frequency_hz = 8.0f;
+    c.restraint_slack_m = NAN;
+    CHECK_CODE(rttf_config_validate(&c), RTTF_E_RESTRAINT_SLACK);
+    c.restraint_slack_m = 0.0f;
+    c.restraint_damping = 2.5f;
+    CHECK_CODE(rttf_config_validate(&c), RTTF_E_RESTRAINT_DAMPING);
+    c.has_restraint = 3;
+    CHECK_CODE(rttf_config_validate(&c), RTTF_E_RESTRAINT_SLACK);
+}
+
 int main(void) {
     test_storage_type();
     test_null_pointers();
@@ -283,6 +340,7 @@ int main(void) {
     test_models();
     test_impact_models();
     test_square_wave();
+    test_belted_square_wave();
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }
