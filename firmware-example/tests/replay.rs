@@ -70,6 +70,62 @@ fn replay_matches_the_core_and_fires_on_command() {
     ));
 }
 
+/// With a restraint in the `Configure` the device streams the belted
+/// occupant: every status, frame after frame, equals the host's evaluator
+/// on the samples sent so far (the belted travel and the belted
+/// requirement included), and the last is the core's result.
+#[test]
+fn replay_streams_the_belted_occupant_step_for_step() {
+    use rttf_core::occupant::Restraint;
+    let samples = spring_mass(35.0 * 0.447_04, 0.6, 1600);
+    let restraint = Restraint::new(0.0, 7.8, 0.1).unwrap();
+    let core = Config::<2>::new(1.0e-4)
+        .with_clearances(&[0.127, 0.1524])
+        .with_impact_speed(15.6)
+        .with_occupant(Some(restraint));
+    let mut ev = Evaluator::new(&core).unwrap();
+    let log = LogPin::default();
+    let mut session = HostSession::new(device(&log), SessionPolicy::default(), 7);
+    let config = LinkConfig::from_config(&core).unwrap();
+    let options = ReplayOptions {
+        block_len: 32,
+        fire_after: None,
+    };
+    let mut sent = 0usize;
+    let mut frames = 0;
+    let got = session
+        .replay(&config, &samples, &options, |_, status| {
+            // The device's status after the samples it has applied.
+            let next = status.next_sample as usize;
+            for &x in &samples[sent..next] {
+                ev.step(x);
+            }
+            sent = next;
+            let want = Status::from_evaluator(&ev);
+            assert_eq!(
+                status.occupant_travel_m.map(f32::to_bits),
+                want.occupant_travel_m.map(f32::to_bits)
+            );
+            assert_eq!(status.clearances(), want.clearances());
+            assert_eq!(status.reached_mask, want.reached_mask);
+            frames += 1;
+        })
+        .unwrap();
+    assert!(frames > 10, "{frames} statuses compared");
+    let mut alone = Evaluator::new(&core).unwrap();
+    for &x in &samples {
+        alone.step(x);
+    }
+    let want = Status::from_evaluator(&alone);
+    assert_eq!(got.clearances(), want.clearances());
+    assert_eq!(got.occupant_travel_m, want.occupant_travel_m);
+    assert!(got.occupant_travel_m.is_some());
+    // The belted requirement is later than free flight's.
+    let r = alone.clearance(0).unwrap();
+    assert!(r.t_clearance_s.unwrap() > r.free_flight_t_s.unwrap());
+    assert_eq!(got.clearances()[0].t_clearance_s, r.t_clearance_s);
+}
+
 /// The configured fire algorithm runs on the device, latched, and drives
 /// the fire line once; its fire step is the host's `Sensor` over the same
 /// evaluator, for every built-in.
