@@ -19,7 +19,8 @@
 //!   opaque restraint (damped, with slack) through a 20 g square wave, a
 //!   NaN, a gap and a huge sample, and checks the slack's take-up at
 //!   `sqrt(2 delta / A)` = 22.58 ms, and that building it from bad inputs
-//!   fails.
+//!   fails; and the same restraint through the evaluator
+//!   (`Config::occupant`), whose belted 127 mm comes after free flight's.
 //!
 //! Build with `cargo build --release` only: a debug build keeps panic paths
 //! (and the host's precompiled `core` wants an unwinder), so it cannot link.
@@ -228,10 +229,50 @@ fn occupant() -> bool {
     contact_ok && acc.is_finite()
 }
 
+/// The belted occupant through the evaluator (`Config::occupant`): the
+/// square wave by steps, blocks, a gap and a NaN; the slack taken up at
+/// `sqrt(2 delta / A)` = 22.58 ms, the belted 127 mm later than free
+/// flight's 35.99 ms; a bad restraint refused by `validate`.
+fn belted_evaluator() -> bool {
+    let Ok(r) = Restraint::new(black_box(0.05), black_box(8.0), black_box(0.3)) else {
+        return false;
+    };
+    let config = Config::<2>::new(1.0e-4)
+        .with_clearances(&[0.127, 0.1524])
+        .with_impact_speed(15.0)
+        .with_occupant(Some(black_box(r)));
+    let Ok(mut ev) = Evaluator::new(&config) else {
+        return false;
+    };
+    let mut i = 0u32;
+    while i < 1000 {
+        ev.step(black_box(-20.0));
+        i += 1;
+    }
+    let block = [-20.0_f32; 100];
+    for _ in 0..10 {
+        ev.step_block(black_box(&block));
+    }
+    ev.report_gap(black_box(3));
+    ev.step(black_box(f32::NAN));
+    let contact_ok = ev
+        .occupant()
+        .and_then(|o| o.contact())
+        .is_some_and(|c| (c.t_s - 0.022_58).abs() < 1.0e-5);
+    let later = match ev.clearance(0) {
+        Some(c) => match (c.t_clearance_s, c.free_flight_t_s) {
+            (Some(b), Some(f)) => b > f && (f - 0.035_986_7).abs() < 1.0e-6,
+            _ => false,
+        },
+        None => false,
+    };
+    contact_ok && later && ev.faults().nan == 1
+}
+
 /// Entry point, called by the C start files (there is no Rust runtime).
 #[unsafe(no_mangle)]
 pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
-    if evaluate() && sense() && impact_models() && occupant() {
+    if evaluate() && sense() && impact_models() && occupant() && belted_evaluator() {
         0
     } else {
         1

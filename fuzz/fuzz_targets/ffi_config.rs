@@ -73,6 +73,9 @@ fn config(input: &mut Input<'_>) -> rttf_config {
         &mut c.end_quiet_s,
         &mut c.max_event_s,
         &mut c.fire_gate_mps,
+        &mut c.restraint_slack_m,
+        &mut c.restraint_frequency_hz,
+        &mut c.restraint_damping,
     ] {
         if let Some(w) = take(input) {
             *field = f(w);
@@ -80,6 +83,9 @@ fn config(input: &mut Input<'_>) -> rttf_config {
     }
     if let Some(w) = take(input) {
         c.has_impact_speed = w;
+    }
+    if let Some(w) = take(input) {
+        c.has_restraint = w;
     }
     c
 }
