@@ -39,6 +39,7 @@ pub mod hil;
 pub mod input;
 pub mod least_squares;
 pub mod occupant;
+pub mod occupant_spec;
 pub mod output;
 pub mod plot;
 pub mod plugin;
