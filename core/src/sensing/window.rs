@@ -90,22 +90,44 @@ impl DvHistory {
             self.reset();
             self.configure(window_s, input.period_s);
         }
+        if self.stride.get() == 1 && n == self.last_step.wrapping_add(1) {
+            // The common step, what `fill` and `dv_at` do at stride 1 for
+            // the next sample, without their general bookkeeping.
+            self.ring[(n & MASK) as usize] = dv;
+            self.last_step = n;
+            self.last_dv = dv;
+            return match n.checked_sub(self.span) {
+                Some(q) => dv - self.ring[(q & MASK) as usize],
+                None => dv,
+            };
+        }
         self.fill(n, dv);
         dv - self.dv_at(n, dv)
+    }
+
+    /// `step / stride`, without a division at stride 1 (a window of up to
+    /// `HISTORY_SLOTS - 2` samples): the same value, at a fraction of the
+    /// cost of a 64-bit division a step.
+    #[inline]
+    fn slot_of(&self, step: u64) -> u64 {
+        if self.stride.get() == 1 {
+            step
+        } else {
+            step / self.stride
+        }
     }
 
     /// Stores the samples at multiples of the stride in `(last_step, n]`,
     /// linear between the last input and this one; at most one ring's worth.
     fn fill(&mut self, n: u64, dv: f32) {
-        let nz = self.stride;
-        let k = nz.get();
+        let k = self.stride.get();
         let (n0, dv0) = (self.last_step, self.last_dv);
-        let newest = n / nz * k;
+        let newest = self.slot_of(n) * k;
         let oldest = newest.saturating_sub((HISTORY_SLOTS as u64 - 1) * k);
-        let first = if n == n0 && n0 % nz == 0 {
+        let first = if n == n0 && self.slot_of(n0) * k == n0 {
             n0
         } else {
-            (n0 / nz + 1) * k
+            (self.slot_of(n0) + 1) * k
         };
         let mut j = first.max(oldest);
         while j <= n {
@@ -115,7 +137,7 @@ impl DvHistory {
                 let f = (j - n0) as f32 / (n - n0) as f32;
                 dv0 + (dv - dv0) * f
             };
-            self.ring[((j / nz) & MASK) as usize] = v;
+            self.ring[(self.slot_of(j) & MASK) as usize] = v;
             j += k;
         }
         self.last_step = n;
@@ -127,9 +149,8 @@ impl DvHistory {
         let Some(q) = n.checked_sub(self.span) else {
             return 0.0; // before time zero: at rest
         };
-        let nz = self.stride;
-        let k = nz.get();
-        let lo = q / nz;
+        let k = self.stride.get();
+        let lo = self.slot_of(q);
         let v_lo = self.ring[(lo & MASK) as usize];
         let frac = q - lo * k;
         if frac == 0 {

@@ -22,12 +22,18 @@
 //! first, then the largest worst must-fire margin", with the count of
 //! events on time put before the margin so that one crash no setting can
 //! time (a soft pole) does not decide the calibration of all the others.
+//!
+//! The kinematics of every (event, perturbation) run are recorded once
+//! ([`super::sensed`]) and each setting replayed over them: the same fire
+//! times as stepping the core for each setting ([`calibrate_stepping`],
+//! kept as the reference), at the cost of the algorithm alone.
 
 use rayon::prelude::*;
 use rttf_core::sensing::{Algorithm, AlgorithmKind};
 
 use super::class::Class;
 use super::run::{Event, EventScore, ScoreOptions, fire_times, score_events};
+use super::sensed::{self, SensedRun};
 
 /// The result of a calibration.
 #[derive(Clone, Debug)]
@@ -141,8 +147,63 @@ fn rank(scores: &[EventScore]) -> (usize, usize, usize, f64) {
     )
 }
 
-/// Calibrates `base`'s kind over `events` (see the module docs).
+/// Calibrates `base`'s kind over `events` (see the module docs): each run
+/// recorded once, each setting replayed over the recordings.
 pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> Calibration {
+    let all: Vec<&Event> = events.iter().collect();
+    let recorded = sensed::record(&all, &options.perturbations);
+    let runs = |class: Option<Class>| -> Vec<&[SensedRun]> {
+        events
+            .iter()
+            .zip(&recorded)
+            .filter(|(e, _)| class.is_none_or(|c| e.class == c))
+            .map(|(_, r)| r.as_slice())
+            .collect()
+    };
+    let (no_fire, every) = (runs(Some(Class::No)), runs(None));
+    search(
+        events,
+        base,
+        options,
+        |a| sensed::any_fires(&no_fire, a),
+        |a| sensed::fire_times(&every, a),
+    )
+}
+
+/// [`calibrate`] with the core stepped again for every run of every
+/// setting: the reference the recorded path must agree with, and the
+/// baseline of its benchmark.
+pub fn calibrate_stepping(
+    events: &[Event],
+    base: &Algorithm,
+    options: &ScoreOptions,
+) -> Calibration {
+    let no_fire: Vec<&Event> = events.iter().filter(|e| e.class == Class::No).collect();
+    let all: Vec<&Event> = events.iter().collect();
+    let perts = &options.perturbations;
+    search(
+        events,
+        base,
+        options,
+        |a| {
+            fire_times(&no_fire, a, perts)
+                .iter()
+                .any(|f| f.iter().any(Option::is_some))
+        },
+        |a| fire_times(&all, a, perts),
+    )
+}
+
+/// The search of the module docs, with `fires_any` (whether a setting
+/// fires any no-fire run) and `fire_times` (every run's fire time,
+/// `[event][perturbation]`).
+fn search(
+    events: &[Event],
+    base: &Algorithm,
+    options: &ScoreOptions,
+    fires_any: impl Fn(&Algorithm) -> bool + Sync,
+    fire_times: impl Fn(&Algorithm) -> Vec<Vec<Option<f64>>> + Sync,
+) -> Calibration {
     let kind = base.kind();
     let (threshold, axes) = plan(kind);
     let mut base = base.clone();
@@ -163,14 +224,9 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
     let candidates = grid(&base, &axes);
     let param = kind.param(threshold).copied();
     let (lo0, hi0) = param.map_or((0.0, 1.0), |p| (p.min, p.max));
-    let no_fire: Vec<&Event> = events.iter().filter(|e| e.class == Class::No).collect();
+    let no_fire = events.iter().filter(|e| e.class == Class::No).count();
     let all: Vec<&Event> = events.iter().collect();
     let perts = &options.perturbations;
-    let fires_any = |a: &Algorithm| {
-        fire_times(&no_fire, a, perts)
-            .iter()
-            .any(|f| f.iter().any(Option::is_some))
-    };
     let results: Vec<(Algorithm, Vec<EventScore>, usize)> = candidates
         .par_iter()
         .map(|cand| {
@@ -178,7 +234,7 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
             let mut runs = 0usize;
             let at = |x: f32, a: &mut Algorithm, runs: &mut usize| {
                 let _ = a.set(threshold, x);
-                *runs += no_fire.len() * perts.len();
+                *runs += no_fire * perts.len();
                 fires_any(a)
             };
             let chosen = if !at(lo0, &mut a, &mut runs) {
@@ -198,7 +254,7 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
                 hi
             };
             let _ = a.set(threshold, chosen);
-            let fires = fire_times(&all, &a, perts);
+            let fires = fire_times(&a);
             runs += all.len() * perts.len();
             let scores = score_events(&all, &fires, perts, options.tolerance_s);
             (a, scores, runs)

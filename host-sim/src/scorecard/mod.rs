@@ -18,6 +18,7 @@ pub mod perturb;
 pub mod plot;
 pub mod report;
 pub mod run;
+pub mod sensed;
 pub mod standard;
 pub mod verdict;
 

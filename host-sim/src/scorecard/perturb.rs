@@ -308,8 +308,27 @@ pub fn run<A: FireAlgorithm>(
     p: &Perturbation,
     salt: u64,
 ) -> Option<f64> {
-    let mut ev = Evaluator::new(config).ok()?;
     sensor.reset();
+    let skip = drive(config, base, period_s, p, salt, |ev| sensor.update(ev))?;
+    sensor
+        .fire_step()
+        .map(|n| (skip as f64 + f64::from(n)) * period_s)
+}
+
+/// The sensor chain of `p` over `base` (as [`run`]): steps a core of
+/// `config` through the perturbed samples and calls `after` after every
+/// step and every reported gap, until it answers `true`. Returns the
+/// samples skipped by the wake-up delay; `None` when the core cannot be
+/// built.
+pub(crate) fn drive(
+    config: &Config<1>,
+    base: &[f32],
+    period_s: f64,
+    p: &Perturbation,
+    salt: u64,
+    mut after: impl FnMut(&Evaluator<1>) -> bool,
+) -> Option<usize> {
+    let mut ev = Evaluator::new(config).ok()?;
     let skip = ((p.wake_s / period_s).round() as usize).min(base.len());
     let gain = p.gain as f32;
     let offset = p.offset_mps2 as f32;
@@ -320,7 +339,7 @@ pub fn run<A: FireAlgorithm>(
     if sigma == 0.0 && p.drop == 0.0 {
         for &a in stream {
             ev.step((a * gain + offset).clamp(-fs, fs));
-            if sensor.update(&ev) {
+            if after(&ev) {
                 break;
             }
         }
@@ -334,7 +353,7 @@ pub fn run<A: FireAlgorithm>(
             if gap > 0 {
                 ev.report_gap(gap);
                 gap = 0;
-                if sensor.update(&ev) {
+                if after(&ev) {
                     break;
                 }
             }
@@ -344,14 +363,12 @@ pub fn run<A: FireAlgorithm>(
                 0.0
             };
             ev.step((a * gain + offset + sigma * n).clamp(-fs, fs));
-            if sensor.update(&ev) {
+            if after(&ev) {
                 break;
             }
         }
     }
-    sensor
-        .fire_step()
-        .map(|n| (skip as f64 + f64::from(n)) * period_s)
+    Some(skip)
 }
 
 #[cfg(test)]
