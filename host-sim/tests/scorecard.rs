@@ -513,3 +513,42 @@ fn a_c_plug_in_scores_the_matrix_as_the_same_built_in_algorithm_does() {
         .code(2)
         .stderr(predicate::str::contains("/nonexistent/libnothing.so"));
 }
+
+/// Calibration replays each run's recorded sensing inputs; stepping the
+/// core again for every setting (the reference) must choose the same
+/// parameters and give the same scorecard, nominal and under a
+/// perturbation that touches every stage of the sensor chain (rate, gain,
+/// offset, noise, saturation, drops, wake-up). (`combined`, too slow for a
+/// debug build, is held by `scripts/scorecard.sh --check`: the same
+/// output as the stepping path wrote into docs/scorecard.txt.)
+#[test]
+fn recorded_calibration_chooses_what_stepping_the_core_chooses() {
+    use rttf_sim::scorecard::calibrate::{calibrate, calibrate_stepping};
+    use rttf_sim::scorecard::standard::{self, BarrierSource, Vehicle};
+    use rttf_sim::scorecard::{ScoreOptions, parse_algorithm, perturb, read_matrix, run};
+    let dir = tempfile::tempdir().unwrap();
+    let events =
+        standard::events(&Vehicle::camry_10146(), &BarrierSource::Model, 2000, 1e-4).unwrap();
+    let path = standard::write(dir.path(), &events, 1e-4, "test").unwrap();
+    let matrix = read_matrix(&path).unwrap();
+    let chain = "rate=5kHz,gain=0.9,offset=0.2g,noise=0.5g,saturation=30g,drop=1%,wake=1ms";
+    for perturbations in [vec![], vec![chain.to_string()]] {
+        let options = ScoreOptions {
+            perturbations: perturb::expand(&perturbations).unwrap(),
+            ..ScoreOptions::default()
+        };
+        let loaded = run::load_events(&matrix, &options).unwrap();
+        for name in ["dv-gate", "window", "immunity", "vt-boundary"] {
+            let a = parse_algorithm(name).unwrap();
+            let new = calibrate(&loaded, &a, &options);
+            let old = calibrate_stepping(&loaded, &a, &options);
+            assert_eq!(new.algorithm, old.algorithm, "{name} {perturbations:?}");
+            assert_eq!(new.scores, old.scores, "{name} {perturbations:?}");
+            assert_eq!((new.settings, new.runs), (old.settings, old.runs));
+            // Not vacuous: the search found a threshold inside its range
+            // and the scorecard has every event.
+            assert_eq!(new.scores.len(), 20);
+            assert!(new.scores.iter().any(|s| s.fire_s.is_some()), "{name}");
+        }
+    }
+}
