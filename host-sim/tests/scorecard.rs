@@ -552,3 +552,25 @@ fn recorded_calibration_chooses_what_stepping_the_core_chooses() {
         }
     }
 }
+
+/// `calibrate`'s progress bar is drawn only on a terminal: piped, stderr
+/// holds no bar and stdout is the report alone.
+#[test]
+fn calibrate_shows_no_progress_bar_when_not_on_a_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    sim()
+        .args(["matrix", "-o"])
+        .arg(dir.path())
+        .assert()
+        .success();
+    let out = sim()
+        .arg("calibrate")
+        .arg(dir.path().join("matrix.csv"))
+        .args(["--algorithm", "window", "--format", "json"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("settings"), "{stderr}");
+    let v = lines(&out.stdout);
+    assert_eq!(v[0]["calibration"]["settings"], 13);
+}

@@ -52,12 +52,39 @@ impl CalibrateCli {
     }
 }
 
+/// The calibration with a progress bar on stderr (settings searched and
+/// event runs; hidden when stderr is not a terminal, as `batch`'s).
+fn calibrate_with_bar(
+    events: &[crate::scorecard::Event],
+    algorithm: &Algorithm,
+    options: &ScoreOptions,
+) -> crate::scorecard::calibrate::Calibration {
+    use crate::scorecard::calibrate;
+    use indicatif::{ProgressBar, ProgressStyle};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let bar = ProgressBar::new(calibrate::settings(algorithm) as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} settings, {msg} event runs, {elapsed} ({eta} left)",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let runs = AtomicUsize::new(0);
+    let c = calibrate::calibrate_reporting(events, algorithm, options, &|n| {
+        let total = runs.fetch_add(n, Ordering::Relaxed) + n;
+        bar.set_message(total.to_string());
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    c
+}
+
 /// Runs `calibrate`: prints the parameters, then their scorecard (exit 1
 /// when even the best setting fails an event).
 pub fn run(args: &CalibrateArgs) -> anyhow::Result<ExitCode> {
     let matrix = crate::scorecard::read_matrix(&args.matrix)?;
     let events = crate::scorecard::run::load_events(&matrix, &args.options)?;
-    let c = crate::scorecard::calibrate::calibrate(&events, &args.algorithm, &args.options);
+    let c = calibrate_with_bar(&events, &args.algorithm, &args.options);
     let spec = crate::scorecard::spec_text(&c.algorithm);
     let summary = Summary::of(&c.scores, &format!("{spec} (calibrated)"));
     match args.format {

@@ -150,6 +150,22 @@ fn rank(scores: &[EventScore]) -> (usize, usize, usize, f64) {
 /// Calibrates `base`'s kind over `events` (see the module docs): each run
 /// recorded once, each setting replayed over the recordings.
 pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> Calibration {
+    calibrate_reporting(events, base, options, &|_| {})
+}
+
+/// The number of settings [`calibrate`] searches for `base`'s kind.
+pub fn settings(base: &Algorithm) -> usize {
+    grid(base, &plan(base.kind()).1).len()
+}
+
+/// [`calibrate`], calling `done(runs)` as each setting is searched, with
+/// the event runs it took (from any thread, in any order): a progress bar.
+pub fn calibrate_reporting(
+    events: &[Event],
+    base: &Algorithm,
+    options: &ScoreOptions,
+    done: &(dyn Fn(usize) + Sync),
+) -> Calibration {
     let all: Vec<&Event> = events.iter().collect();
     let recorded = sensed::record(&all, &options.perturbations);
     let runs = |class: Option<Class>| -> Vec<&[SensedRun]> {
@@ -167,6 +183,7 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
         options,
         |a| sensed::any_fires(&no_fire, a),
         |a| sensed::fire_times(&every, a),
+        done,
     )
 }
 
@@ -191,18 +208,20 @@ pub fn calibrate_stepping(
                 .any(|f| f.iter().any(Option::is_some))
         },
         |a| fire_times(&all, a, perts),
+        &|_| {},
     )
 }
 
 /// The search of the module docs, with `fires_any` (whether a setting
 /// fires any no-fire run) and `fire_times` (every run's fire time,
-/// `[event][perturbation]`).
+/// `[event][perturbation]`), calling `done(runs)` after each setting.
 fn search(
     events: &[Event],
     base: &Algorithm,
     options: &ScoreOptions,
     fires_any: impl Fn(&Algorithm) -> bool + Sync,
     fire_times: impl Fn(&Algorithm) -> Vec<Vec<Option<f64>>> + Sync,
+    done: &(dyn Fn(usize) + Sync),
 ) -> Calibration {
     let kind = base.kind();
     let (threshold, axes) = plan(kind);
@@ -257,6 +276,7 @@ fn search(
             let fires = fire_times(&a);
             runs += all.len() * perts.len();
             let scores = score_events(&all, &fires, perts, options.tolerance_s);
+            done(runs);
             (a, scores, runs)
         })
         .collect();
