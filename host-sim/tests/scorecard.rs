@@ -30,6 +30,11 @@ fn write_model(dir: &Path, name: &str, model: &dyn PulseModel) -> PathBuf {
     path
 }
 
+/// Writes the standard matrix (`rttf-sim matrix -o DIR`) into `dir`.
+fn standard_matrix(dir: &Path) {
+    sim().args(["matrix", "-o"]).arg(dir).assert().success();
+}
+
 fn lines(out: &[u8]) -> Vec<Value> {
     String::from_utf8(out.to_vec())
         .unwrap()
@@ -330,11 +335,7 @@ fn without_a_fire_source_the_error_names_the_three() {
 #[test]
 fn the_standard_matrix_scores_and_calibrates() {
     let dir = tempfile::tempdir().unwrap();
-    sim()
-        .args(["matrix", "-o"])
-        .arg(dir.path())
-        .assert()
-        .success();
+    standard_matrix(dir.path());
     let m = dir.path().join("matrix.csv");
     let text = std::fs::read_to_string(&m).unwrap();
     assert_eq!(
@@ -378,11 +379,7 @@ fn the_standard_matrix_scores_and_calibrates() {
 #[test]
 fn combined_meets_the_goals_on_the_standard_matrix() {
     let dir = tempfile::tempdir().unwrap();
-    sim()
-        .args(["matrix", "-o"])
-        .arg(dir.path())
-        .assert()
-        .success();
+    standard_matrix(dir.path());
     let m = dir.path().join("matrix.csv");
     for extra in [
         &[][..],
@@ -558,11 +555,7 @@ fn recorded_calibration_chooses_what_stepping_the_core_chooses() {
 #[test]
 fn calibrate_shows_no_progress_bar_when_not_on_a_terminal() {
     let dir = tempfile::tempdir().unwrap();
-    sim()
-        .args(["matrix", "-o"])
-        .arg(dir.path())
-        .assert()
-        .success();
+    standard_matrix(dir.path());
     let out = sim()
         .arg("calibrate")
         .arg(dir.path().join("matrix.csv"))
