@@ -181,7 +181,7 @@ pub fn calibrate_reporting(
         events,
         base,
         options,
-        |a| sensed::any_fires(&no_fire, a),
+        |a, x, quiet| sensed::any_fires_above(&no_fire, a, x, quiet),
         |a| sensed::fire_times(&every, a),
         done,
     )
@@ -202,7 +202,7 @@ pub fn calibrate_stepping(
         events,
         base,
         options,
-        |a| {
+        |a, _, _| {
             fire_times(&no_fire, a, perts)
                 .iter()
                 .any(|f| f.iter().any(Option::is_some))
@@ -215,11 +215,13 @@ pub fn calibrate_stepping(
 /// The search of the module docs, with `fires_any` (whether a setting
 /// fires any no-fire run) and `fire_times` (every run's fire time,
 /// `[event][perturbation]`), calling `done(runs)` after each setting.
+/// `fires_any(a, threshold, quiet)` may keep per-setting state in `quiet`
+/// (empty at each setting's start).
 fn search(
     events: &[Event],
     base: &Algorithm,
     options: &ScoreOptions,
-    fires_any: impl Fn(&Algorithm) -> bool + Sync,
+    fires_any: impl Fn(&Algorithm, f32, &mut Vec<f32>) -> bool + Sync,
     fire_times: impl Fn(&Algorithm) -> Vec<Vec<Option<f64>>> + Sync,
     done: &(dyn Fn(usize) + Sync),
 ) -> Calibration {
@@ -251,10 +253,11 @@ fn search(
         .map(|cand| {
             let mut a = cand.clone();
             let mut runs = 0usize;
-            let at = |x: f32, a: &mut Algorithm, runs: &mut usize| {
+            let mut quiet = Vec::new();
+            let mut at = |x: f32, a: &mut Algorithm, runs: &mut usize| {
                 let _ = a.set(threshold, x);
                 *runs += no_fire * perts.len();
-                fires_any(a)
+                fires_any(a, x, &mut quiet)
             };
             let chosen = if !at(lo0, &mut a, &mut runs) {
                 lo0

@@ -109,6 +109,35 @@ pub fn any_fires(runs: &[&[SensedRun]], algorithm: &Algorithm) -> bool {
     with_concrete!(algorithm, a => any_fires_of(runs, a))
 }
 
+/// [`any_fires`] for `algorithm` at `threshold` of a threshold search,
+/// where raising the threshold can only make a run fire later or not at
+/// all: `quiet[i]` (one per run, grown to the runs' count, `+inf` at first)
+/// is the lowest threshold at which run `i` was replayed without firing,
+/// and a run quiet at or below `threshold` is not replayed again. The
+/// answer is [`any_fires`]'s.
+pub fn any_fires_above(
+    runs: &[&[SensedRun]],
+    algorithm: &Algorithm,
+    threshold: f32,
+    quiet: &mut Vec<f32>,
+) -> bool {
+    let all: Vec<&SensedRun> = runs.iter().flat_map(|e| e.iter()).collect();
+    quiet.resize(all.len(), f32::INFINITY);
+    with_concrete!(algorithm, a => {
+        let mut sensor = Sensor::new(a.clone());
+        for (run, q) in all.iter().zip(quiet.iter_mut()) {
+            if *q <= threshold {
+                continue;
+            }
+            if run.fire_s(&mut sensor).is_some() {
+                return true;
+            }
+            *q = threshold;
+        }
+        false
+    })
+}
+
 fn fire_times_of<A: FireAlgorithm + Clone>(
     runs: &[&[SensedRun]],
     algorithm: &A,
