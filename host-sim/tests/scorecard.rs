@@ -30,6 +30,11 @@ fn write_model(dir: &Path, name: &str, model: &dyn PulseModel) -> PathBuf {
     path
 }
 
+/// Writes the standard matrix (`rttf-sim matrix -o DIR`) into `dir`.
+fn standard_matrix(dir: &Path) {
+    sim().args(["matrix", "-o"]).arg(dir).assert().success();
+}
+
 fn lines(out: &[u8]) -> Vec<Value> {
     String::from_utf8(out.to_vec())
         .unwrap()
@@ -330,11 +335,7 @@ fn without_a_fire_source_the_error_names_the_three() {
 #[test]
 fn the_standard_matrix_scores_and_calibrates() {
     let dir = tempfile::tempdir().unwrap();
-    sim()
-        .args(["matrix", "-o"])
-        .arg(dir.path())
-        .assert()
-        .success();
+    standard_matrix(dir.path());
     let m = dir.path().join("matrix.csv");
     let text = std::fs::read_to_string(&m).unwrap();
     assert_eq!(
@@ -378,11 +379,7 @@ fn the_standard_matrix_scores_and_calibrates() {
 #[test]
 fn combined_meets_the_goals_on_the_standard_matrix() {
     let dir = tempfile::tempdir().unwrap();
-    sim()
-        .args(["matrix", "-o"])
-        .arg(dir.path())
-        .assert()
-        .success();
+    standard_matrix(dir.path());
     let m = dir.path().join("matrix.csv");
     for extra in [
         &[][..],
@@ -549,4 +546,61 @@ fn scatter_axes_ignore_unfired_no_fire_events() {
         }
     }
     assert!(hi < 100.0, "{hi}");
+}
+
+/// Calibration replays each run's recorded sensing inputs; stepping the
+/// core again for every setting (the reference) must choose the same
+/// parameters and give the same scorecard, nominal and under a
+/// perturbation that touches every stage of the sensor chain (rate, gain,
+/// offset, noise, saturation, drops, wake-up). (`combined`, too slow for a
+/// debug build, is held by `scripts/scorecard.sh --check`: the same
+/// output as the stepping path wrote into docs/scorecard.txt.)
+#[test]
+fn recorded_calibration_chooses_what_stepping_the_core_chooses() {
+    use rttf_sim::scorecard::calibrate::{calibrate, calibrate_stepping};
+    use rttf_sim::scorecard::standard::{self, BarrierSource, Vehicle};
+    use rttf_sim::scorecard::{ScoreOptions, parse_algorithm, perturb, read_matrix, run};
+    let dir = tempfile::tempdir().unwrap();
+    let events =
+        standard::events(&Vehicle::camry_10146(), &BarrierSource::Model, 2000, 1e-4).unwrap();
+    let path = standard::write(dir.path(), &events, 1e-4, "test").unwrap();
+    let matrix = read_matrix(&path).unwrap();
+    let chain = "rate=5kHz,gain=0.9,offset=0.2g,noise=0.5g,saturation=30g,drop=1%,wake=1ms";
+    for perturbations in [vec![], vec![chain.to_string()]] {
+        let options = ScoreOptions {
+            perturbations: perturb::expand(&perturbations).unwrap(),
+            ..ScoreOptions::default()
+        };
+        let loaded = run::load_events(&matrix, &options).unwrap();
+        for name in ["dv-gate", "window", "immunity", "vt-boundary"] {
+            let a = parse_algorithm(name).unwrap();
+            let new = calibrate(&loaded, &a, &options);
+            let old = calibrate_stepping(&loaded, &a, &options);
+            assert_eq!(new.algorithm, old.algorithm, "{name} {perturbations:?}");
+            assert_eq!(new.scores, old.scores, "{name} {perturbations:?}");
+            assert_eq!((new.settings, new.runs), (old.settings, old.runs));
+            // Not vacuous: the search found a threshold inside its range
+            // and the scorecard has every event.
+            assert_eq!(new.scores.len(), 20);
+            assert!(new.scores.iter().any(|s| s.fire_s.is_some()), "{name}");
+        }
+    }
+}
+
+/// `calibrate`'s progress bar is drawn only on a terminal: piped, stderr
+/// holds no bar and stdout is the report alone.
+#[test]
+fn calibrate_shows_no_progress_bar_when_not_on_a_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    standard_matrix(dir.path());
+    let out = sim()
+        .arg("calibrate")
+        .arg(dir.path().join("matrix.csv"))
+        .args(["--algorithm", "window", "--format", "json"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("settings"), "{stderr}");
+    let v = lines(&out.stdout);
+    assert_eq!(v[0]["calibration"]["settings"], 13);
 }
