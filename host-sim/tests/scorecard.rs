@@ -587,6 +587,52 @@ fn recorded_calibration_chooses_what_stepping_the_core_chooses() {
     }
 }
 
+/// `combined`'s replay by a scan over each run's windowed column (what
+/// calibration uses) gives the fire time of stepping the core with a
+/// latched sensor, run by run, for settings across its grid, nominal and
+/// under the whole sensor chain (gaps from drops included).
+#[test]
+fn combined_column_scan_fires_when_stepping_the_core_fires() {
+    use rttf_sim::scorecard::sensed;
+    use rttf_sim::scorecard::standard::{self, BarrierSource, Vehicle};
+    use rttf_sim::scorecard::{ScoreOptions, parse_algorithm, perturb, read_matrix, run};
+    let dir = tempfile::tempdir().unwrap();
+    let events =
+        standard::events(&Vehicle::camry_10146(), &BarrierSource::Model, 2000, 1e-4).unwrap();
+    let path = standard::write(dir.path(), &events, 1e-4, "test").unwrap();
+    let matrix = read_matrix(&path).unwrap();
+    let chain = "rate=5kHz,gain=0.9..1.1,offset=0.2g,noise=0.5g,saturation=30g,drop=1%,wake=1ms";
+    let options = ScoreOptions {
+        perturbations: perturb::expand(&[chain.to_string()]).unwrap(),
+        ..ScoreOptions::default()
+    };
+    let loaded = run::load_events(&matrix, &options).unwrap();
+    let refs: Vec<&run::Event> = loaded.iter().collect();
+    let settings: Vec<_> = [
+        "combined",
+        "combined:floor=0.62m/s,knee=24ms,start=17ms,window=1.5ms,severity=0.11m/s",
+        "combined:floor=0.3m/s,knee=30ms,start=0ms,window=4ms,severity=0.08m/s",
+        "combined:floor=1.2m/s,knee=36ms,start=10ms,window=3ms,severity=0.17m/s",
+        "combined:floor=0.5m/s,knee=20ms,start=5ms,window=12ms,severity=0m/s",
+    ]
+    .iter()
+    .map(|s| parse_algorithm(s).unwrap())
+    .collect();
+    let mut recorded = sensed::record(&refs, &options.perturbations);
+    sensed::prepare(&mut recorded, &settings);
+    let runs: Vec<&[sensed::SensedRun]> = recorded.iter().map(Vec::as_slice).collect();
+    let mut fired = 0;
+    for a in &settings {
+        let scanned = sensed::fire_times(&runs, a);
+        let stepped = run::fire_times(&refs, a, &options.perturbations);
+        assert_eq!(scanned, stepped, "{}", rttf_sim::scorecard::spec_text(a));
+        fired += scanned.iter().flatten().filter(|f| f.is_some()).count();
+    }
+    // Not vacuous: most runs fire, some do not.
+    let total = settings.len() * loaded.len() * options.perturbations.len();
+    assert!(fired > total / 3 && fired < total, "{fired} of {total}");
+}
+
 /// `calibrate`'s progress bar is drawn only on a terminal: piped, stderr
 /// holds no bar and stdout is the report alone.
 #[test]

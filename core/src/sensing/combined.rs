@@ -87,6 +87,19 @@ fire_algorithm! {
     }
 }
 
+impl Combined {
+    /// The decision at `input` when the velocity change over the window
+    /// ending at it is `window_dv_mps` (m/s; what a
+    /// [`super::WindowedDv`] of this window returns): the whole of
+    /// [`FireAlgorithm::decide`] but the history.
+    #[inline]
+    pub fn decides(&self, input: &SensingInput, window_dv_mps: f32) -> bool {
+        input.t_s >= self.p[START]
+            && window_dv_mps >= self.p[SEVERITY]
+            && input.delta_v_mps >= boundary_mps(self.p[FLOOR], self.p[KNEE], input.t_s)
+    }
+}
+
 impl FireAlgorithm for Combined {
     fn reset(&mut self) {
         self.history.reset();
@@ -95,9 +108,7 @@ impl FireAlgorithm for Combined {
     fn decide(&mut self, input: &SensingInput) -> bool {
         // Every step goes into the history, before the start too.
         let dv_w = self.history.push(self.p[WINDOW], input);
-        input.t_s >= self.p[START]
-            && dv_w >= self.p[SEVERITY]
-            && input.delta_v_mps >= boundary_mps(self.p[FLOOR], self.p[KNEE], input.t_s)
+        self.decides(input, dv_w)
     }
 }
 

@@ -80,7 +80,7 @@ pub use param::{Param, ParamError, Unit};
 pub use policy::{DEFAULT_FIRE_HOLD_S, FireLine, FireLogic, FireOutput, FirePolicy, FireState};
 pub use predicted::Predicted;
 pub use vt_boundary::VtBoundary;
-pub use window::{HISTORY_SLOTS, Window};
+pub use window::{HISTORY_SLOTS, Window, WindowedDv};
 
 use crate::evaluator::{Evaluator, Phase};
 

@@ -39,6 +39,38 @@ pub(crate) struct DvHistory {
     last_dv: f32,
 }
 
+/// The windowed velocity change `dv(t) - dv(t - W)` of one event as a
+/// stream, the very value [`Window`] and [`super::Combined`] decide on (one
+/// [`DvHistory`] behind it): a host that searches those algorithms'
+/// thresholds computes it once per run and window instead of once per
+/// setting.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WindowedDv {
+    window_s: f32,
+    history: DvHistory,
+}
+
+impl WindowedDv {
+    /// A window of `window_s` (s; rounded to whole samples as [`Window`]'s).
+    pub const fn new(window_s: f32) -> Self {
+        Self {
+            window_s,
+            history: DvHistory::new(),
+        }
+    }
+
+    /// Forgets the event.
+    pub fn reset(&mut self) {
+        self.history.reset();
+    }
+
+    /// Records `input` and returns the velocity change over the window
+    /// ending at it, m/s.
+    pub fn push(&mut self, input: &SensingInput) -> f32 {
+        self.history.push(self.window_s, input)
+    }
+}
+
 impl DvHistory {
     pub(crate) const fn new() -> Self {
         Self {

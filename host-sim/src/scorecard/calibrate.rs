@@ -185,7 +185,8 @@ pub fn calibrate_reporting(
     done: &(dyn Fn(usize) + Sync),
 ) -> Calibration {
     let all: Vec<&Event> = events.iter().collect();
-    let recorded = sensed::record(&all, &options.perturbations);
+    let mut recorded = sensed::record(&all, &options.perturbations);
+    sensed::prepare(&mut recorded, &grid(base, &plan(base.kind()).1));
     let runs = |class: Option<Class>| -> Vec<&[SensedRun]> {
         events
             .iter()

@@ -8,9 +8,20 @@
 //! and replays the recording into a latched [`Sensor`] per setting, which
 //! answers what stepping the core again would ([`super::perturb::run`]):
 //! the same inputs, in the same order, the same latch.
+//!
+//! What of a setting's replay does not depend on the setting is computed
+//! once per run too: for `combined`, the velocity change over each window
+//! the search uses ([`SensedRun::add_window`]); its replay is then a scan
+//! of [`Combined::decides`] over the inputs and that column, with the same
+//! first fire as the latched sensor (the run's steps increase and it is
+//! one event, as the latch needs for no reset; a run that is not replays
+//! through the sensor).
 
 use rayon::prelude::*;
-use rttf_core::sensing::{Algorithm, FireAlgorithm, SensingInput, Sensor};
+use rttf_core::sensing::{
+    Algorithm, Combined, DvGate, FireAlgorithm, Immunity, Predicted, SensingInput, Sensor,
+    VtBoundary, Window, WindowedDv,
+};
 
 use super::perturb::{self, Perturbation};
 use super::run::Event;
@@ -25,6 +36,13 @@ pub struct SensedRun {
     skip: usize,
     /// Sample period, s.
     period_s: f64,
+    /// Whether the latched sensor sees the inputs as one event without a
+    /// reset or a repeated step (steps increasing, one event number): the
+    /// condition for the column scans.
+    plain: bool,
+    /// The windowed velocity change at each input, per window (`f32` bits
+    /// of the window, s): [`Self::add_window`].
+    windows: Vec<(u32, Vec<f32>)>,
 }
 
 impl SensedRun {
@@ -44,12 +62,35 @@ impl SensedRun {
                 false
             },
         );
+        let plain = inputs
+            .windows(2)
+            .all(|w| w[1].step > w[0].step && w[1].event == w[0].event);
         Self {
             inputs,
             // A core that cannot be built sees nothing, and never fires.
             skip: skip.unwrap_or(0),
             period_s: base.period_s,
+            plain,
+            windows: Vec::new(),
         }
+    }
+
+    /// Computes the velocity change over `window_s` (s) at every input, once,
+    /// for the scans of `combined` settings of that window.
+    pub fn add_window(&mut self, window_s: f32) {
+        let key = window_s.to_bits();
+        if !self.plain || self.windows.iter().any(|w| w.0 == key) {
+            return;
+        }
+        let mut dv = WindowedDv::new(window_s);
+        let column = self.inputs.iter().map(|i| dv.push(i)).collect();
+        self.windows.push((key, column));
+    }
+
+    /// The time of the input at `index`, s from the event's time zero.
+    fn time_of(&self, index: usize) -> f64 {
+        let step = self.inputs[index].step.min(u32::MAX - 1);
+        (self.skip as f64 + f64::from(step)) * self.period_s
     }
 
     /// The first fire of `sensor` over the run, s from the event's time
@@ -67,6 +108,37 @@ impl SensedRun {
     }
 }
 
+/// How a concrete algorithm is replayed over a run: through its latched
+/// sensor, or (`combined`) by a scan over the run's windowed columns.
+trait Replay: FireAlgorithm + Clone {
+    /// [`SensedRun::fire_s`] of `sensor` over `run`, by the fastest exact way.
+    fn fire_on(run: &SensedRun, sensor: &mut Sensor<Self>) -> Option<f64> {
+        run.fire_s(sensor)
+    }
+}
+
+impl Replay for DvGate {}
+impl Replay for Window {}
+impl Replay for Predicted {}
+impl Replay for Immunity {}
+impl Replay for VtBoundary {}
+
+impl Replay for Combined {
+    fn fire_on(run: &SensedRun, sensor: &mut Sensor<Self>) -> Option<f64> {
+        let a = sensor.algorithm();
+        let key = a.window_s().to_bits();
+        match run.windows.iter().find(|w| w.0 == key) {
+            Some((_, column)) => run
+                .inputs
+                .iter()
+                .zip(column)
+                .position(|(input, &dv_w)| a.decides(input, dv_w))
+                .map(|n| run.time_of(n)),
+            None => run.fire_s(sensor),
+        }
+    }
+}
+
 /// Every run of `events` under `perturbations`, `[event][perturbation]`,
 /// recorded in parallel (rayon).
 pub fn record(events: &[&Event], perturbations: &[Perturbation]) -> Vec<Vec<SensedRun>> {
@@ -79,6 +151,30 @@ pub fn record(events: &[&Event], perturbations: &[Perturbation]) -> Vec<Vec<Sens
                 .collect()
         })
         .collect()
+}
+
+/// Computes once, in every run, what the replay of `settings` needs and no
+/// setting changes (the windowed columns of the `combined` settings'
+/// windows), in parallel.
+pub fn prepare(runs: &mut [Vec<SensedRun>], settings: &[Algorithm]) {
+    let mut windows: Vec<f32> = Vec::new();
+    for a in settings {
+        if let Algorithm::Combined(c) = a
+            && !windows
+                .iter()
+                .any(|w| w.to_bits() == c.window_s().to_bits())
+        {
+            windows.push(c.window_s());
+        }
+    }
+    if windows.is_empty() {
+        return;
+    }
+    runs.par_iter_mut().flatten().for_each(|run| {
+        for &w in &windows {
+            run.add_window(w);
+        }
+    });
 }
 
 /// `body` with `$a` the concrete algorithm inside `algorithm`: the replay
@@ -129,7 +225,7 @@ pub fn any_fires_above(
             if *q <= threshold {
                 continue;
             }
-            if run.fire_s(&mut sensor).is_some() {
+            if Replay::fire_on(run, &mut sensor).is_some() {
                 return true;
             }
             *q = threshold;
@@ -138,19 +234,16 @@ pub fn any_fires_above(
     })
 }
 
-fn fire_times_of<A: FireAlgorithm + Clone>(
-    runs: &[&[SensedRun]],
-    algorithm: &A,
-) -> Vec<Vec<Option<f64>>> {
+fn fire_times_of<A: Replay>(runs: &[&[SensedRun]], algorithm: &A) -> Vec<Vec<Option<f64>>> {
     let mut sensor = Sensor::new(algorithm.clone());
     runs.iter()
-        .map(|e| e.iter().map(|r| r.fire_s(&mut sensor)).collect())
+        .map(|e| e.iter().map(|r| A::fire_on(r, &mut sensor)).collect())
         .collect()
 }
 
-fn any_fires_of<A: FireAlgorithm + Clone>(runs: &[&[SensedRun]], algorithm: &A) -> bool {
+fn any_fires_of<A: Replay>(runs: &[&[SensedRun]], algorithm: &A) -> bool {
     let mut sensor = Sensor::new(algorithm.clone());
     runs.iter()
         .flat_map(|e| e.iter())
-        .any(|r| r.fire_s(&mut sensor).is_some())
+        .any(|r| A::fire_on(r, &mut sensor).is_some())
 }
