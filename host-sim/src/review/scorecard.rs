@@ -85,6 +85,13 @@ fn summary_table(s: &Summary) -> String {
     ] {
         let _ = write!(h, "<tr><th>{name}</th>{}</tr>", td(Q::Time, m));
     }
+    if let Some(m) = s.misuse_margin {
+        let _ = write!(
+            h,
+            "<tr><th>smallest misuse margin (x), {}</th><td class=\"n\">{m:.2}</td></tr>",
+            esc(s.misuse_margin_event.as_deref().unwrap_or("-"))
+        );
+    }
     let _ = write!(
         h,
         "</table><p><b>{}</b></p>",
@@ -97,9 +104,22 @@ fn summary_table(s: &Summary) -> String {
     h
 }
 
+/// A no-fire event's misuse margin, highlighted below
+/// [`crate::scorecard::misuse::WARN_BELOW`].
+fn misuse_cell(e: &EventScore) -> String {
+    use crate::scorecard::misuse::WARN_BELOW;
+    let text = esc(&crate::scorecard::report::misuse_text(e));
+    match e.misuse_margin {
+        Some(m) if m < WARN_BELOW => format!(
+            "<td class=\"n misuse-low\" style=\"color:#b3261e;font-weight:700\" title=\"below x{WARN_BELOW}: close to a false fire\">{text}</td>"
+        ),
+        _ => format!("<td class=\"n\">{text}</td>"),
+    }
+}
+
 fn matrix_table(scores: &[EventScore]) -> String {
     let mut h = String::from(
-        "<table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th></tr>",
+        "<table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th><th class=\"n\">misuse margin (x)</th></tr>",
     );
     for e in scores {
         let name = Path::new(&e.file)
@@ -107,7 +127,7 @@ fn matrix_table(scores: &[EventScore]) -> String {
             .map_or_else(|| e.file.clone(), |n| n.to_string_lossy().into_owned());
         let _ = write!(
             h,
-            "<tr class=\"{}\"><td class=\"n\">{}</td><td class=\"f\">{}</td><td>{}</td>{}<td class=\"cl\">{} <span class=\"fine\">({})</span></td>{}{}{}{}{}<td class=\"verdict\">{}</td>{}<td class=\"w\">{}</td><td class=\"n\">{}</td></tr>",
+            "<tr class=\"{}\"><td class=\"n\">{}</td><td class=\"f\">{}</td><td>{}</td>{}<td class=\"cl\">{} <span class=\"fine\">({})</span></td>{}{}{}{}{}<td class=\"verdict\">{}</td>{}<td class=\"w\">{}</td><td class=\"n\">{}</td>{}</tr>",
             verdict_class(e),
             Q::Count.text(e.line as f64),
             esc(&name),
@@ -123,7 +143,8 @@ fn matrix_table(scores: &[EventScore]) -> String {
             e.verdict.name(),
             td(Q::Time, e.nominal_fire_s),
             esc(e.worst_case.as_deref().unwrap_or("–")),
-            Q::Count.text(e.runs as f64)
+            Q::Count.text(e.runs as f64),
+            misuse_cell(e)
         );
     }
     h.push_str("</table>");

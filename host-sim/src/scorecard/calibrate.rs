@@ -165,10 +165,27 @@ fn rank(scores: &[EventScore]) -> (usize, usize, usize, f64) {
     )
 }
 
+/// What a calibration demands besides the scorecard's verdicts (a
+/// must-fire margin is demanded by a negative tolerance in the
+/// [`ScoreOptions`]: an event with less to spare is late).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Demands {
+    /// No no-fire event may fire with its amplitude times this factor
+    /// (`--misuse-margin`; 1: as recorded). The threshold is searched over
+    /// the no-fire runs scaled by it ([`super::misuse`]).
+    pub misuse_factor: f64,
+}
+
+impl Default for Demands {
+    fn default() -> Self {
+        Self { misuse_factor: 1.0 }
+    }
+}
+
 /// Calibrates `base`'s kind over `events` (see the module docs): each run
 /// recorded once, each setting replayed over the recordings.
 pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> Calibration {
-    calibrate_reporting(events, base, options, &|_| {})
+    calibrate_reporting(events, base, options, Demands::default(), &|_| {})
 }
 
 /// The number of settings [`calibrate`] searches for `base`'s kind.
@@ -176,17 +193,30 @@ pub fn settings(base: &Algorithm) -> usize {
     grid(base, &plan(base.kind()).1).len()
 }
 
-/// [`calibrate`], calling `done(runs)` as each setting is searched, with
-/// the event runs it took (from any thread, in any order): a progress bar.
+/// [`calibrate`] under `demands`, calling `done(runs)` as each setting is
+/// searched, with the event runs it took (from any thread, in any order):
+/// a progress bar.
 pub fn calibrate_reporting(
     events: &[Event],
     base: &Algorithm,
     options: &ScoreOptions,
+    demands: Demands,
     done: &(dyn Fn(usize) + Sync),
 ) -> Calibration {
     let all: Vec<&Event> = events.iter().collect();
+    let settings = grid(base, &plan(base.kind()).1);
     let mut recorded = sensed::record(&all, &options.perturbations);
-    sensed::prepare(&mut recorded, &grid(base, &plan(base.kind()).1));
+    sensed::prepare(&mut recorded, &settings);
+    // The no-fire runs the threshold is searched over, scaled by the
+    // demanded misuse margin.
+    let factor = demands.misuse_factor as f32;
+    let mut scaled: Vec<Vec<SensedRun>> = events
+        .iter()
+        .zip(&recorded)
+        .filter(|(e, _)| e.class == Class::No && factor != 1.0)
+        .map(|(_, r)| r.iter().map(|run| run.scaled(factor)).collect())
+        .collect();
+    sensed::prepare(&mut scaled, &settings);
     let runs = |class: Option<Class>| -> Vec<&[SensedRun]> {
         events
             .iter()
@@ -195,7 +225,12 @@ pub fn calibrate_reporting(
             .map(|(_, r)| r.as_slice())
             .collect()
     };
-    let (no_fire, every) = (runs(Some(Class::No)), runs(None));
+    let no_fire = if factor == 1.0 {
+        runs(Some(Class::No))
+    } else {
+        scaled.iter().map(Vec::as_slice).collect()
+    };
+    let every = runs(None);
     search(
         events,
         base,
@@ -328,7 +363,11 @@ fn search(
                 .unwrap_or(std::cmp::Ordering::Equal)
         })
         .map(|(a, s, _)| (a, s));
-    let (algorithm, scores) = best.unwrap_or_else(|| (base.clone(), Vec::new()));
+    let (algorithm, mut scores) = best.unwrap_or_else(|| (base.clone(), Vec::new()));
+    let margins = super::misuse::margins(&all, &algorithm, perts);
+    for (s, m) in scores.iter_mut().zip(margins) {
+        s.misuse_margin = m;
+    }
     Calibration {
         algorithm,
         scores,

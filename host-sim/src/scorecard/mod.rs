@@ -14,6 +14,7 @@
 pub mod calibrate;
 pub mod class;
 pub mod matrix;
+pub mod misuse;
 pub mod perturb;
 pub mod plot;
 pub mod report;

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use super::class::Class;
+use super::misuse::{MAX_FACTOR, WARN_BELOW};
 use super::run::EventScore;
 use super::verdict::Verdict;
 
@@ -61,6 +62,12 @@ pub struct Summary {
     pub worst_margin_s: WorstMargins,
     /// Lateness bands of must-fire events.
     pub lateness_bands: LatenessBands,
+    /// The smallest misuse margin of the no-fire events (the factor the
+    /// hardest-pressed one could grow by before a fire; `null` where none
+    /// was computed, [`super::misuse`]).
+    pub misuse_margin: Option<f64>,
+    /// The no-fire event of that margin (its `file` cell).
+    pub misuse_margin_event: Option<String>,
     /// Runs in all (events times perturbations).
     pub runs: usize,
     /// Whether any event is `false-fire`, `missed` or `late` (exit 1).
@@ -93,6 +100,12 @@ impl Summary {
                 Verdict::Ok => {}
             }
             s.failed |= e.verdict.fails();
+            if let Some(m) = e.misuse_margin
+                && s.misuse_margin.is_none_or(|w| m < w)
+            {
+                s.misuse_margin = Some(m);
+                s.misuse_margin_event = Some(e.file.clone());
+            }
             if let Some(m) = e.margin_s {
                 let slot = match e.class {
                     Class::Must => &mut s.worst_margin_s.must,
@@ -141,11 +154,15 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
         .unwrap_or(4)
         .max(4);
     let perturbed = scores.iter().any(|e| e.runs > 1);
+    let misuse = scores.iter().any(|e| e.misuse_margin.is_some());
     let _ = write!(
         out,
         "\n{:<wide$}  {:<8}  {:>6}  {:>7}  {:<5}  {:>7}  {:>8}  {:>8}  {:>8}  {:<10}",
         "file", "mode", "mph", "km/h", "class", "dv m/s", "RTTF ms", "fire ms", "margin", "verdict"
     );
+    if misuse {
+        let _ = write!(out, "  {:>7}", "misuse");
+    }
     if perturbed {
         let _ = write!(out, "  worst case");
     }
@@ -167,6 +184,9 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
             ms(e.margin_s),
             e.verdict.name()
         );
+        if misuse {
+            let _ = write!(out, "  {:>7}", misuse_text(e));
+        }
         if perturbed {
             let _ = write!(out, "  {}", e.worst_case.as_deref().unwrap_or("nominal"));
         }
@@ -198,6 +218,25 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
             m * 1e3
         ))
     );
+    if let Some(m) = s.misuse_margin {
+        let _ = writeln!(
+            out,
+            "  smallest misuse margin x{m:.2} ({}){}",
+            s.misuse_margin_event.as_deref().unwrap_or("-"),
+            if m < WARN_BELOW {
+                format!(
+                    ": LOW, below x{WARN_BELOW}: that event {} amplitude from a false fire",
+                    if m < 1.0 {
+                        "already fires, at a lower".to_string()
+                    } else {
+                        format!("is {:.0} % more", (m - 1.0) * 100.0)
+                    }
+                )
+            } else {
+                String::new()
+            }
+        );
+    }
     let _ = writeln!(
         out,
         "may-fire {}: {} late fires; {}",
@@ -218,6 +257,17 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
     out
 }
 
+/// A no-fire event's misuse margin as the table shows it: `x1.23`,
+/// `>=x100` (quiet at the largest factor searched), `-` (not a no-fire
+/// event, or not computed).
+pub fn misuse_text(e: &EventScore) -> String {
+    match e.misuse_margin {
+        Some(m) if m >= MAX_FACTOR => format!(">=x{MAX_FACTOR}"),
+        Some(m) => format!("x{m:.2}"),
+        None => "-".into(),
+    }
+}
+
 /// The JSON report: one object per event per line, then `{"summary": ...}`.
 pub fn json(scores: &[EventScore], summary: &Summary) -> String {
     let mut out = String::new();
@@ -233,7 +283,7 @@ pub fn json(scores: &[EventScore], summary: &Summary) -> String {
 }
 
 /// The CSV header of [`csv()`].
-pub const CSV_HEADER: &str = "file,line,mode,impact_speed_mps,class,class_source,delta_v_mps,t_clearance_s,rttf_s,fire_s,margin_s,verdict,nominal_fire_s,worst_case,runs";
+pub const CSV_HEADER: &str = "file,line,mode,impact_speed_mps,class,class_source,delta_v_mps,t_clearance_s,rttf_s,fire_s,margin_s,verdict,nominal_fire_s,worst_case,runs,misuse_margin";
 
 /// The CSV report: a header and one row per event (SI, empty where a
 /// value does not exist).
@@ -258,6 +308,7 @@ pub fn csv(scores: &[EventScore]) -> String {
             opt(e.nominal_fire_s),
             e.worst_case.clone().unwrap_or_default(),
             e.runs.to_string(),
+            opt(e.misuse_margin),
         ]);
     }
     String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()

@@ -314,20 +314,6 @@ pub fn fire_times_sequential<A: FireAlgorithm>(
         .collect()
 }
 
-/// The fire times of every (event, perturbation) pair under a C plug-in:
-/// one instance of the library's algorithm, reset for each run (a plug-in
-/// is not known to be thread-safe, so the runs are sequential).
-fn plugin_fire_times(
-    events: &[&Event],
-    path: &std::path::Path,
-    params: &[f32],
-    perturbations: &[Perturbation],
-) -> anyhow::Result<Vec<Vec<Option<f64>>>> {
-    let lib = crate::plugin::Plugin::load(path)?;
-    let mut sensor = Sensor::new(lib.instance(params)?);
-    Ok(fire_times_sequential(events, &mut sensor, perturbations))
-}
-
 /// The device's fire time for each event: the file prepared as `evaluate`
 /// prepares it and replayed to the firmware in QEMU, which runs
 /// `algorithm`. A device that disagrees with the host at any frame is an
@@ -403,6 +389,11 @@ pub struct EventScore {
     pub worst_case: Option<String>,
     /// Runs of this event.
     pub runs: usize,
+    /// A no-fire event's misuse margin: the factor its amplitude could grow
+    /// by before the algorithm fires, to 1 % ([`super::misuse`]); `null`
+    /// for other classes and for fire times from the `fire_s` column or the
+    /// firmware; 100 when it does not fire at 100 times its amplitude.
+    pub misuse_margin: Option<f64>,
 }
 
 /// Scores `events` from their fire times `[event][perturbation]`.
@@ -447,6 +438,7 @@ pub fn score_events(
                 nominal_fire_s: f.first().copied().flatten(),
                 worst_case: label,
                 runs: f.len(),
+                misuse_margin: None,
             }
         })
         .collect()
@@ -459,6 +451,7 @@ pub fn score(
     options: &ScoreOptions,
 ) -> anyhow::Result<Vec<EventScore>> {
     let refs: Vec<&Event> = events.iter().collect();
+    let mut margins = Vec::new();
     let fires = match source {
         FireSource::Column => {
             if options.perturbations.len() > 1 {
@@ -469,9 +462,15 @@ pub fn score(
             }
             events.iter().map(|e| vec![e.row.fire_s]).collect()
         }
-        FireSource::Builtin(a) => fire_times(&refs, a.as_ref(), &options.perturbations),
+        FireSource::Builtin(a) => {
+            margins = super::misuse::margins(&refs, a.as_ref(), &options.perturbations);
+            fire_times(&refs, a.as_ref(), &options.perturbations)
+        }
         FireSource::Plugin { path, params } => {
-            plugin_fire_times(&refs, path, params, &options.perturbations)?
+            let lib = crate::plugin::Plugin::load(path)?;
+            let mut sensor = Sensor::new(lib.instance(params)?);
+            margins = super::misuse::margins_sequential(&refs, &mut sensor, &options.perturbations);
+            fire_times_sequential(&refs, &mut sensor, &options.perturbations)
         }
         FireSource::Qemu { elf, algorithm } => {
             if options.perturbations.len() > 1 {
@@ -483,12 +482,11 @@ pub fn score(
             qemu_fire_times(events, elf, algorithm, options)?
         }
     };
-    Ok(score_events(
-        &refs,
-        &fires,
-        &options.perturbations,
-        options.tolerance_s,
-    ))
+    let mut scores = score_events(&refs, &fires, &options.perturbations, options.tolerance_s);
+    for (s, m) in scores.iter_mut().zip(margins) {
+        s.misuse_margin = m;
+    }
+    Ok(scores)
 }
 
 /// Reads the matrix, loads its events and scores them: the whole of

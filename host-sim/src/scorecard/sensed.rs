@@ -75,6 +75,16 @@ impl SensedRun {
         }
     }
 
+    /// The same run with its amplitude times `factor` (as
+    /// [`Self::fire_s_scaled`] replays it), without the windowed columns.
+    pub fn scaled(&self, factor: f32) -> Self {
+        Self {
+            inputs: self.inputs.iter().map(|i| scaled(i, factor)).collect(),
+            windows: Vec::new(),
+            ..*self
+        }
+    }
+
     /// Computes the velocity change over `window_s` (s) at every input, once,
     /// for the scans of `combined` settings of that window.
     pub fn add_window(&mut self, window_s: f32) {
@@ -96,15 +106,38 @@ impl SensedRun {
     /// The first fire of `sensor` over the run, s from the event's time
     /// zero: the inputs replayed up to the latch.
     pub fn fire_s<A: FireAlgorithm>(&self, sensor: &mut Sensor<A>) -> Option<f64> {
+        self.fire_s_scaled(sensor, 1.0)
+    }
+
+    /// [`Self::fire_s`] of the same run with its amplitude times `factor`:
+    /// the deceleration, `dv` and the travel of every input scaled (the
+    /// core's kinematics are linear in the samples; a saturation or an
+    /// offset perturbation, applied before, is scaled with them). A factor
+    /// of 1 is the run as recorded.
+    pub fn fire_s_scaled<A: FireAlgorithm>(
+        &self,
+        sensor: &mut Sensor<A>,
+        factor: f32,
+    ) -> Option<f64> {
         sensor.reset();
         for input in &self.inputs {
-            if sensor.observe(input) {
+            if sensor.observe(&scaled(input, factor)) {
                 break;
             }
         }
         sensor
             .fire_step()
             .map(|n| (self.skip as f64 + f64::from(n)) * self.period_s)
+    }
+}
+
+/// `input` with its deceleration, `dv` and travel times `factor`.
+fn scaled(input: &SensingInput, factor: f32) -> SensingInput {
+    SensingInput {
+        decel_mps2: input.decel_mps2 * factor,
+        delta_v_mps: input.delta_v_mps * factor,
+        travel_m: input.travel_m * factor,
+        ..*input
     }
 }
 
