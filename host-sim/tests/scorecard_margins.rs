@@ -94,16 +94,21 @@ fn the_misuse_margin_of_a_velocity_gate_on_a_halfsine_is_the_hand_value() {
             .unwrap();
         let csv = String::from_utf8(csv.stdout).unwrap();
         let mut rows = csv.lines();
-        assert!(rows.next().unwrap().ends_with(",misuse_margin"));
-        let last: f64 = rows
+        let column = rows
             .next()
             .unwrap()
-            .rsplit(',')
+            .split(',')
+            .position(|h| h == "misuse_margin")
+            .unwrap();
+        let cell: f64 = rows
             .next()
+            .unwrap()
+            .split(',')
+            .nth(column)
             .unwrap()
             .parse()
             .unwrap();
-        assert_eq!(last, m);
+        assert_eq!(cell, m);
         // HTML: the column, highlighted when low.
         let page = dir.path().join("card.html");
         sim()
@@ -117,4 +122,179 @@ fn the_misuse_margin_of_a_velocity_gate_on_a_halfsine_is_the_hand_value() {
         assert!(html.contains("misuse margin (x)"));
         assert_eq!(html.contains("misuse-low"), low);
     }
+}
+
+/// Writes the standard matrix (`rttf-sim matrix -o DIR`, and more options)
+/// into `dir`; returns its matrix file.
+fn matrix_in(dir: &Path, extra: &[&str]) -> PathBuf {
+    let out = sim()
+        .args(["matrix", "-o"])
+        .arg(dir)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir.join("matrix.csv")
+}
+
+fn calibrate_json(matrix: &Path, extra: &[&str]) -> (Vec<Value>, i32) {
+    let out = sim()
+        .arg("calibrate")
+        .arg(matrix)
+        .args(["--format", "json"])
+        .args(extra)
+        .output()
+        .unwrap();
+    (lines(&out.stdout), out.status.code().unwrap())
+}
+
+fn summary(v: &[Value]) -> &Value {
+    &v.iter().find(|l| l.get("summary").is_some()).unwrap()["summary"]
+}
+
+/// `--misuse-margin 1.5`: the threshold is searched over the no-fire runs
+/// scaled by 1.5, so the chosen setting's smallest misuse margin is above
+/// 1.5, where the plain calibration's binding event has none (the lowest
+/// quiet threshold: x1.00 to x1.01).
+#[test]
+fn a_demanded_misuse_margin_is_met() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = matrix_in(dir.path(), &[]);
+    let (plain, _) = calibrate_json(&m, &["--algorithm", "window"]);
+    let (demanded, _) = calibrate_json(&m, &["--algorithm", "window", "--misuse-margin", "1.5"]);
+    let p = summary(&plain)["misuse_margin"].as_f64().unwrap();
+    let d = summary(&demanded)["misuse_margin"].as_f64().unwrap();
+    assert!((1.0..=1.0101).contains(&p), "{p}");
+    assert!(d > 1.5 && d < 1.52, "{d}");
+    // Out of range: a usage error.
+    let out = sim()
+        .arg("calibrate")
+        .arg(&m)
+        .args(["--algorithm", "window", "--misuse-margin", "0.8"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--misuse-margin 0.8"));
+}
+
+/// `--margin 5ms`: a must-fire event fired with less than 5 ms to spare is
+/// late; every on-time one has at least 5 ms.
+#[test]
+fn a_demanded_must_fire_margin_makes_closer_fires_late() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = matrix_in(dir.path(), &[]);
+    let (v, code) = calibrate_json(&m, &["--algorithm", "vt-boundary", "--margin", "5ms"]);
+    let events: Vec<&Value> = v.iter().filter(|l| l.get("verdict").is_some()).collect();
+    let mut on_time = 0;
+    for e in &events {
+        if e["class"] == "must" && e["verdict"] == "on-time" {
+            on_time += 1;
+            assert!(e["margin_s"].as_f64().unwrap() >= 0.005, "{e}");
+        }
+        if e["class"] == "must" && e["verdict"] == "late" {
+            assert!(e["margin_s"].as_f64().unwrap() < 0.005, "{e}");
+        }
+    }
+    // vt-boundary times the 14, 16, 20 mph barriers and the angle with
+    // more than 5 ms to spare (docs/scorecard.md), not the others.
+    assert!(on_time >= 3, "{on_time}");
+    assert!(summary(&v)["late"].as_u64().unwrap() >= 3);
+    assert_eq!(code, 1);
+    let out = sim()
+        .arg("calibrate")
+        .arg(&m)
+        .args([
+            "--algorithm",
+            "window",
+            "--margin",
+            "1ms",
+            "--tolerance",
+            "1ms",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+/// `--validate`: the chosen parameters scored on other matrices beside the
+/// training one. `combined` calibrated on the default vehicle passes its
+/// own matrix and fails the stiff small car's: "VALIDATION FAILED", exit 3;
+/// validated on its own matrix again, the line equals the training one.
+#[test]
+fn validation_on_other_matrices_is_reported_beside_the_training_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = matrix_in(&dir.path().join("camry"), &[]);
+    let stiff = matrix_in(
+        &dir.path().join("stiff"),
+        &["--v0", "35mph", "--crush", "540mm", "--tm", "61ms"],
+    );
+    let out = sim()
+        .arg("calibrate")
+        .arg(&m)
+        .args(["--algorithm", "combined", "--validate"])
+        .arg(&stiff)
+        .arg(&m)
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(out.status.code(), Some(3), "{text}");
+    assert!(text.contains("VALIDATION FAILED"), "{text}");
+    let table: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("scorecard "))
+        .take(4)
+        .collect();
+    assert_eq!(table.len(), 4, "{text}");
+    assert!(table[1].contains("(training)") && table[1].ends_with("passed"));
+    assert!(table[2].ends_with("FAILED"), "{}", table[2]);
+    // The same matrix validated: the same numbers as the training line.
+    let numbers = |l: &str| l.split_whitespace().skip(1).collect::<Vec<_>>().join(" ");
+    assert_eq!(
+        numbers(table[3]),
+        numbers(table[1]).replace("(training) ", "")
+    );
+    // Validated on itself only: passes, exit 0.
+    let out = sim()
+        .arg("calibrate")
+        .arg(&m)
+        .args(["--algorithm", "combined", "--format", "json", "--validate"])
+        .arg(&m)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v = lines(&out.stdout);
+    let val = v.iter().find(|l| l.get("validation").is_some()).unwrap();
+    assert_eq!(val["validation_failed"], false);
+    assert_eq!(val["validation"][0]["summary"]["on_time"], 9);
+}
+
+/// `--holdout-seeds 1` with `noise=0.5g,seeds=3`: the search runs the
+/// nominal case and seeds 1 and 2 (3 runs an event), the held-out
+/// scorecard the nominal case and seed 3 (2 runs an event).
+#[test]
+fn held_out_seeds_are_scored_apart_from_the_search() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = matrix_in(dir.path(), &[]);
+    let pert = ["--perturb", "noise=0.5g,seeds=3"];
+    let mut args = vec!["--algorithm", "window", "--holdout-seeds", "1"];
+    args.extend(pert);
+    let (v, _) = calibrate_json(&m, &args);
+    assert_eq!(summary(&v)["runs"], 20 * 3);
+    let val = v.iter().find(|l| l.get("validation").is_some()).unwrap();
+    assert_eq!(val["validation"][0]["name"], "held-out seeds (1)");
+    assert_eq!(val["validation"][0]["summary"]["runs"], 20 * 2);
+    // As many seeds held out as there are: an error naming the count.
+    let out = sim()
+        .arg("calibrate")
+        .arg(&m)
+        .args(["--algorithm", "window", "--holdout-seeds", "3"])
+        .args(pert)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("3 noise/drop seed(s)"));
 }

@@ -162,10 +162,30 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
             ),
         ),
     };
+    // The vehicle model the angled event comes from (with --from, the
+    // barriers come from the file; the angle needs a model).
+    let mut angle_model = match args.vehicle {
+        VehicleSpec::Default => "the default vehicle (NHTSA 10146 fit)".to_string(),
+        _ => format!("the given vehicle ({note})"),
+    };
     let barriers = match &args.from {
         None => BarrierSource::Model,
         Some(path) => {
             let pulse = crate::evaluate::load(path, &crate::input::ReadOptions::default())?;
+            match standard::barrier_test(&pulse.metadata) {
+                standard::BarrierTest::FullWidthRigid => {}
+                standard::BarrierTest::Unknown => eprintln!(
+                    "rttf-sim: warning: {} does not say its test type: --from takes it as a \
+                     full-width rigid barrier test (a small-overlap, offset, angled, pole or \
+                     vehicle-to-vehicle test scaled by speed is not the vehicle's barrier matrix)",
+                    path.display()
+                ),
+                standard::BarrierTest::Other(why) => anyhow::bail!(
+                    "{}: not a full-width rigid barrier test ({why}): --from scales a \
+                     full-width rigid barrier pulse by speed",
+                    path.display()
+                ),
+            }
             let opts = crate::evaluate::EvalOptions {
                 v0_mps: args.from_v0_mps,
                 ..crate::evaluate::EvalOptions::default()
@@ -185,6 +205,7 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
                     .restitution
                     .unwrap_or(((s.max_delta_v_mps - p.v0) / p.v0).clamp(0.01, 1.0));
                 vehicle = Vehicle::from_barrier(p.v0, c, tm, rest)?;
+                angle_model = format!("the Kelvin fit of {}", path.display());
                 note = format!(
                     "barriers scaled from {} (v0 {:.3} m/s); angle from its Kelvin fit (c {:.1} mm, tm {:.2} ms)",
                     path.display(),
@@ -208,7 +229,15 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("--low-speed-restitution must be in (0, 1]");
     }
     vehicle.low_speed_restitution = args.low_speed_restitution;
-    let events = standard::events(&vehicle, &barriers, samples, period)?;
+    let mut events = standard::events(&vehicle, &barriers, samples, period)?;
+    for e in events.iter_mut().filter(|e| e.mode == "angle") {
+        e.note = format!("{}; model: {angle_model}", e.note);
+    }
+    if args.from.is_some() && !angle_model.starts_with("the Kelvin fit") {
+        eprintln!(
+            "rttf-sim: note: the barriers come from the --from file, the angled event from {angle_model}"
+        );
+    }
     let path = standard::write(&args.output, &events, period, &note)?;
     eprintln!(
         "rttf-sim: wrote {} ({} events, {} samples each at {} Hz; {note})",

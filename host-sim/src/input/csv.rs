@@ -687,10 +687,11 @@ impl Preamble {
             }
             let scale =
                 speed_unit(unit).ok_or_else(|| bad("unknown speed unit (mps, kmh, mph)"))?;
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad("impact speed must be positive"));
+            // 0 is "no impact speed" (a misuse event's file), not an error.
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad("impact speed must be positive (or 0: no impact speed)"));
             }
-            self.v0_mps = Some(v * scale);
+            self.v0_mps = (v > 0.0).then_some(v * scale);
         } else if name == "staticcrush" {
             let (v, value_unit) = number_and_unit(value)
                 .ok_or_else(|| bad("not a number (write e.g. `# static_crush_mm: 518`)"))?;

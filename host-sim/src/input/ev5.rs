@@ -83,6 +83,9 @@ pub const TEST_FIELDS: [&str; 20] = [
     "TKSURF", "TKCOND", "TEMP", "RECTYP", "LINK", "CLSSPD", "IMPANG", "OFFSET", "IMPPNT", "TOTCRV",
     "TSTCOM",
 ];
+/// `BARRIER` record field names, in order (rigidity `R`/`D`, shape: `LCB`
+/// load-cell barrier, `FLB` flat, `POL` pole, ...).
+pub const BARRIER_FIELDS: [&str; 5] = ["BARRIG", "BARSHP", "BARANG", "BARDIA", "BARCOM"];
 /// `INSTRUMENTATION` record field names, in order.
 pub const INSTRUMENTATION_FIELDS: [&str; 20] = [
     "VEHNO", "CURNO", "SENTYP", "SENLOC", "SENATT", "AXIS", "XUNITS", "YUNITS", "PREFIL", "INSMAN",
@@ -244,6 +247,7 @@ struct Header {
     test: Record,
     channels: Vec<Channel>,
     vehicles: Vec<Record>,
+    barrier: Option<Record>,
 }
 
 impl Header {
@@ -316,6 +320,7 @@ fn parse_header(shown: &Path, text: &str) -> Result<Header, InputError> {
         test: test.clone(),
         channels,
         vehicles: section("VEHICLE").unwrap_or(&[]).to_vec(),
+        barrier: section("BARRIER").and_then(<[Record]>::first).cloned(),
     })
 }
 
@@ -521,6 +526,9 @@ fn push_named(out: &mut Vec<(String, String)>, prefix: &str, names: &[&str], r: 
 fn metadata(stem: &str, header: &Header, ch: &Channel) -> Vec<(String, String)> {
     let mut metadata = vec![("test".to_owned(), stem.to_owned())];
     push_named(&mut metadata, "TEST", &TEST_FIELDS, &header.test);
+    if let Some(b) = &header.barrier {
+        push_named(&mut metadata, "BARRIER", &BARRIER_FIELDS, b);
+    }
     if let Some(v) = header.vehicle(ch.vehno) {
         for (i, name) in VEHICLE_FIELDS {
             if !v.get(i).is_empty() {

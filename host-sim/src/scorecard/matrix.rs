@@ -18,7 +18,11 @@
 //!   `may`; an empty cell takes its class from the speed rules.
 //! * `fire_s` (optional column) — the fire time the device under test
 //!   reported, s from the file's time zero; an empty cell means it did not
-//!   fire.
+//!   fire. A time beyond the record's end is an error (a value in ms
+//!   typed as s).
+//! * `clearance_m`, `inflation_s` (optional columns) — this event's own
+//!   requirement ([`super::requirement`]); a blank cell takes the
+//!   command's `--clearance` / `--inflation`.
 //!
 //! Every error names the matrix file, the line and the column:
 //! `m/matrix.csv:4: column class: "maybe" is not must, no or may`.
@@ -26,6 +30,7 @@
 use std::path::{Path, PathBuf};
 
 use super::class::Class;
+use super::requirement::{self, Requirement};
 
 /// A matrix that cannot be used: the file, the line and the column.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -58,6 +63,8 @@ pub struct MatrixRow {
     pub class: Option<Class>,
     /// `fire_s`: `None` for an empty cell (did not fire) or no column.
     pub fire_s: Option<f64>,
+    /// `clearance_m`, `inflation_s`: the row's own requirement.
+    pub requirement: Requirement,
 }
 
 /// A read matrix.
@@ -160,6 +167,7 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
         find("impact_speed_mps").unwrap_or(0),
     );
     let (c_class, c_fire) = (find("class"), find("fire_s"));
+    let (c_clearance, c_inflation) = (find("clearance_m"), find("inflation_s"));
     // The file line of the record at a byte offset into `body`: the csv
     // crate's position of a record after a comment line is the comment's.
     let line_at = |byte: u64| {
@@ -243,6 +251,16 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
                 }
             },
         };
+        let own =
+            |column: Option<usize>, name: &str, read: fn(&str) -> Result<Option<f64>, String>| {
+                column
+                    .map_or(Ok(None), |c| read(cell(c)))
+                    .map_err(|what| error(path, line, name, what))
+            };
+        let requirement = Requirement {
+            clearance_m: own(c_clearance, "clearance_m", requirement::read_clearance)?,
+            inflation_s: own(c_inflation, "inflation_s", requirement::read_inflation)?,
+        };
         rows.push(MatrixRow {
             line,
             file,
@@ -251,6 +269,7 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
             impact_speed_mps,
             class,
             fire_s,
+            requirement,
         });
     }
     if rows.is_empty() {
@@ -336,6 +355,18 @@ mod tests {
                 2,
                 "file",
                 "2 fields, the header has 3",
+            ),
+            (
+                "file,mode,impact_speed_mps,clearance_m\na.csv,barrier,3,\na.csv,barrier,3,5in\n",
+                3,
+                "clearance_m",
+                "\"5in\" is not a clearance in m",
+            ),
+            (
+                "file,mode,impact_speed_mps,inflation_s,clearance_m\na.csv,barrier,3,30,0.1\n",
+                2,
+                "inflation_s",
+                "30: inflation time must be 0 to 1 s",
             ),
         ];
         for (text, line, column, what) in cases {

@@ -18,6 +18,7 @@ pub mod misuse;
 pub mod perturb;
 pub mod plot;
 pub mod report;
+pub mod requirement;
 pub mod run;
 pub mod sensed;
 pub mod standard;

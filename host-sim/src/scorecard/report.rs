@@ -155,6 +155,14 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
         .max(4);
     let perturbed = scores.iter().any(|e| e.runs > 1);
     let misuse = scores.iter().any(|e| e.misuse_margin.is_some());
+    let own = scores.iter().any(|e| e.requirement.from_matrix());
+    if own {
+        let _ = writeln!(
+            out,
+            "requirement per event (column requirement; * from the matrix's clearance_m / \
+             inflation_s, the others from the command's options)"
+        );
+    }
     let _ = write!(
         out,
         "\n{:<wide$}  {:<8}  {:>6}  {:>7}  {:<5}  {:>7}  {:>8}  {:>8}  {:>8}  {:<10}",
@@ -162,6 +170,9 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
     );
     if misuse {
         let _ = write!(out, "  {:>7}", "misuse");
+    }
+    if own {
+        let _ = write!(out, "  {:<15}", "requirement");
     }
     if perturbed {
         let _ = write!(out, "  worst case");
@@ -186,6 +197,9 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
         );
         if misuse {
             let _ = write!(out, "  {:>7}", misuse_text(e));
+        }
+        if own {
+            let _ = write!(out, "  {:<15}", e.requirement.text());
         }
         if perturbed {
             let _ = write!(out, "  {}", e.worst_case.as_deref().unwrap_or("nominal"));
@@ -224,14 +238,14 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
             "  smallest misuse margin x{m:.2} ({}){}",
             s.misuse_margin_event.as_deref().unwrap_or("-"),
             if m < WARN_BELOW {
-                format!(
-                    ": LOW, below x{WARN_BELOW}: that event {} amplitude from a false fire",
-                    if m < 1.0 {
-                        "already fires, at a lower".to_string()
-                    } else {
-                        format!("is {:.0} % more", (m - 1.0) * 100.0)
-                    }
-                )
+                if m < 1.0 {
+                    format!(": LOW, below x{WARN_BELOW}: that event fires as recorded")
+                } else {
+                    format!(
+                        ": LOW, below x{WARN_BELOW}: {:.0} % more amplitude fires that event",
+                        (m - 1.0) * 100.0
+                    )
+                }
             } else {
                 String::new()
             }
@@ -283,7 +297,7 @@ pub fn json(scores: &[EventScore], summary: &Summary) -> String {
 }
 
 /// The CSV header of [`csv()`].
-pub const CSV_HEADER: &str = "file,line,mode,impact_speed_mps,class,class_source,delta_v_mps,t_clearance_s,rttf_s,fire_s,margin_s,verdict,nominal_fire_s,worst_case,runs,misuse_margin";
+pub const CSV_HEADER: &str = "file,line,mode,impact_speed_mps,class,class_source,delta_v_mps,t_clearance_s,rttf_s,fire_s,margin_s,verdict,nominal_fire_s,worst_case,runs,misuse_margin,clearance_m,clearance_source,inflation_s,inflation_source";
 
 /// The CSV report: a header and one row per event (SI, empty where a
 /// value does not exist).
@@ -309,6 +323,10 @@ pub fn csv(scores: &[EventScore]) -> String {
             e.worst_case.clone().unwrap_or_default(),
             e.runs.to_string(),
             opt(e.misuse_margin),
+            format!("{}", e.requirement.clearance_m),
+            e.requirement.clearance_source.name().to_string(),
+            format!("{}", e.requirement.inflation_s),
+            e.requirement.inflation_source.name().to_string(),
         ]);
     }
     String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()

@@ -17,6 +17,7 @@ use serde::Serialize;
 use super::class::{Class, ClassRules};
 use super::matrix::{Matrix, MatrixRow};
 use super::perturb::{self, Perturbation};
+use super::requirement::Applied;
 use super::verdict::Outcome;
 use crate::evaluate::{EvalOptions, prepare};
 use crate::filter::CfcFilter;
@@ -118,6 +119,8 @@ pub struct Event {
     pub class: Class,
     /// Whether the class came from the speed rules.
     pub class_from_rule: bool,
+    /// The requirement its RTTF was computed for.
+    pub requirement: Applied,
     /// Time to the clearance, s.
     pub t_clearance_s: Option<f64>,
     /// RTTF, s from time zero.
@@ -138,12 +141,12 @@ impl Event {
     }
 }
 
-fn config_for(period_s: f64, options: &ScoreOptions, v0: f64, len: usize) -> Config<1> {
+fn config_for(period_s: f64, requirement: &Applied, v0: f64, len: usize) -> Config<1> {
     let duration = (len as f64 * period_s) as f32 + 1.0;
     let mut c = Config::<1>::new(period_s as f32)
         .with_unit(AccelUnit::MetrePerSecondSquared)
-        .with_clearances(&[options.clearance_m as f32])
-        .with_inflation(options.inflation_s as f32)
+        .with_clearances(&[requirement.clearance_m as f32])
+        .with_inflation(requirement.inflation_s as f32)
         .with_event_end(duration.min(60.0), duration.min(60.0));
     if v0 > 0.0 {
         c = c.with_impact_speed(v0 as f32);
@@ -194,14 +197,31 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
         .zip(classes)
         .map(|(row, (class, class_from_rule))| {
             let at = |what: String| matrix.error(row.line, "file", what);
+            let requirement = row
+                .requirement
+                .apply(options.clearance_m, options.inflation_s);
             let pulse = crate::evaluate::load(&row.path, &crate::input::ReadOptions::default())
                 .map_err(|e| at(e.to_string()))?;
-            let prepared =
-                prepare(pulse, &eval_options(row, options)).map_err(|e| at(e.to_string()))?;
+            let prepared = prepare(pulse, &eval_options(row, &requirement, options))
+                .map_err(|e| at(e.to_string()))?;
             let period = prepared.pulse.sample_period_s;
             let samples = &prepared.pulse.samples_mps2[prepared.zero..];
             let stream = prepared.stream();
-            let config = config_for(period, options, prepared.v0, stream.len());
+            let end_s = stream.len().saturating_sub(1) as f64 * period;
+            if let Some(f) = row.fire_s
+                && f > end_s
+            {
+                return Err(matrix.error(
+                    row.line,
+                    "fire_s",
+                    format!(
+                        "{f} s is beyond the end of the record ({end_s} s from time zero); \
+                         fire_s is in seconds ({} ms written as s?)",
+                        crate::quantity::readable(f)
+                    ),
+                ));
+            }
+            let config = config_for(period, &requirement, prepared.v0, stream.len());
             config
                 .validate()
                 .map_err(|e| at(format!("cannot configure the core: {e}")))?;
@@ -224,7 +244,7 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
             }];
             for &r in &rates {
                 let (s, p) = perturb::resample(samples, period, r);
-                let config = config_for(p, options, prepared.v0, s.len());
+                let config = config_for(p, &requirement, prepared.v0, s.len());
                 config.validate().map_err(|e| {
                     at(format!(
                         "--perturb rate={r} Hz cannot configure the core: {e}"
@@ -241,6 +261,7 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
                 row: row.clone(),
                 class,
                 class_from_rule,
+                requirement,
                 t_clearance_s,
                 rttf_s,
                 delta_v_mps: prepared.summary.max_delta_v_mps,
@@ -328,7 +349,7 @@ fn qemu_fire_times(
         .iter()
         .map(|e| {
             let pulse = crate::evaluate::load(&e.row.path, &crate::input::ReadOptions::default())?;
-            let prepared = prepare(pulse, &eval_options(&e.row, options))?;
+            let prepared = prepare(pulse, &eval_options(&e.row, &e.requirement, options))?;
             let period = prepared.pulse.sample_period_s;
             let out = crate::hil::replay_qemu(elf, &prepared, algorithm)?;
             if !out.agree {
@@ -344,12 +365,12 @@ fn qemu_fire_times(
         .collect()
 }
 
-/// How an event is evaluated: `evaluate`'s options for the scorecard's
-/// clearance, inflation, filter and the row's impact speed.
-fn eval_options(row: &MatrixRow, options: &ScoreOptions) -> EvalOptions {
+/// How an event is evaluated: `evaluate`'s options for the event's
+/// requirement, the scorecard's filter and the row's impact speed.
+fn eval_options(row: &MatrixRow, requirement: &Applied, options: &ScoreOptions) -> EvalOptions {
     EvalOptions {
-        clearances_m: vec![options.clearance_m],
-        inflation_s: options.inflation_s,
+        clearances_m: vec![requirement.clearance_m],
+        inflation_s: requirement.inflation_s,
         cfc: options.cfc,
         v0_mps: (row.impact_speed_mps > 0.0).then_some(row.impact_speed_mps),
         ..EvalOptions::default()
@@ -373,6 +394,10 @@ pub struct EventScore {
     pub impact_speed_mps: f64,
     /// Largest velocity change, m/s.
     pub delta_v_mps: f64,
+    /// The requirement the RTTF is for (`clearance_m`, `inflation_s` and
+    /// where each came from: `matrix` or `options`).
+    #[serde(flatten)]
+    pub requirement: Applied,
     /// Time to the clearance, s.
     pub t_clearance_s: Option<f64>,
     /// RTTF, s.
@@ -430,6 +455,7 @@ pub fn score_events(
                 mode: e.row.mode.clone(),
                 impact_speed_mps: e.row.impact_speed_mps,
                 delta_v_mps: e.delta_v_mps,
+                requirement: e.requirement,
                 t_clearance_s: e.t_clearance_s,
                 rttf_s: e.rttf_s,
                 fire_s: o.fire_s,

@@ -458,6 +458,59 @@ pub fn events(
     Ok(out)
 }
 
+/// What a recorded test's header says of it as a `matrix --from` source.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum BarrierTest {
+    /// A full-width rigid barrier test (EV5: `TSTCFN` `VTB`, no offset, no
+    /// angle, a rigid flat or load-cell barrier where the header says).
+    FullWidthRigid,
+    /// The file does not say its test type (CSV, NHTSA TSV, ISO-MME).
+    Unknown,
+    /// Another test: what the header says instead.
+    Other(String),
+}
+
+/// Reads the test type from a record's metadata (the EV5 `TEST` and
+/// `BARRIER` fields).
+pub fn barrier_test(metadata: &[(String, String)]) -> BarrierTest {
+    let get = |k: &str| {
+        metadata
+            .iter()
+            .find(|(key, _)| key == k)
+            .map(|(_, v)| v.trim().to_ascii_uppercase())
+            .filter(|v| !v.is_empty())
+    };
+    let Some(config) = get("TEST.TSTCFN") else {
+        return BarrierTest::Unknown;
+    };
+    let number = |k: &str| get(k).and_then(|v| v.parse::<f64>().ok());
+    let mut not = Vec::new();
+    if config != "VTB" {
+        not.push(format!(
+            "test configuration TSTCFN {config} (a barrier test is VTB, vehicle into barrier)"
+        ));
+    }
+    if let Some(o) = number("TEST.OFFSET").filter(|&o| o != 0.0) {
+        not.push(format!("offset OFFSET {o} mm (not full width)"));
+    }
+    if let Some(a) = number("TEST.IMPANG").filter(|&a| a != 0.0 && a != 360.0) {
+        not.push(format!("impact angle IMPANG {a} deg (not head-on)"));
+    }
+    if let Some(r) = get("BARRIER.BARRIG").filter(|r| r != "R") {
+        not.push(format!("barrier rigidity BARRIG {r} (not R, rigid)"));
+    }
+    if let Some(b) = get("BARRIER.BARSHP").filter(|b| b != "LCB" && b != "FLB") {
+        not.push(format!(
+            "barrier shape BARSHP {b} (not LCB or FLB, a flat barrier)"
+        ));
+    }
+    if !not.is_empty() {
+        BarrierTest::Other(not.join("; "))
+    } else {
+        BarrierTest::FullWidthRigid
+    }
+}
+
 /// Writes `dir/matrix.csv` and `dir/events/*.csv`; returns the matrix path.
 pub fn write(
     dir: &Path,
