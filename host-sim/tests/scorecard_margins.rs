@@ -181,28 +181,38 @@ fn a_demanded_misuse_margin_is_met() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--misuse-margin 0.8"));
 }
 
-/// `--margin 5ms`: a must-fire event fired with less than 5 ms to spare is
-/// late; every on-time one has at least 5 ms.
+/// `--margin 2ms`: a must-fire event fired with less than 2 ms to spare is
+/// late. `vt-boundary` on the default vehicle chooses the same setting
+/// with and without the demand, so the demand's verdicts are the plain
+/// calibration's margins read against 2 ms: on time exactly where the
+/// plain margin is at least 2 ms (the 20 mph barrier's 1.21 ms is late).
 #[test]
 fn a_demanded_must_fire_margin_makes_closer_fires_late() {
     let dir = tempfile::tempdir().unwrap();
     let m = matrix_in(dir.path(), &[]);
-    let (v, code) = calibrate_json(&m, &["--algorithm", "vt-boundary", "--margin", "5ms"]);
-    let events: Vec<&Value> = v.iter().filter(|l| l.get("verdict").is_some()).collect();
-    let mut on_time = 0;
-    for e in &events {
-        if e["class"] == "must" && e["verdict"] == "on-time" {
-            on_time += 1;
-            assert!(e["margin_s"].as_f64().unwrap() >= 0.005, "{e}");
-        }
-        if e["class"] == "must" && e["verdict"] == "late" {
-            assert!(e["margin_s"].as_f64().unwrap() < 0.005, "{e}");
+    let (plain, _) = calibrate_json(&m, &["--algorithm", "vt-boundary"]);
+    let (v, code) = calibrate_json(&m, &["--algorithm", "vt-boundary", "--margin", "2ms"]);
+    let algorithm = |v: &[Value]| v[0]["calibration"]["algorithm"].clone();
+    assert_eq!(algorithm(&plain), algorithm(&v));
+    let events = |v: &[Value]| -> Vec<Value> {
+        v.iter()
+            .filter(|l| l.get("verdict").is_some() && l["class"] == "must")
+            .cloned()
+            .collect()
+    };
+    let (before, after) = (events(&plain), events(&v));
+    assert_eq!(before.len(), 9);
+    let mut late_with_time_to_spare = 0;
+    for (b, a) in before.iter().zip(&after) {
+        let margin = b["margin_s"].as_f64().unwrap();
+        assert_eq!(a["margin_s"].as_f64(), Some(margin));
+        let on_time = a["verdict"] == "on-time";
+        assert_eq!(on_time, margin >= 0.002, "{a}");
+        if !on_time && margin > 0.0 {
+            late_with_time_to_spare += 1;
         }
     }
-    // vt-boundary times the 14, 16, 20 mph barriers and the angle with
-    // more than 5 ms to spare (docs/scorecard.md), not the others.
-    assert!(on_time >= 3, "{on_time}");
-    assert!(summary(&v)["late"].as_u64().unwrap() >= 3);
+    assert!(late_with_time_to_spare >= 1);
     assert_eq!(code, 1);
     let out = sim()
         .arg("calibrate")
@@ -245,7 +255,7 @@ fn validation_on_other_matrices_is_reported_beside_the_training_one() {
     assert!(text.contains("VALIDATION FAILED"), "{text}");
     let table: Vec<&str> = text
         .lines()
-        .skip_while(|l| !l.starts_with("scorecard "))
+        .skip_while(|l| !(l.starts_with("scorecard ") && l.contains("on time")))
         .take(4)
         .collect();
     assert_eq!(table.len(), 4, "{text}");
