@@ -8,12 +8,16 @@ set -eu
 check=0
 [ "${1:-}" = "--check" ] && check=1
 cd "$(dirname "$0")/.."
-cargo build --release -q -p rttf-sim
-sim=target/release/rttf-sim
+# SIM=path/to/rttf-sim skips the build (any profile prints the same).
+if [ -z "${SIM:-}" ]; then
+  cargo build --release -q -p rttf-sim
+  SIM=target/release/rttf-sim
+fi
+sim=$(cd "$(dirname "$SIM")" && pwd)/$(basename "$SIM")
 root=$(pwd)
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-$sim matrix -o "$dir/standard" 2>/dev/null
+"$sim" matrix -o "$dir/standard" 2>/dev/null
 mkdir -p docs
 out="$dir/scorecard.txt"
 pert='gain=0.9..1.1,noise=0.5g,seeds=3'
@@ -23,12 +27,12 @@ pert='gain=0.9..1.1,noise=0.5g,seeds=3'
   for a in combined vt-boundary predicted immunity window dv-gate; do
     echo
     echo "=== calibrate --algorithm $a"
-    (cd "$dir" && "$root/$sim" calibrate standard/matrix.csv --algorithm $a || true)
+    (cd "$dir" && "$sim" calibrate standard/matrix.csv --algorithm $a || true)
   done
   for a in combined vt-boundary predicted immunity; do
     echo
     echo "=== calibrate --algorithm $a --perturb $pert (worst case per event)"
-    (cd "$dir" && "$root/$sim" calibrate standard/matrix.csv --algorithm $a --perturb "$pert" || true)
+    (cd "$dir" && "$sim" calibrate standard/matrix.csv --algorithm $a --perturb "$pert" || true)
   done
 } > "$out"
 if [ "$check" = 1 ]; then

@@ -142,6 +142,41 @@ pub struct Validation {
     pub summary: Summary,
 }
 
+/// Why the best setting fails, in numbers: each must-fire event's `dv` at
+/// its RTTF against the largest no-fire `dv` at the same time.
+fn separation_text(events: &[crate::scorecard::Event]) -> String {
+    use std::fmt::Write as _;
+    let rows = crate::scorecard::misuse::separations(events);
+    let mut out = String::from(
+        "\nwhy, in numbers: each must-fire event's dv at its RTTF against the largest no-fire dv at that time\n",
+    );
+    let mut inseparable = 0;
+    for r in &rows {
+        let below = r.delta_v_mps <= r.no_fire_delta_v_mps;
+        inseparable += usize::from(below);
+        let _ = writeln!(
+            out,
+            "  {:<28} RTTF {:>7.2} ms: dv {:>5.2} m/s; {:<28} {:>5.2} m/s{}",
+            r.event,
+            r.rttf_s * 1e3,
+            r.delta_v_mps,
+            r.no_fire_event,
+            r.no_fire_delta_v_mps,
+            if below {
+                "  <= misuse: no dv threshold separates them"
+            } else {
+                ""
+            }
+        );
+    }
+    let _ = writeln!(
+        out,
+        "  {inseparable} of {} must-fire events have no more dv at their RTTF than a no-fire event has then",
+        rows.len()
+    );
+    out
+}
+
 /// The comparison table: one line per scorecard, training first.
 fn validation_table(rows: &[(&str, &Summary)]) -> String {
     use std::fmt::Write as _;
@@ -277,6 +312,9 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<ExitCode> {
             calibration: Some(&c),
         },
     )?;
+    if summary.failed && args.format == OutputFormat::Text {
+        print!("{}", separation_text(&events));
+    }
     if validations.is_empty() {
         return Ok(code);
     }

@@ -163,3 +163,55 @@ mod tests {
         assert_eq!(fire_factor(|_| true), 1.0 / MAX_FACTOR);
     }
 }
+
+/// Why a must-fire event cannot be separated from the misuse by velocity
+/// alone: its `dv` at its RTTF against the largest `dv` of a no-fire event
+/// at the same time.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Separation {
+    /// The must-fire event's `file` cell.
+    pub event: String,
+    /// Its RTTF, s.
+    pub rttf_s: f64,
+    /// Its `dv` at the RTTF, m/s.
+    pub delta_v_mps: f64,
+    /// The no-fire event with the largest `dv` at that time.
+    pub no_fire_event: String,
+    /// That `dv`, m/s.
+    pub no_fire_delta_v_mps: f64,
+}
+
+/// For each must-fire event with an RTTF, its `dv` at the RTTF against the
+/// largest no-fire `dv` at the same time (nominal runs): where the no-fire
+/// `dv` is the larger, no threshold on `dv(t)` fires the one on time and
+/// not the other.
+pub fn separations(events: &[Event]) -> Vec<Separation> {
+    let nominal: Vec<SensedRun> = events
+        .par_iter()
+        .map(|e| SensedRun::record(e, &Perturbation::NOMINAL))
+        .collect();
+    let no_fire: Vec<(&Event, &SensedRun)> = events
+        .iter()
+        .zip(&nominal)
+        .filter(|(e, _)| e.class == Class::No)
+        .collect();
+    events
+        .iter()
+        .zip(&nominal)
+        .filter(|(e, _)| e.class == Class::Must)
+        .filter_map(|(e, run)| {
+            let rttf = e.rttf_s?;
+            let (worst, dv) = no_fire
+                .iter()
+                .map(|(n, r)| (n, r.delta_v_at(rttf)))
+                .max_by(|a, b| a.1.total_cmp(&b.1))?;
+            Some(Separation {
+                event: e.row.file.clone(),
+                rttf_s: rttf,
+                delta_v_mps: run.delta_v_at(rttf),
+                no_fire_event: worst.row.file.clone(),
+                no_fire_delta_v_mps: dv,
+            })
+        })
+        .collect()
+}

@@ -97,6 +97,16 @@ impl SensedRun {
         self.windows.push((key, column));
     }
 
+    /// The velocity change the sensor sees at `t_s` (s from the event's time
+    /// zero): the last input at or before it, m/s; 0 before the first.
+    pub fn delta_v_at(&self, t_s: f64) -> f64 {
+        let n = self.inputs.partition_point(|i| {
+            (self.skip as f64 + f64::from(i.step)) * self.period_s <= t_s + 1e-12
+        });
+        n.checked_sub(1)
+            .map_or(0.0, |k| f64::from(self.inputs[k].delta_v_mps))
+    }
+
     /// The time of the input at `index`, s from the event's time zero.
     fn time_of(&self, index: usize) -> f64 {
         let step = self.inputs[index].step.min(u32::MAX - 1);
