@@ -206,18 +206,18 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
                     .unwrap_or(((s.max_delta_v_mps - p.v0) / p.v0).clamp(0.01, 1.0));
                 vehicle = Vehicle::from_barrier(p.v0, c, tm, rest)?;
                 angle_model = format!("the Kelvin fit of {}", path.display());
-            } else {
-                note = format!(
-                    "barriers scaled from {} (v0 {:.3} m/s); angle from {note}",
-                    path.display(),
-                    p.v0
-                );
                 note = format!(
                     "barriers scaled from {} (v0 {:.3} m/s); angle from its Kelvin fit (c {:.1} mm, tm {:.2} ms)",
                     path.display(),
                     p.v0,
                     c * 1e3,
                     tm * 1e3
+                );
+            } else {
+                note = format!(
+                    "barriers scaled from {} (v0 {:.3} m/s); angle from {note}",
+                    path.display(),
+                    p.v0
                 );
             }
             BarrierSource::Recorded {
