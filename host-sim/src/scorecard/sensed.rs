@@ -77,6 +77,7 @@ impl SensedRun {
 
     /// The same run with its amplitude times `factor` (as
     /// [`Self::fire_s_scaled`] replays it), without the windowed columns.
+    #[must_use]
     pub fn scaled(&self, factor: f32) -> Self {
         Self {
             inputs: self.inputs.iter().map(|i| scaled(i, factor)).collect(),

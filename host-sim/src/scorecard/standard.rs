@@ -504,10 +504,10 @@ pub fn barrier_test(metadata: &[(String, String)]) -> BarrierTest {
             "barrier shape BARSHP {b} (not LCB or FLB, a flat barrier)"
         ));
     }
-    if !not.is_empty() {
-        BarrierTest::Other(not.join("; "))
-    } else {
+    if not.is_empty() {
         BarrierTest::FullWidthRigid
+    } else {
+        BarrierTest::Other(not.join("; "))
     }
 }
 
