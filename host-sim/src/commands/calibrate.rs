@@ -163,7 +163,7 @@ fn separation_text(events: &[crate::scorecard::Event]) -> String {
             r.no_fire_event,
             r.no_fire_delta_v_mps,
             if below {
-                "  <= misuse: no dv threshold separates them"
+                "  <= no-fire: no dv threshold separates them"
             } else {
                 ""
             }
