@@ -22,12 +22,18 @@
 //! first, then the largest worst must-fire margin", with the count of
 //! events on time put before the margin so that one crash no setting can
 //! time (a soft pole) does not decide the calibration of all the others.
+//!
+//! The kinematics of every (event, perturbation) run are recorded once
+//! ([`super::sensed`]) and each setting replayed over them: the same fire
+//! times as stepping the core for each setting ([`calibrate_stepping`],
+//! kept as the reference), at the cost of the algorithm alone.
 
 use rayon::prelude::*;
 use rttf_core::sensing::{Algorithm, AlgorithmKind};
 
 use super::class::Class;
 use super::run::{Event, EventScore, ScoreOptions, fire_times, score_events};
+use super::sensed::{self, SensedRun};
 
 /// The result of a calibration.
 #[derive(Clone, Debug)]
@@ -159,8 +165,120 @@ fn rank(scores: &[EventScore]) -> (usize, usize, usize, f64) {
     )
 }
 
-/// Calibrates `base`'s kind over `events` (see the module docs).
+/// What a calibration demands besides the scorecard's verdicts (a
+/// must-fire margin is demanded by a negative tolerance in the
+/// [`ScoreOptions`]: an event with less to spare is late).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Demands {
+    /// No no-fire event may fire with its amplitude times this factor
+    /// (`--misuse-margin`; 1: as recorded). The threshold is searched over
+    /// the no-fire runs scaled by it ([`super::misuse`]).
+    pub misuse_factor: f64,
+}
+
+impl Default for Demands {
+    fn default() -> Self {
+        Self { misuse_factor: 1.0 }
+    }
+}
+
+/// Calibrates `base`'s kind over `events` (see the module docs): each run
+/// recorded once, each setting replayed over the recordings.
 pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> Calibration {
+    calibrate_reporting(events, base, options, Demands::default(), &|_| {})
+}
+
+/// The number of settings [`calibrate`] searches for `base`'s kind.
+pub fn settings(base: &Algorithm) -> usize {
+    grid(base, &plan(base.kind()).1).len()
+}
+
+/// [`calibrate`] under `demands`, calling `done(runs)` as each setting is
+/// searched, with the event runs it took (from any thread, in any order):
+/// a progress bar.
+pub fn calibrate_reporting(
+    events: &[Event],
+    base: &Algorithm,
+    options: &ScoreOptions,
+    demands: Demands,
+    done: &(dyn Fn(usize) + Sync),
+) -> Calibration {
+    let all: Vec<&Event> = events.iter().collect();
+    let settings = grid(base, &plan(base.kind()).1);
+    let mut recorded = sensed::record(&all, &options.perturbations);
+    sensed::prepare(&mut recorded, &settings);
+    // The no-fire runs the threshold is searched over, scaled by the
+    // demanded misuse margin.
+    let factor = demands.misuse_factor as f32;
+    let mut scaled: Vec<Vec<SensedRun>> = events
+        .iter()
+        .zip(&recorded)
+        .filter(|(e, _)| e.class == Class::No && factor != 1.0)
+        .map(|(_, r)| r.iter().map(|run| run.scaled(factor)).collect())
+        .collect();
+    sensed::prepare(&mut scaled, &settings);
+    let runs = |class: Option<Class>| -> Vec<&[SensedRun]> {
+        events
+            .iter()
+            .zip(&recorded)
+            .filter(|(e, _)| class.is_none_or(|c| e.class == c))
+            .map(|(_, r)| r.as_slice())
+            .collect()
+    };
+    let no_fire = if factor == 1.0 {
+        runs(Some(Class::No))
+    } else {
+        scaled.iter().map(Vec::as_slice).collect()
+    };
+    let every = runs(None);
+    search(
+        events,
+        base,
+        options,
+        |a, x, quiet| sensed::any_fires_above(&no_fire, a, x, quiet),
+        |a| sensed::fire_times(&every, a),
+        done,
+    )
+}
+
+/// [`calibrate`] with the core stepped again for every run of every
+/// setting: the reference the recorded path must agree with, and the
+/// baseline of its benchmark.
+pub fn calibrate_stepping(
+    events: &[Event],
+    base: &Algorithm,
+    options: &ScoreOptions,
+) -> Calibration {
+    let no_fire: Vec<&Event> = events.iter().filter(|e| e.class == Class::No).collect();
+    let all: Vec<&Event> = events.iter().collect();
+    let perts = &options.perturbations;
+    search(
+        events,
+        base,
+        options,
+        |a, _, _| {
+            fire_times(&no_fire, a, perts)
+                .iter()
+                .any(|f| f.iter().any(Option::is_some))
+        },
+        |a| fire_times(&all, a, perts),
+        &|_| {},
+    )
+}
+
+/// The search of the module docs, with `fires_any` (whether a setting
+/// fires any no-fire run) and `fire_times` (every run's fire time,
+/// `[event][perturbation]`), calling `done(runs)` after each setting.
+/// `fires_any(a, threshold, quiet)` may keep per-setting state in `quiet`
+/// (empty at each setting's start).
+fn search(
+    events: &[Event],
+    base: &Algorithm,
+    options: &ScoreOptions,
+    fires_any: impl Fn(&Algorithm, f32, &mut Vec<f32>) -> bool + Sync,
+    fire_times: impl Fn(&Algorithm) -> Vec<Vec<Option<f64>>> + Sync,
+    done: &(dyn Fn(usize) + Sync),
+) -> Calibration {
     let kind = base.kind();
     let (threshold, axes) = plan(kind);
     let mut base = base.clone();
@@ -181,23 +299,19 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
     let candidates = grid(&base, &axes);
     let param = kind.param(threshold).copied();
     let (lo0, hi0) = param.map_or((0.0, 1.0), |p| (p.min, p.max));
-    let no_fire: Vec<&Event> = events.iter().filter(|e| e.class == Class::No).collect();
+    let no_fire = events.iter().filter(|e| e.class == Class::No).count();
     let all: Vec<&Event> = events.iter().collect();
     let perts = &options.perturbations;
-    let fires_any = |a: &Algorithm| {
-        fire_times(&no_fire, a, perts)
-            .iter()
-            .any(|f| f.iter().any(Option::is_some))
-    };
     let results: Vec<(Algorithm, Vec<EventScore>, usize)> = candidates
         .par_iter()
         .map(|cand| {
             let mut a = cand.clone();
             let mut runs = 0usize;
-            let at = |x: f32, a: &mut Algorithm, runs: &mut usize| {
+            let mut quiet = Vec::new();
+            let mut at = |x: f32, a: &mut Algorithm, runs: &mut usize| {
                 let _ = a.set(threshold, x);
-                *runs += no_fire.len() * perts.len();
-                fires_any(a)
+                *runs += no_fire * perts.len();
+                fires_any(a, x, &mut quiet)
             };
             let chosen = if !at(lo0, &mut a, &mut runs) {
                 lo0
@@ -216,9 +330,10 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
                 hi
             };
             let _ = a.set(threshold, chosen);
-            let fires = fire_times(&all, &a, perts);
+            let fires = fire_times(&a);
             runs += all.len() * perts.len();
             let scores = score_events(&all, &fires, perts, options.tolerance_s);
+            done(runs);
             (a, scores, runs)
         })
         .collect();
@@ -248,7 +363,11 @@ pub fn calibrate(events: &[Event], base: &Algorithm, options: &ScoreOptions) -> 
                 .unwrap_or(std::cmp::Ordering::Equal)
         })
         .map(|(a, s, _)| (a, s));
-    let (algorithm, scores) = best.unwrap_or_else(|| (base.clone(), Vec::new()));
+    let (algorithm, mut scores) = best.unwrap_or_else(|| (base.clone(), Vec::new()));
+    let margins = super::misuse::margins(&all, &algorithm, perts);
+    for (s, m) in scores.iter_mut().zip(margins) {
+        s.misuse_margin = m;
+    }
     Calibration {
         algorithm,
         scores,

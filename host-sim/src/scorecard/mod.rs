@@ -14,10 +14,13 @@
 pub mod calibrate;
 pub mod class;
 pub mod matrix;
+pub mod misuse;
 pub mod perturb;
 pub mod plot;
 pub mod report;
+pub mod requirement;
 pub mod run;
+pub mod sensed;
 pub mod standard;
 pub mod verdict;
 

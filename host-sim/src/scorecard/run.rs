@@ -17,6 +17,7 @@ use serde::Serialize;
 use super::class::{Class, ClassRules};
 use super::matrix::{Matrix, MatrixRow};
 use super::perturb::{self, Perturbation};
+use super::requirement::Applied;
 use super::verdict::Outcome;
 use crate::evaluate::{EvalOptions, prepare};
 use crate::filter::CfcFilter;
@@ -121,6 +122,8 @@ pub struct Event {
     pub class: Class,
     /// Whether the class came from the speed rules.
     pub class_from_rule: bool,
+    /// The requirement its RTTF was computed for.
+    pub requirement: Applied,
     /// Time to the clearance, s.
     pub t_clearance_s: Option<f64>,
     /// RTTF, s from time zero.
@@ -141,12 +144,12 @@ impl Event {
     }
 }
 
-fn config_for(period_s: f64, options: &ScoreOptions, v0: f64, len: usize) -> Config<1> {
+fn config_for(period_s: f64, requirement: &Applied, v0: f64, len: usize) -> Config<1> {
     let duration = (len as f64 * period_s) as f32 + 1.0;
     let mut c = Config::<1>::new(period_s as f32)
         .with_unit(AccelUnit::MetrePerSecondSquared)
-        .with_clearances(&[options.clearance_m as f32])
-        .with_inflation(options.inflation_s as f32)
+        .with_clearances(&[requirement.clearance_m as f32])
+        .with_inflation(requirement.inflation_s as f32)
         .with_event_end(duration.min(60.0), duration.min(60.0));
     if v0 > 0.0 {
         c = c.with_impact_speed(v0 as f32);
@@ -197,17 +200,34 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
         .zip(classes)
         .map(|(row, (class, class_from_rule))| {
             let at = |what: String| matrix.error(row.line, "file", what);
+            let requirement = row
+                .requirement
+                .apply(options.clearance_m, options.inflation_s);
             let pulse = crate::evaluate::load(&row.path, &crate::input::ReadOptions::default())
                 .map_err(|e| at(e.to_string()))?;
-            let prepared =
-                prepare(pulse, &eval_options(row, options)).map_err(|e| at(e.to_string()))?;
+            let prepared = prepare(pulse, &eval_options(row, &requirement, options))
+                .map_err(|e| at(e.to_string()))?;
             let period = prepared.pulse.sample_period_s;
             let samples = &prepared.pulse.samples_mps2[prepared.zero..];
             let stream = prepared.stream();
+            let end_s = stream.len().saturating_sub(1) as f64 * period;
+            if let Some(f) = row.fire_s
+                && f > end_s
+            {
+                return Err(matrix.error(
+                    row.line,
+                    "fire_s",
+                    format!(
+                        "{f} s is beyond the end of the record ({end_s} s from time zero); \
+                         fire_s is in seconds ({} ms written as s?)",
+                        crate::quantity::readable(f)
+                    ),
+                ));
+            }
             // The occupant as `prepare` resolved it for this event's file.
             let occupant = prepared.config.occupant;
-            let config =
-                config_for(period, options, prepared.v0, stream.len()).with_occupant(occupant);
+            let config = config_for(period, &requirement, prepared.v0, stream.len())
+                .with_occupant(occupant);
             config
                 .validate()
                 .map_err(|e| at(format!("cannot configure the core: {e}")))?;
@@ -230,7 +250,8 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
             }];
             for &r in &rates {
                 let (s, p) = perturb::resample(samples, period, r);
-                let config = config_for(p, options, prepared.v0, s.len()).with_occupant(occupant);
+                let config =
+                    config_for(p, &requirement, prepared.v0, s.len()).with_occupant(occupant);
                 config.validate().map_err(|e| {
                     at(format!(
                         "--perturb rate={r} Hz cannot configure the core: {e}"
@@ -247,6 +268,7 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
                 row: row.clone(),
                 class,
                 class_from_rule,
+                requirement,
                 t_clearance_s,
                 rttf_s,
                 delta_v_mps: prepared.summary.max_delta_v_mps,
@@ -320,20 +342,6 @@ pub fn fire_times_sequential<A: FireAlgorithm>(
         .collect()
 }
 
-/// The fire times of every (event, perturbation) pair under a C plug-in:
-/// one instance of the library's algorithm, reset for each run (a plug-in
-/// is not known to be thread-safe, so the runs are sequential).
-fn plugin_fire_times(
-    events: &[&Event],
-    path: &std::path::Path,
-    params: &[f32],
-    perturbations: &[Perturbation],
-) -> anyhow::Result<Vec<Vec<Option<f64>>>> {
-    let lib = crate::plugin::Plugin::load(path)?;
-    let mut sensor = Sensor::new(lib.instance(params)?);
-    Ok(fire_times_sequential(events, &mut sensor, perturbations))
-}
-
 /// The device's fire time for each event: the file prepared as `evaluate`
 /// prepares it and replayed to the firmware in QEMU, which runs
 /// `algorithm`. A device that disagrees with the host at any frame is an
@@ -348,7 +356,7 @@ fn qemu_fire_times(
         .iter()
         .map(|e| {
             let pulse = crate::evaluate::load(&e.row.path, &crate::input::ReadOptions::default())?;
-            let prepared = prepare(pulse, &eval_options(&e.row, options))?;
+            let prepared = prepare(pulse, &eval_options(&e.row, &e.requirement, options))?;
             let period = prepared.pulse.sample_period_s;
             let out = crate::hil::replay_qemu(elf, &prepared, algorithm)?;
             if !out.agree {
@@ -364,12 +372,12 @@ fn qemu_fire_times(
         .collect()
 }
 
-/// How an event is evaluated: `evaluate`'s options for the scorecard's
-/// clearance, inflation, filter and the row's impact speed.
-fn eval_options(row: &MatrixRow, options: &ScoreOptions) -> EvalOptions {
+/// How an event is evaluated: `evaluate`'s options for the event's
+/// requirement, the scorecard's filter and the row's impact speed.
+fn eval_options(row: &MatrixRow, requirement: &Applied, options: &ScoreOptions) -> EvalOptions {
     EvalOptions {
-        clearances_m: vec![options.clearance_m],
-        inflation_s: options.inflation_s,
+        clearances_m: vec![requirement.clearance_m],
+        inflation_s: requirement.inflation_s,
         cfc: options.cfc,
         v0_mps: (row.impact_speed_mps > 0.0).then_some(row.impact_speed_mps),
         occupant: options.occupant,
@@ -394,6 +402,10 @@ pub struct EventScore {
     pub impact_speed_mps: f64,
     /// Largest velocity change, m/s.
     pub delta_v_mps: f64,
+    /// The requirement the RTTF is for (`clearance_m`, `inflation_s` and
+    /// where each came from: `matrix` or `options`).
+    #[serde(flatten)]
+    pub requirement: Applied,
     /// Time to the clearance, s.
     pub t_clearance_s: Option<f64>,
     /// RTTF, s.
@@ -410,6 +422,11 @@ pub struct EventScore {
     pub worst_case: Option<String>,
     /// Runs of this event.
     pub runs: usize,
+    /// A no-fire event's misuse margin: the factor its amplitude could grow
+    /// by before the algorithm fires, to 1 % ([`super::misuse`]); `null`
+    /// for other classes and for fire times from the `fire_s` column or the
+    /// firmware; 100 when it does not fire at 100 times its amplitude.
+    pub misuse_margin: Option<f64>,
 }
 
 /// Scores `events` from their fire times `[event][perturbation]`.
@@ -446,6 +463,7 @@ pub fn score_events(
                 mode: e.row.mode.clone(),
                 impact_speed_mps: e.row.impact_speed_mps,
                 delta_v_mps: e.delta_v_mps,
+                requirement: e.requirement,
                 t_clearance_s: e.t_clearance_s,
                 rttf_s: e.rttf_s,
                 fire_s: o.fire_s,
@@ -454,6 +472,7 @@ pub fn score_events(
                 nominal_fire_s: f.first().copied().flatten(),
                 worst_case: label,
                 runs: f.len(),
+                misuse_margin: None,
             }
         })
         .collect()
@@ -466,6 +485,7 @@ pub fn score(
     options: &ScoreOptions,
 ) -> anyhow::Result<Vec<EventScore>> {
     let refs: Vec<&Event> = events.iter().collect();
+    let mut margins = Vec::new();
     let fires = match source {
         FireSource::Column => {
             if options.perturbations.len() > 1 {
@@ -476,9 +496,15 @@ pub fn score(
             }
             events.iter().map(|e| vec![e.row.fire_s]).collect()
         }
-        FireSource::Builtin(a) => fire_times(&refs, a.as_ref(), &options.perturbations),
+        FireSource::Builtin(a) => {
+            margins = super::misuse::margins(&refs, a.as_ref(), &options.perturbations);
+            fire_times(&refs, a.as_ref(), &options.perturbations)
+        }
         FireSource::Plugin { path, params } => {
-            plugin_fire_times(&refs, path, params, &options.perturbations)?
+            let lib = crate::plugin::Plugin::load(path)?;
+            let mut sensor = Sensor::new(lib.instance(params)?);
+            margins = super::misuse::margins_sequential(&refs, &mut sensor, &options.perturbations);
+            fire_times_sequential(&refs, &mut sensor, &options.perturbations)
         }
         FireSource::Qemu { elf, algorithm } => {
             if options.perturbations.len() > 1 {
@@ -490,12 +516,11 @@ pub fn score(
             qemu_fire_times(events, elf, algorithm, options)?
         }
     };
-    Ok(score_events(
-        &refs,
-        &fires,
-        &options.perturbations,
-        options.tolerance_s,
-    ))
+    let mut scores = score_events(&refs, &fires, &options.perturbations, options.tolerance_s);
+    for (s, m) in scores.iter_mut().zip(margins) {
+        s.misuse_margin = m;
+    }
+    Ok(scores)
 }
 
 /// Reads the matrix, loads its events and scores them: the whole of
