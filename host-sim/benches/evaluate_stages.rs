@@ -211,10 +211,14 @@ fn bench_unfiltered(c: &mut Criterion) {
         on_cpu_clock(b, || old_peak(black_box(&pulse.samples_mps2), h, 0.0));
     });
     g.bench_function("new_peak", |b| {
-        on_cpu_clock(b, || rttf_sim::quality::Peak::of_biased(black_box(&pulse.samples_mps2), h, 0.0));
+        on_cpu_clock(b, || {
+            rttf_sim::quality::Peak::of_biased(black_box(&pulse.samples_mps2), h, 0.0)
+        });
     });
     g.bench_function("largest_velocity_drop", |b| {
-        on_cpu_clock(b, || largest_velocity_drop(black_box(&pulse.samples_mps2), h));
+        on_cpu_clock(b, || {
+            largest_velocity_drop(black_box(&pulse.samples_mps2), h)
+        });
     });
     let config = Config::<8>::new(h as f32)
         .with_unit(AccelUnit::MetrePerSecondSquared)
@@ -229,7 +233,9 @@ fn bench_unfiltered(c: &mut Criterion) {
         });
     });
     let e = evaluate(pulse.clone(), &options).unwrap();
-    g.bench_function("json_line", |b| on_cpu_clock(b, || json_line(black_box(&e))));
+    g.bench_function("json_line", |b| {
+        on_cpu_clock(b, || json_line(black_box(&e)))
+    });
     g.finish();
 }
 

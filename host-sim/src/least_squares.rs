@@ -6,8 +6,11 @@
 //! ratio, a frequency in Hz, a duration in s) and an unbounded coordinate
 //! the solver moves in ([`Coordinate`]): `ln x` for a positive parameter,
 //! a logistic for one bounded on both sides, so that no step leaves the
-//! model's domain. The Jacobian is taken by central differences in the
-//! coordinates (step `1e-6`). A residual vector the model cannot give (its
+//! model's domain; or the parameter itself held in a box by projection
+//! ([`Coordinate::Clamped`], for a model computed in `f32` whose residuals
+//! need a wider difference step). The Jacobian is taken by central
+//! differences in the coordinates (step `1e-6`; a clamped parameter's own
+//! step, one-sided at a bound). A residual vector the model cannot give (its
 //! constructor refuses the point) is replaced by a large constant one, so
 //! the solver rejects the step.
 //!
@@ -20,7 +23,7 @@
 //! lower bound, a measure of how well the record fixes each parameter, not
 //! a confidence interval.
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 
 /// How the solver moves one parameter.
@@ -38,6 +41,18 @@ pub enum Coordinate {
         /// The upper bound (exclusive).
         hi: f64,
     },
+    /// A parameter in `[lo, hi]`: the solver moves `x` itself, and the
+    /// model sees it projected into the box (flat outside: a parameter the
+    /// fit pushes out ends at its bound exactly); its Jacobian column is a
+    /// difference over `step` (natural units), one-sided at a bound.
+    Clamped {
+        /// The lower bound (inclusive).
+        lo: f64,
+        /// The upper bound (inclusive).
+        hi: f64,
+        /// The difference step, in the parameter's units.
+        step: f64,
+    },
 }
 
 impl Coordinate {
@@ -48,6 +63,7 @@ impl Coordinate {
             Self::Log => p.exp(),
             Self::Square => p * p,
             Self::Logistic { hi } => hi / (1.0 + (-p).exp()),
+            Self::Clamped { lo, hi, .. } => p.clamp(lo, hi),
         }
     }
 
@@ -61,6 +77,7 @@ impl Coordinate {
                 let u = (x / hi).clamp(1e-9, 1.0 - 1e-9);
                 (u / (1.0 - u)).ln()
             }
+            Self::Clamped { lo, hi, .. } => x.clamp(lo, hi),
         }
     }
 
@@ -74,6 +91,24 @@ impl Coordinate {
                 let u = 1.0 / (1.0 + (-p).exp());
                 hi * u * (1.0 - u)
             }
+            Self::Clamped { lo, hi, .. } => {
+                if (lo..=hi).contains(&p) {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+
+    /// Whether natural value `x` sits at a bound the fit may run to: a
+    /// [`Coordinate::Square`] at 0 (below `1e-9` of `scale`, the largest
+    /// parameter), a [`Coordinate::Clamped`] at either end.
+    fn at_bound(self, x: f64, scale: f64) -> bool {
+        match self {
+            Self::Square => x <= 1e-9 * scale,
+            Self::Clamped { lo, hi, .. } => x <= lo || x >= hi,
+            Self::Linear | Self::Log | Self::Logistic { .. } => false,
         }
     }
 }
@@ -98,7 +133,8 @@ pub struct Solution {
     /// Whether the solver met a convergence test (MINPACK's `ftol`, `xtol`
     /// or `gtol`).
     pub converged: bool,
-    /// Why the solver stopped, in its words.
+    /// Why the solver stopped: `converged (ftol)`, `converged (xtol)`,
+    /// `converged (gtol)`, ... ([`termination_text`]).
     pub termination: String,
 }
 
@@ -141,9 +177,21 @@ impl Problem<'_, '_> {
         let mut j = DMatrix::zeros(self.m, n);
         for k in 0..n {
             let (mut a, mut b) = (p.clone(), p.clone());
-            a[k] += STEP;
-            b[k] -= STEP;
-            let d = (self.eval(&a) - self.eval(&b)) / (2.0 * STEP);
+            let width = match self.coords[k] {
+                // Outside its box the model does not move: a zero column.
+                Coordinate::Clamped { lo, hi, .. } if !(lo..=hi).contains(&p[k]) => continue,
+                Coordinate::Clamped { lo, hi, step } => {
+                    a[k] = (p[k] + step).min(hi);
+                    b[k] = (p[k] - step).max(lo);
+                    a[k] - b[k]
+                }
+                _ => {
+                    a[k] += STEP;
+                    b[k] -= STEP;
+                    2.0 * STEP
+                }
+            };
+            let d = (self.eval(&a) - self.eval(&b)) / width;
             j.set_column(k, &d);
         }
         j
@@ -212,7 +260,7 @@ pub fn solve(f: &Residuals<'_>, coords: &[Coordinate], starts: &[Vec<f64>]) -> O
             rms: (ssr / m as f64).sqrt(),
             evaluations: 0,
             converged: report.termination.was_successful(),
-            termination: format!("{:?}", report.termination),
+            termination: termination_text(&report.termination),
         };
         best = Some((ssr, solution));
     }
@@ -220,6 +268,22 @@ pub fn solve(f: &Residuals<'_>, coords: &[Coordinate], starts: &[Vec<f64>]) -> O
         s.evaluations = evaluations;
         s
     })
+}
+
+/// How Levenberg–Marquardt ended, in words: `converged (ftol)`,
+/// `converged (xtol)`, `converged (ftol and xtol)`, `converged (gtol)`,
+/// `converged (zero residuals)`, or the crate's reason otherwise.
+pub fn termination_text(t: &TerminationReason) -> String {
+    match t {
+        TerminationReason::Converged { ftol, xtol } => match (ftol, xtol) {
+            (true, true) => "converged (ftol and xtol)".into(),
+            (true, false) => "converged (ftol)".into(),
+            _ => "converged (xtol)".into(),
+        },
+        TerminationReason::Orthogonal => "converged (gtol)".into(),
+        TerminationReason::ResidualsZero => "converged (zero residuals)".into(),
+        other => format!("{other:?}"),
+    }
 }
 
 /// The standard errors (module docs) of `f`'s parameters at the natural
@@ -247,7 +311,8 @@ pub fn standard_errors_at(f: &Residuals<'_>, coords: &[Coordinate], x: &[f64]) -
 /// docs). A parameter the residuals do not depend on there (its Jacobian
 /// column below `1e-9` of the largest), or one at its bound (a
 /// [`Coordinate::Square`] below `1e-9` of the largest parameter: a standard
-/// solid's `k1` run to 0) has none, and the others are taken with it held.
+/// solid's `k1` run to 0; a [`Coordinate::Clamped`] at either end: a belt
+/// slack taken up at once) has none, and the others are taken with it held.
 fn standard_errors(problem: &Problem<'_, '_>, ssr: f64) -> Vec<Option<f64>> {
     let n = problem.coords.len();
     let j = problem.jacobian_at(&problem.p);
@@ -255,7 +320,7 @@ fn standard_errors(problem: &Problem<'_, '_>, ssr: f64) -> Vec<Option<f64>> {
     let largest = norms.iter().copied().fold(0.0, f64::max);
     let x = problem.natural(&problem.p);
     let scale = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let at_bound = |k: usize| problem.coords[k] == Coordinate::Square && x[k] <= 1e-9 * scale;
+    let at_bound = |k: usize| problem.coords[k].at_bound(x[k], scale);
     let free: Vec<usize> = (0..n)
         .filter(|&k| norms[k] > 1e-9 * largest && !at_bound(k))
         .collect();
@@ -333,6 +398,22 @@ mod tests {
         let f = |x: &[f64]| (x[0] < 1.0).then(|| vec![x[0] - 2.0, 0.0]);
         let s = solve(&f, &[Coordinate::Logistic { hi: 1.0 }], &[vec![0.5]]).unwrap();
         assert!(s.params[0] > 0.99 && s.params[0] < 1.0, "{s:?}");
+        // Clamped: the same minimum in [0, 1] ends at the bound exactly,
+        // with no standard error there; inside, the one of a line.
+        let c = Coordinate::Clamped {
+            lo: 0.0,
+            hi: 1.0,
+            step: 1e-3,
+        };
+        let s = solve(&|x: &[f64]| Some(vec![x[0] - 2.0, 0.0]), &[c], &[vec![0.5]]).unwrap();
+        assert_eq!(s.params[0], 1.0, "{s:?}");
+        assert_eq!(s.standard_errors[0], None, "{s:?}");
+        let line = |x: &[f64]| Some(vec![x[0] - 0.25, x[0] - 0.35]);
+        let s = solve(&line, &[c], &[vec![0.9]]).unwrap();
+        assert!((s.params[0] - 0.3).abs() < 1e-9, "{s:?}");
+        // sigma^2 = SSR / (m - n) = 0.005; J^T J = 2: SE = sqrt(0.0025).
+        assert!((s.standard_errors[0].unwrap() - 0.05).abs() < 1e-9, "{s:?}");
+        assert!(s.termination.starts_with("converged"), "{s:?}");
         // A model that refuses every point gives no solution.
         let none = |_: &[f64]| None;
         assert!(solve(&none, &[Coordinate::Log], &[vec![1.0]]).is_none());

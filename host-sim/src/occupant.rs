@@ -19,16 +19,18 @@
 //!   vehicle pulse as recorded, from time zero, sampled at each sample.
 //! * **Fit**: residuals `s_model(t_k) - s_m(t_k)` at every sample of
 //!   `[0, until]` (default: the first of the measured travel's maximum and
-//!   100 ms); Levenberg–Marquardt (`levenberg-marquardt` crate) on slack
-//!   and frequency (and damping with [`IdentifyOptions::fit_damping`]),
-//!   started from the best point of a coarse grid, the Jacobian by central
-//!   differences (one-sided at a bound). The parameters are held in core's
-//!   [`Restraint::new`] box by projection; the slack may end at its bound 0
+//!   100 ms); Levenberg–Marquardt ([`crate::least_squares`], the model
+//!   fits' solver) on slack and frequency (and damping with
+//!   [`IdentifyOptions::fit_damping`]), started from the best point of a
+//!   coarse grid, the Jacobian by central differences (one-sided at a
+//!   bound). The parameters are held in core's [`Restraint::new`] box by
+//!   projection ([`Coordinate::Clamped`]); the slack may end at its bound 0
 //!   (a pretensioner takes the slack up at once: reported, not an error);
 //!   a frequency or damping that runs to its bound is an error, and so is a
 //!   fit that does not converge (both give the best point).
 //! * **Standard errors** `sqrt(diag(sigma^2 (J^T J)^-1))`, `sigma^2 =
-//!   sum r^2 / (m - n)`, at the solution. The residuals of a smooth travel
+//!   sum r^2 / (m - n)`, at the solution (none for a slack at its bound,
+//!   the others taken with it held). The residuals of a smooth travel
 //!   sampled at 10 kHz are strongly correlated, so these are the usual
 //!   least-squares figures, not confidence intervals.
 //! * **Peaks**: the measured deceleration `-a_o` at CFC 180 (phaseless, as
@@ -38,9 +40,6 @@
 
 use std::path::{Path, PathBuf};
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
-use nalgebra::storage::Owned;
-use nalgebra::{DMatrix, DVector, Dyn};
 use rttf_core::cfc::CfcClass;
 use rttf_core::config::{MAX_CLEARANCES, SignConvention};
 use rttf_core::occupant::{
@@ -52,6 +51,7 @@ use serde::Serialize;
 use crate::filter::{CfcFilter, filter_phaseless};
 use crate::input::dummy_rule::{self, Seat, Segment};
 use crate::input::{InputError, ReadOptions};
+use crate::least_squares::{self, Coordinate};
 use crate::pulse::RecordedPulse;
 
 /// The longest default fit window, s.
@@ -259,7 +259,8 @@ pub fn stream(
 pub struct RestraintFit {
     /// The restraint.
     pub restraint: Restraint,
-    /// Standard errors of slack (m), frequency (Hz), damping (`None`:
+    /// Standard errors of slack (m), frequency (Hz), damping (`None`: at
+    /// its bound,
     /// not fitted, or `J^T J` singular).
     pub standard_errors: [Option<f64>; 3],
     /// RMS of the residuals over the window, m.
@@ -282,110 +283,35 @@ const UPPER: [f64; 3] = [
     MAX_FREQUENCY_HZ as f64,
     MAX_DAMPING as f64 * (1.0 - 1e-6),
 ];
-/// Finite-difference steps: slack (m), frequency (relative), damping.
-const STEP: [f64; 3] = [1.0e-4, 1.0e-3, 1.0e-3];
+/// Difference steps of slack (m), frequency (Hz) and damping: wide enough
+/// for the core's `f32` travel.
+const STEP: [f64; 3] = [1.0e-4, 1.0e-2, 1.0e-3];
 
-/// The least-squares problem: residuals of the model travel on the window.
-struct TravelProblem<'a> {
-    decel: &'a [f32],
-    period_s: f64,
-    measured: &'a [f64],
-    /// Fitted parameters (2 or 3), as the solver holds them.
-    x: DVector<f64>,
+/// The fitted parameters as the solver moves them: held in core's box.
+fn coordinates(n: usize) -> Vec<Coordinate> {
+    (0..n)
+        .map(|k| Coordinate::Clamped {
+            lo: LOWER[k],
+            hi: UPPER[k],
+            step: STEP[k],
+        })
+        .collect()
 }
 
-impl TravelProblem<'_> {
-    /// `x` projected into the box.
-    fn point(x: &DVector<f64>) -> [f64; 3] {
-        let mut p = [0.0; 3];
-        for (i, v) in x.iter().enumerate() {
-            p[i] = v.clamp(LOWER[i], UPPER[i]);
-        }
-        p
-    }
-
-    fn restraint(p: [f64; 3]) -> Option<Restraint> {
-        Restraint::new(p[0] as f32, p[1] as f32, p[2] as f32).ok()
-    }
-
-    fn residuals_at(&self, p: [f64; 3]) -> Option<DVector<f64>> {
-        let r = Self::restraint(p)?;
-        let run = stream(&r, self.decel, self.period_s, &[], None).ok()?;
-        Some(DVector::from_iterator(
-            self.measured.len(),
-            run.travel_m.iter().zip(self.measured).map(|(m, s)| m - s),
-        ))
-    }
-
-    /// The Jacobian at `p` by central differences (one-sided at a bound);
-    /// the columns of parameters the solver holds outside the box are zero
-    /// (the projection is flat there).
-    fn jacobian_at(&self, p: [f64; 3], outside: &[bool]) -> Option<DMatrix<f64>> {
-        let n = outside.len();
-        let mut j = DMatrix::zeros(self.measured.len(), n);
-        for (c, &out) in outside.iter().enumerate() {
-            if out {
-                continue;
-            }
-            let h = if c == 1 { STEP[1] * p[1] } else { STEP[c] };
-            let (mut lo, mut hi) = (p, p);
-            lo[c] = (p[c] - h).max(LOWER[c]);
-            hi[c] = (p[c] + h).min(UPPER[c]);
-            let (r_lo, r_hi) = (self.residuals_at(lo)?, self.residuals_at(hi)?);
-            j.set_column(c, &((r_hi - r_lo) / (hi[c] - lo[c])));
-        }
-        Some(j)
-    }
+/// The restraint at fitted parameters `x` (slack, frequency[, damping]).
+fn restraint_at(x: &[f64]) -> Option<Restraint> {
+    let damping = x.get(2).copied().unwrap_or(0.0);
+    Restraint::new(x[0] as f32, x[1] as f32, damping as f32).ok()
 }
 
-impl LeastSquaresProblem<f64, Dyn, Dyn> for TravelProblem<'_> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, Dyn>;
-    type ParameterStorage = Owned<f64, Dyn>;
-
-    fn set_params(&mut self, x: &DVector<f64>) {
-        self.x.copy_from(x);
-    }
-
-    fn params(&self) -> DVector<f64> {
-        self.x.clone()
-    }
-
-    fn residuals(&self) -> Option<DVector<f64>> {
-        self.residuals_at(Self::point(&self.x))
-    }
-
-    fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let outside: Vec<bool> = self
-            .x
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| v < LOWER[i] || v > UPPER[i])
-            .collect();
-        self.jacobian_at(Self::point(&self.x), &outside)
-    }
-}
-
-fn rms(r: &DVector<f64>) -> f64 {
-    (r.norm_squared() / r.len().max(1) as f64).sqrt()
-}
-
-fn termination_text(t: &TerminationReason) -> String {
-    match t {
-        TerminationReason::Converged { ftol, xtol } => match (ftol, xtol) {
-            (true, true) => "converged (ftol and xtol)".into(),
-            (true, false) => "converged (ftol)".into(),
-            _ => "converged (xtol)".into(),
-        },
-        TerminationReason::Orthogonal => "converged (gtol)".into(),
-        TerminationReason::ResidualsZero => "converged (zero residuals)".into(),
-        other => format!("{other:?}"),
-    }
+fn rms(r: &[f64]) -> f64 {
+    (r.iter().map(|v| v * v).sum::<f64>() / r.len().max(1) as f64).sqrt()
 }
 
 /// Fits the restraint to `measured` (m, at each sample from time zero up
 /// to the window's end) on the vehicle deceleration `decel` (m/s^2,
 /// positive slowing, at least as long); `file` names the test in errors.
+/// The solver is the model fits' ([`crate::least_squares`]).
 pub fn fit_restraint(
     file: &Path,
     decel: &[f32],
@@ -395,18 +321,22 @@ pub fn fit_restraint(
 ) -> Result<RestraintFit, IdentifyError> {
     let n = if fit_damping { 3 } else { 2 };
     let decel = &decel[..measured.len().min(decel.len())];
-    let mut problem = TravelProblem {
-        decel,
-        period_s,
-        measured,
-        x: DVector::zeros(n),
+    let residuals = |x: &[f64]| -> Option<Vec<f64>> {
+        let run = stream(&restraint_at(x)?, decel, period_s, &[], None).ok()?;
+        Some(
+            run.travel_m
+                .iter()
+                .zip(measured)
+                .map(|(m, s)| m - s)
+                .collect(),
+        )
     };
     // Start: the best point of a coarse grid.
-    let mut start = ([0.0, 8.0, 0.0], f64::INFINITY);
+    let mut start = (vec![0.0, 8.0, 0.0], f64::INFINITY);
     for &slack in &[0.0, 0.02, 0.05, 0.1] {
         for &f in &[3.0, 5.0, 7.0, 9.0, 12.0, 16.0, 22.0, 30.0] {
-            let p = [slack, f, if fit_damping { 0.2 } else { 0.0 }];
-            if let Some(r) = problem.residuals_at(p) {
+            let p = vec![slack, f, if fit_damping { 0.2 } else { 0.0 }];
+            if let Some(r) = residuals(&p) {
                 let e = rms(&r);
                 if e < start.1 {
                     start = (p, e);
@@ -414,66 +344,56 @@ pub fn fit_restraint(
             }
         }
     }
-    problem.x = DVector::from_iterator(n, start.0.iter().copied().take(n));
-    let (problem, report) = LevenbergMarquardt::new()
-        .with_ftol(1e-10)
-        .with_xtol(1e-10)
-        .with_gtol(1e-10)
-        .with_patience(200)
-        .minimize(problem);
-    let p = TravelProblem::point(&problem.x);
-    let best = TravelProblem::restraint(p).unwrap_or(Restraint::FREE_FLIGHT);
-    let residuals = problem.residuals_at(p).unwrap_or_else(|| DVector::zeros(0));
-    let rms_m = rms(&residuals);
+    start.0.truncate(n);
+    let solution =
+        least_squares::solve(&residuals, &coordinates(n), &[start.0]).ok_or_else(|| {
+            IdentifyError::Record {
+                file: file.to_path_buf(),
+                what: "the restraint fit found no point the core can stream".into(),
+            }
+        })?;
+    let p = &solution.params;
+    let best = restraint_at(p).unwrap_or(Restraint::FREE_FLIGHT);
+    let rms_m = solution.rms;
     let fail = |what: String| IdentifyError::Fit {
         file: file.to_path_buf(),
         what,
         best,
         rms_m,
     };
-    if !report.termination.was_successful() {
+    if !solution.converged {
         return Err(fail(format!(
             "did not converge ({}, after {} evaluations)",
-            termination_text(&report.termination),
-            report.number_of_evaluations
+            solution.termination, solution.evaluations
         )));
     }
-    let at = |i: usize, bound: &[f64; 3]| (p[i] - bound[i]).abs() <= 1e-9 * bound[i].abs().max(1.0);
-    if at(1, &LOWER) || at(1, &UPPER) {
+    let at_lower = |k: usize| p[k] <= LOWER[k];
+    let at_upper = |k: usize| p[k] >= UPPER[k];
+    if at_lower(1) || at_upper(1) {
         return Err(fail(format!(
             "runs to the frequency limit ({MIN_FREQUENCY_HZ} to {MAX_FREQUENCY_HZ} Hz of the core)"
         )));
     }
-    if fit_damping && at(2, &UPPER) {
+    if fit_damping && at_upper(2) {
         return Err(fail(format!(
             "runs to the damping limit ({MAX_DAMPING} of the core)"
         )));
     }
-    if at(0, &UPPER) {
+    if at_upper(0) {
         return Err(fail(format!(
             "runs to the slack limit ({MAX_SLACK_M} m of the core)"
         )));
     }
-    // Standard errors at the solution (one-sided at a bound).
-    let j = problem.jacobian_at(p, &vec![false; n]);
-    let dof = residuals.len().saturating_sub(n).max(1) as f64;
-    let sigma2 = residuals.norm_squared() / dof;
-    let cov = j.and_then(|j| (j.transpose() * &j).try_inverse());
     let mut standard_errors = [None; 3];
-    if let Some(cov) = cov {
-        for (i, se) in standard_errors.iter_mut().enumerate().take(n) {
-            let v = sigma2 * cov[(i, i)];
-            *se = (v.is_finite() && v >= 0.0).then(|| v.sqrt());
-        }
-    }
+    standard_errors[..n].copy_from_slice(&solution.standard_errors);
     Ok(RestraintFit {
         restraint: best,
         standard_errors,
         rms_m,
-        samples: residuals.len(),
-        slack_at_bound: at(0, &LOWER),
-        termination: termination_text(&report.termination),
-        evaluations: report.number_of_evaluations,
+        samples: decel.len(),
+        slack_at_bound: at_lower(0),
+        termination: solution.termination.clone(),
+        evaluations: solution.evaluations,
     })
 }
 

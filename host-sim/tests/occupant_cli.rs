@@ -272,7 +272,8 @@ fn bad_occupants_are_clear_errors() {
         .failure();
     let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
     assert!(
-        err.contains("occupant dummy:driver:chest: ") && err.contains("kelvin_35mph_c600mm_tm75ms.csv"),
+        err.contains("occupant dummy:driver:chest: ")
+            && err.contains("kelvin_35mph_c600mm_tm75ms.csv"),
         "a CSV has no dummy; the file is named: {err}"
     );
 }
@@ -287,21 +288,24 @@ fn dummy_driver_is_the_identified_restraint_on_the_camry() {
     };
     let camry = dir.join(CAMRY);
     let camry = camry.to_str().unwrap();
-    let id = &json(&["occupant", camry, "--format", "json"])[0];
-    let dummy = &json(&["evaluate", camry, "--occupant", "dummy:driver", "--format", "json"])[0];
+    let id = &json(&["occupant", camry])[0];
+    let dummy = &json(&["evaluate", camry, "--occupant", "dummy:driver"])[0];
     let occ = &dummy["occupant"];
     assert_eq!(occ["model"], "dummy:driver:chest", "{occ}");
     // The core holds the restraint in f32: the identified values, rounded so.
     for (key, idk) in [("slack_m", "slack_m"), ("frequency_hz", "frequency_hz")] {
         let (a, b) = (f(&occ[key]), f(&id[idk]));
-        assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-3), "{key}: {a} vs {b}");
+        assert!(
+            (a - b).abs() <= 1e-6 * b.abs().max(1e-3),
+            "{key}: {a} vs {b}"
+        );
     }
     let spec = format!(
         "belted:slack={}m,frequency={}Hz",
         f(&id["slack_m"]),
         f(&id["frequency_hz"])
     );
-    let belted = &json(&["evaluate", camry, "--occupant", &spec, "--format", "json"])[0];
+    let belted = &json(&["evaluate", camry, "--occupant", &spec])[0];
     let (a, b) = (
         &dummy["clearances"][0]["t_belted_s"],
         &belted["clearances"][0]["t_belted_s"],

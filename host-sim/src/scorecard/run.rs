@@ -226,8 +226,8 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
             }
             // The occupant as `prepare` resolved it for this event's file.
             let occupant = prepared.config.occupant;
-            let config = config_for(period, &requirement, prepared.v0, stream.len())
-                .with_occupant(occupant);
+            let config =
+                config_for(period, &requirement, prepared.v0, stream.len()).with_occupant(occupant);
             config
                 .validate()
                 .map_err(|e| at(format!("cannot configure the core: {e}")))?;
