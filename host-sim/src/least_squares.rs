@@ -42,9 +42,10 @@ pub enum Coordinate {
         hi: f64,
     },
     /// A parameter in `[lo, hi]`: the solver moves `x` itself, and the
-    /// model sees it projected into the box (flat outside: a parameter the
-    /// fit pushes out ends at its bound exactly); its Jacobian column is a
-    /// difference over `step` (natural units), one-sided at a bound.
+    /// model sees it projected into the box (a parameter the fit pushes
+    /// out ends at its bound exactly); its Jacobian column is a difference
+    /// over `step` (natural units) at the projected point, one-sided at a
+    /// bound.
     Clamped {
         /// The lower bound (inclusive).
         lo: f64,
@@ -84,19 +85,12 @@ impl Coordinate {
     /// `dx/dp` at coordinate `p`.
     fn derivative(self, p: f64) -> f64 {
         match self {
-            Self::Linear => 1.0,
+            Self::Linear | Self::Clamped { .. } => 1.0,
             Self::Log => p.exp(),
             Self::Square => 2.0 * p,
             Self::Logistic { hi } => {
                 let u = 1.0 / (1.0 + (-p).exp());
                 hi * u * (1.0 - u)
-            }
-            Self::Clamped { lo, hi, .. } => {
-                if (lo..=hi).contains(&p) {
-                    1.0
-                } else {
-                    0.0
-                }
             }
         }
     }
@@ -156,7 +150,21 @@ struct Problem<'a, 'b> {
     evaluations: std::cell::Cell<usize>,
 }
 
-impl Problem<'_, '_> {
+impl<'a, 'b> Problem<'a, 'b> {
+    /// The problem at natural point `x`.
+    fn at(f: &'b Residuals<'a>, coords: &'b [Coordinate], x: &[f64], m: usize) -> Self {
+        Problem {
+            f,
+            coords,
+            p: DVector::from_iterator(
+                coords.len(),
+                x.iter().zip(coords).map(|(&x, c)| c.coordinate(x)),
+            ),
+            m,
+            evaluations: std::cell::Cell::new(0),
+        }
+    }
+
     fn natural(&self, p: &DVector<f64>) -> Vec<f64> {
         p.iter()
             .zip(self.coords)
@@ -177,19 +185,18 @@ impl Problem<'_, '_> {
         let mut j = DMatrix::zeros(self.m, n);
         for k in 0..n {
             let (mut a, mut b) = (p.clone(), p.clone());
-            let width = match self.coords[k] {
-                // Outside its box the model does not move: a zero column.
-                Coordinate::Clamped { lo, hi, .. } if !(lo..=hi).contains(&p[k]) => continue,
-                Coordinate::Clamped { lo, hi, step } => {
-                    a[k] = (p[k] + step).min(hi);
-                    b[k] = (p[k] - step).max(lo);
-                    a[k] - b[k]
-                }
-                _ => {
-                    a[k] += STEP;
-                    b[k] -= STEP;
-                    2.0 * STEP
-                }
+            // Outside its box a clamped parameter sits at the bound: the
+            // column is the bound's (one-sided inward), so that a solver
+            // pushed out can step back in when the residuals ask it to.
+            let width = if let Coordinate::Clamped { lo, hi, step } = self.coords[k] {
+                let q = p[k].clamp(lo, hi);
+                a[k] = (q + step).min(hi);
+                b[k] = (q - step).max(lo);
+                a[k] - b[k]
+            } else {
+                a[k] += STEP;
+                b[k] -= STEP;
+                2.0 * STEP
             };
             let d = (self.eval(&a) - self.eval(&b)) / width;
             j.set_column(k, &d);
@@ -223,51 +230,133 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
 /// Minimises `|f(x)|^2` from each of `starts` (natural parameters, one
 /// [`Coordinate`] each) by Levenberg–Marquardt with MINPACK's tolerances
 /// (`ftol = xtol = sqrt(eps)`, `gtol = 30 eps`) and at most `100 (n + 1)`
-/// residual evaluations a start (the Jacobian's not counted); returns the best solution found, or
-/// `None` when no start gave a residual vector the model accepts.
+/// residual evaluations a run (the Jacobian's not counted); returns the
+/// best solution found, or `None` when no start gave a residual vector the
+/// model accepts.
+///
+/// A [`Coordinate::Clamped`] parameter a run ends with at a bound is then
+/// held there while the others are solved again (the projection is flat
+/// beyond the bound, which stalls a solver whose own coordinate has left
+/// the box), and released once more from just inside the bound when the
+/// residuals fall that way: the constrained minimum, not the point a
+/// stalled run stopped at.
 pub fn solve(f: &Residuals<'_>, coords: &[Coordinate], starts: &[Vec<f64>]) -> Option<Solution> {
     let m = starts.iter().find_map(|s| f(s)).map(|r| r.len())?;
-    let n = coords.len();
-    let mut best: Option<(f64, Solution)> = None;
     let mut evaluations = 0;
+    let mut best: Option<Run> = None;
     for start in starts {
-        let p: DVector<f64> =
-            DVector::from_iterator(n, start.iter().zip(coords).map(|(&x, c)| c.coordinate(x)));
-        let problem = Problem {
-            f,
-            coords,
-            p,
-            m,
-            evaluations: std::cell::Cell::new(0),
-        };
-        let (problem, report) = LevenbergMarquardt::new()
-            .with_ftol(TOLERANCE)
-            .with_xtol(TOLERANCE)
-            .minimize(problem);
-        evaluations += problem.evaluations.get();
-        let r = problem.eval(&problem.p);
-        let ssr = r.norm_squared();
-        if !ssr.is_finite() || r.iter().all(|&x| x == REFUSED) {
+        let Some(run) = descend(f, coords, start, m, &mut evaluations) else {
             continue;
-        }
-        if best.as_ref().is_some_and(|(b, _)| *b <= ssr) {
-            continue;
-        }
-        let standard_errors = standard_errors(&problem, ssr);
-        let solution = Solution {
-            params: problem.natural(&problem.p),
-            standard_errors,
-            rms: (ssr / m as f64).sqrt(),
-            evaluations: 0,
-            converged: report.termination.was_successful(),
-            termination: termination_text(&report.termination),
         };
-        best = Some((ssr, solution));
+        if best.as_ref().is_none_or(|b| run.ssr < b.ssr) {
+            best = Some(run);
+        }
     }
-    best.map(|(_, mut s)| {
-        s.evaluations = evaluations;
-        s
+    let run = best?;
+    let problem = Problem::at(f, coords, &run.x, m);
+    Some(Solution {
+        standard_errors: standard_errors(&problem, run.ssr),
+        rms: (run.ssr / m as f64).sqrt(),
+        params: run.x,
+        evaluations,
+        converged: run.converged,
+        termination: run.termination,
     })
+}
+
+/// The end of one solve.
+struct Run {
+    /// Natural parameters.
+    x: Vec<f64>,
+    /// Sum of squared residuals there.
+    ssr: f64,
+    converged: bool,
+    termination: String,
+}
+
+/// One Levenberg–Marquardt run from natural `start`; `None` where it ends
+/// on a point the model refuses.
+fn run_once(
+    f: &Residuals<'_>,
+    coords: &[Coordinate],
+    start: &[f64],
+    m: usize,
+    evaluations: &mut usize,
+) -> Option<Run> {
+    let problem = Problem::at(f, coords, start, m);
+    let (problem, report) = LevenbergMarquardt::new()
+        .with_ftol(TOLERANCE)
+        .with_xtol(TOLERANCE)
+        .minimize(problem);
+    *evaluations += problem.evaluations.get();
+    let r = problem.eval(&problem.p);
+    let ssr = r.norm_squared();
+    if !ssr.is_finite() || r.iter().all(|&x| x == REFUSED) {
+        return None;
+    }
+    Some(Run {
+        x: problem.natural(&problem.p),
+        ssr,
+        converged: report.termination.was_successful(),
+        termination: termination_text(&report.termination),
+    })
+}
+
+/// A run from `start`, then the clamped parameters it ends at a bound held
+/// there and the others solved again, then each of those released from
+/// just inside its bound where that lowers the residuals ([`solve`]).
+fn descend(
+    f: &Residuals<'_>,
+    coords: &[Coordinate],
+    start: &[f64],
+    m: usize,
+    evaluations: &mut usize,
+) -> Option<Run> {
+    let mut end = run_once(f, coords, start, m, evaluations)?;
+    let held: Vec<usize> = (0..coords.len())
+        .filter(|&k| matches!(coords[k], Coordinate::Clamped { .. }))
+        .filter(|&k| coords[k].at_bound(end.x[k], 0.0))
+        .collect();
+    if held.is_empty() {
+        return Some(end);
+    }
+    let free: Vec<usize> = (0..coords.len()).filter(|k| !held.contains(k)).collect();
+    if !free.is_empty() {
+        let at = end.x.clone();
+        let g = |y: &[f64]| {
+            let mut x = at.clone();
+            for (&k, &v) in free.iter().zip(y) {
+                x[k] = v;
+            }
+            f(&x)
+        };
+        let sub_coords: Vec<Coordinate> = free.iter().map(|&k| coords[k]).collect();
+        let sub_start: Vec<f64> = free.iter().map(|&k| end.x[k]).collect();
+        if let Some(sub) = run_once(&g, &sub_coords, &sub_start, m, evaluations)
+            && sub.ssr <= end.ssr
+        {
+            for (&k, &v) in free.iter().zip(&sub.x) {
+                end.x[k] = v;
+            }
+            end = Run { x: end.x, ..sub };
+        }
+    }
+    for &k in &held {
+        let Coordinate::Clamped { lo, hi, step } = coords[k] else {
+            continue;
+        };
+        let mut x = end.x.clone();
+        x[k] = if x[k] <= lo { lo + step } else { hi - step };
+        let inside = f(&x).map_or(f64::INFINITY, |r| r.iter().map(|v| v * v).sum());
+        *evaluations += 1;
+        if inside < end.ssr
+            && let Some(released) = run_once(f, coords, &x, m, evaluations)
+            && released.ssr < end.ssr
+        {
+            end = released;
+        }
+    }
+    Some(end)
 }
 
 /// How Levenberg–Marquardt ended, in words: `converged (ftol)`,
@@ -293,18 +382,8 @@ pub fn standard_errors_at(f: &Residuals<'_>, coords: &[Coordinate], x: &[f64]) -
     let Some(r) = f(x) else {
         return vec![None; coords.len()];
     };
-    let problem = Problem {
-        f,
-        coords,
-        p: DVector::from_iterator(
-            coords.len(),
-            x.iter().zip(coords).map(|(&x, c)| c.coordinate(x)),
-        ),
-        m: r.len(),
-        evaluations: std::cell::Cell::new(0),
-    };
     let ssr = r.iter().map(|v| v * v).sum();
-    standard_errors(&problem, ssr)
+    standard_errors(&Problem::at(f, coords, x, r.len()), ssr)
 }
 
 /// `sqrt(diag(sigma^2 (J^T J)^-1))` in the natural parameters (module
@@ -414,6 +493,16 @@ mod tests {
         // sigma^2 = SSR / (m - n) = 0.005; J^T J = 2: SE = sqrt(0.0025).
         assert!((s.standard_errors[0].unwrap() - 0.05).abs() < 1e-9, "{s:?}");
         assert!(s.termination.starts_with("converged"), "{s:?}");
+        // Held at a bound, the others solved again: y = x0 + x1 t with x0
+        // in [0, 1] and data asking x0 = -0.5: x0 = 0 and x1 the slope of
+        // the line through the origin fitted by hand, sum(t y) / sum(t^2).
+        let t = [0.0, 1.0, 2.0, 3.0];
+        let y = [-0.5, 0.6, 1.4, 2.6];
+        let f = |x: &[f64]| Some(t.iter().zip(&y).map(|(t, y)| x[0] + x[1] * t - y).collect());
+        let s = solve(&f, &[c, Coordinate::Linear], &[vec![0.5, 0.0]]).unwrap();
+        let slope = (0.6 + 2.8 + 7.8) / 14.0;
+        assert_eq!(s.params[0], 0.0, "{s:?}");
+        assert!((s.params[1] - slope).abs() < 1e-9, "{s:?} vs {slope}");
         // A model that refuses every point gives no solution.
         let none = |_: &[f64]| None;
         assert!(solve(&none, &[Coordinate::Log], &[vec![1.0]]).is_none());

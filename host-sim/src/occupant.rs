@@ -21,8 +21,8 @@
 //!   `[0, until]` (default: the first of the measured travel's maximum and
 //!   100 ms); Levenberg–Marquardt ([`crate::least_squares`], the model
 //!   fits' solver) on slack and frequency (and damping with
-//!   [`IdentifyOptions::fit_damping`]), started from the best point of a
-//!   coarse grid, the Jacobian by central differences (one-sided at a
+//!   [`IdentifyOptions::fit_damping`]), started from each slack of a coarse
+//!   grid at its best frequency (the best end wins), the Jacobian by central differences (one-sided at a
 //!   bound). The parameters are held in core's [`Restraint::new`] box by
 //!   projection ([`Coordinate::Clamped`]); the slack may end at its bound 0
 //!   (a pretensioner takes the slack up at once: reported, not an error);
@@ -331,27 +331,29 @@ pub fn fit_restraint(
                 .collect(),
         )
     };
-    // Start: the best point of a coarse grid.
-    let mut start = (vec![0.0, 8.0, 0.0], f64::INFINITY);
+    // Starts: for each slack of a coarse grid, its best frequency (a fit
+    // from a slack of 0 alone can end held at that bound).
+    let mut starts = Vec::new();
     for &slack in &[0.0, 0.02, 0.05, 0.1] {
+        let mut best = (None, f64::INFINITY);
         for &f in &[3.0, 5.0, 7.0, 9.0, 12.0, 16.0, 22.0, 30.0] {
-            let p = vec![slack, f, if fit_damping { 0.2 } else { 0.0 }];
+            let mut p = vec![slack, f, if fit_damping { 0.2 } else { 0.0 }];
+            p.truncate(n);
             if let Some(r) = residuals(&p) {
                 let e = rms(&r);
-                if e < start.1 {
-                    start = (p, e);
+                if e < best.1 {
+                    best = (Some(p), e);
                 }
             }
         }
+        starts.extend(best.0);
     }
-    start.0.truncate(n);
-    let solution =
-        least_squares::solve(&residuals, &coordinates(n), &[start.0]).ok_or_else(|| {
-            IdentifyError::Record {
-                file: file.to_path_buf(),
-                what: "the restraint fit found no point the core can stream".into(),
-            }
-        })?;
+    let solution = least_squares::solve(&residuals, &coordinates(n), &starts).ok_or_else(|| {
+        IdentifyError::Record {
+            file: file.to_path_buf(),
+            what: "the restraint fit found no point the core can stream".into(),
+        }
+    })?;
     let p = &solution.params;
     let best = restraint_at(p).unwrap_or(Restraint::FREE_FLIGHT);
     let rms_m = solution.rms;

@@ -335,10 +335,15 @@ impl TimeAxis {
             return true;
         };
         let first_step = t1 - t0;
-        times.iter().zip(&times[1..]).fold(true, |ok, (&last, &t)| {
-            let deviation = ((t - last) - first_step).abs();
-            ok & (t > last) & !(deviation > 0.01 * first_step)
-        })
+        // Counted, not short-circuited: the loop has no branch to predict.
+        let bad = times
+            .iter()
+            .zip(&times[1..])
+            .fold(0_usize, |bad, (&last, &t)| {
+                let deviation = ((t - last) - first_step).abs();
+                bad + usize::from(!(t > last)) + usize::from(deviation > 0.01 * first_step)
+            });
+        bad == 0
     }
 
     /// The error for a time `t` that [`TimeAxis::push`] found not after the
