@@ -155,8 +155,9 @@ impl Pulse {
         let scale = sign_factor * recorded_unit.to_si();
         let channel = channel.unwrap_or_else(|| format!("accel_{}", recorded_unit.name()));
         let mut pulse = with_float_slice(py, "t", t, |times| {
-            let samples: Vec<f64> =
-                with_float_slice(py, "accel", accel, |a| a.iter().map(|a| a * scale).collect())?;
+            let samples: Vec<f64> = with_float_slice(py, "accel", accel, |a| {
+                a.iter().map(|a| a * scale).collect()
+            })?;
             RecordedPulse::from_time_series(file, channel, times, samples, recorded_unit)
                 .map_err(|e| PyValueError::new_err(e.to_string()))
         })??;
