@@ -167,11 +167,11 @@ fn belted_occupant_is_the_cores() {
     c.restraint_slack_m = 0.05;
     c.restraint_frequency_hz = 5.0;
     c.restraint_damping = 0.2;
-    let core = convert::core_config(&c).unwrap();
+    let converted = convert::core_config(&c).unwrap();
     let r = rttf_core::occupant::Restraint::new(0.05, 5.0, 0.2).unwrap();
-    assert_eq!(core.occupant, Some(r));
-    assert_eq!(convert::c_config(&core), c);
-    let mut rust = rttf_core::Evaluator::<RTTF_MAX_CLEARANCES>::new(&core).unwrap();
+    assert_eq!(converted.occupant, Some(r));
+    assert_eq!(convert::c_config(&converted), c);
+    let mut rust = rttf_core::Evaluator::<RTTF_MAX_CLEARANCES>::new(&converted).unwrap();
     let mut st = storage();
     let ev = init(&mut st, &c);
     // A 30 g halfsine of 100 ms at 10 kHz (J211: negative), then rest.

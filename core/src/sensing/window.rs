@@ -40,8 +40,8 @@ pub(crate) struct DvHistory {
 }
 
 /// The windowed velocity change `dv(t) - dv(t - W)` of one event as a
-/// stream, the very value [`Window`] and [`super::Combined`] decide on (one
-/// [`DvHistory`] behind it): a host that searches those algorithms'
+/// stream, the very value [`Window`] and [`super::Combined`] decide on (the
+/// same velocity-change history behind it): a host that searches those algorithms'
 /// thresholds computes it once per run and window instead of once per
 /// setting.
 #[derive(Clone, Debug, PartialEq)]
