@@ -49,7 +49,7 @@ fn verdict_class(e: &EventScore) -> &'static str {
     }
 }
 
-const CSS: &str = "<style>td.f, td.cl { white-space: nowrap; } table.matrix .fine { font-size: inherit; } @media print { table.matrix { font-size: 8px; } table.matrix td, table.matrix th { padding: 1px 3px; } table.matrix th { white-space: nowrap; } } tr.v-fail td { background: #fbe3e1; } tr.v-fail td.verdict { color: #b3261e; font-weight: 700; } tr.v-ok td.verdict { color: #2e7d32; font-weight: 700; } tr.v-quiet td.verdict { color: #555; } .events { display: grid; grid-template-columns: repeat(4, 1fr); gap: 4px 10px; } .events figcaption { font-size: 11px; } @media screen and (max-width: 900px) { .events { grid-template-columns: 1fr 1fr; } table.matrix { font-size: 11px; } table.matrix td, table.matrix th { padding: 1px 3px; } td.f, td.cl { white-space: normal; } td.f { overflow-wrap: anywhere; } } @media print { .events { grid-template-columns: repeat(4, 1fr); } .events figure { break-inside: avoid; } }</style>";
+const CSS: &str = "<style>td.f, td.cl { white-space: nowrap; } table.matrix .fine { font-size: inherit; } @media print { table.matrix { font-size: 8px; } table.matrix td, table.matrix th { padding: 1px 3px; } table.matrix th { white-space: nowrap; } } tr.v-fail td { background: #fbe3e1; } tr.v-fail td.verdict { color: #b3261e; font-weight: 700; } tr.v-ok td.verdict { color: #2e7d32; font-weight: 700; } tr.v-quiet td.verdict { color: #555; } .events { display: grid; grid-template-columns: repeat(4, 1fr); gap: 4px 10px; } .events figcaption { font-size: 11px; } @media screen and (max-width: 900px) { .events { grid-template-columns: 1fr 1fr; } table.matrix { font-size: 10px; } table.matrix td, table.matrix th { padding: 1px 2px; } td.f, td.cl { white-space: normal; } td.f { overflow-wrap: anywhere; } } @media print { .events { grid-template-columns: repeat(4, 1fr); } .events figure { break-inside: avoid; } }</style>";
 
 fn summary_table(s: &Summary) -> String {
     let mut h = String::from("<table><tr><th>count</th><th class=\"n\">events</th></tr>");
@@ -202,15 +202,16 @@ fn margin_plot(scores: &[EventScore]) -> String {
                 )
             })
             .collect(),
-        note: Some(format!(
-            "{} of {} events fired; those that did not have no margin",
-            fired.len(),
-            scores.len()
-        )),
         ..Chart::default()
     };
+    // The count goes in the caption: a note inside the chart would sit on
+    // the zero line's label.
     figure(
-        "Margin against impact speed, by class (events that fired)",
+        &format!(
+            "Margin against impact speed, by class ({} of {} events fired; those that did not have no margin)",
+            fired.len(),
+            scores.len()
+        ),
         &chart,
         "margin",
     )
