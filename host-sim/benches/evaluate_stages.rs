@@ -172,7 +172,8 @@ fn on_cpu_clock<R>(b: &mut Bencher<'_>, mut f: impl FnMut() -> R) {
         for _ in 0..iters {
             black_box(f());
         }
-        thread_cpu_time() - start
+        // The thread's CPU clock is monotonic.
+        thread_cpu_time().saturating_sub(start)
     });
 }
 
@@ -234,7 +235,7 @@ fn bench_unfiltered(c: &mut Criterion) {
     });
     let e = evaluate(pulse.clone(), &options).unwrap();
     g.bench_function("json_line", |b| {
-        on_cpu_clock(b, || json_line(black_box(&e)))
+        on_cpu_clock(b, || json_line(black_box(&e)));
     });
     g.finish();
 }

@@ -499,6 +499,9 @@ fn a_c_plug_in_scores_the_matrix_as_the_same_built_in_algorithm_does() {
             assert_eq!(a["file"], b["file"]);
             assert_eq!(a["fire_s"], b["fire_s"], "{}", a["file"]);
             assert_eq!(a["verdict"], b["verdict"], "{}", a["file"]);
+            // Judged against the event's own requirement, the same one.
+            assert_eq!(a["rttf_s"], b["rttf_s"], "{}", a["file"]);
+            assert_eq!(a["occupant"], b["occupant"], "{}", a["file"]);
         }
     }
     // A plug-in that is not there is a clear error.

@@ -26,6 +26,34 @@ fn write_model(dir: &Path, name: &str, model: &dyn PulseModel, header: &str) -> 
     path
 }
 
+/// `rttf-sim score MATRIX ARGS...`.
+fn score_out(matrix: &Path, args: &[&str]) -> std::process::Output {
+    sim().arg("score").arg(matrix).args(args).output().unwrap()
+}
+
+/// The JSON lines of `score MATRIX --format json ARGS...`, which must
+/// succeed.
+fn score_json(matrix: &Path, args: &[&str]) -> Vec<Value> {
+    let out = score_out(matrix, &[&["--format", "json"], args].concat());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    lines(&out.stdout)
+}
+
+/// The first clearance of `evaluate FILE --format json ARGS...`.
+fn evaluate_clearance(file: &Path, args: &[&str]) -> Value {
+    let out = sim()
+        .arg("evaluate")
+        .arg(file)
+        .args(["--format", "json"])
+        .args(args)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    lines(&out.stdout)[0]["clearances"][0].clone()
+}
+
 fn lines(out: &[u8]) -> Vec<Value> {
     String::from_utf8(out.to_vec())
         .unwrap()
@@ -258,4 +286,189 @@ fn matrix_from_checks_the_test_type_and_names_each_model() {
         angle.contains("model: the default vehicle") || angle.contains("model: the Kelvin fit"),
         "{angle}"
     );
+}
+
+/// The `occupant` column: a belted row's RTTF is the closed form of a
+/// spring with no slack under a constant deceleration `A`,
+/// `x = A/w^2 (1 - cos w t)`, so `t = acos(1 - c w^2 / A) / w`, and equals
+/// `evaluate --occupant ... --format json`'s `rttf_belted_s` on the same
+/// file; a blank cell takes `--occupant`; the report names each row's
+/// occupant and its source.
+#[test]
+fn each_event_is_judged_for_its_own_occupant() {
+    let dir = tempfile::tempdir().unwrap();
+    // 20 g from 10 m/s: the vehicle stops at 51 ms.
+    let a = 20.0 * G0;
+    let esw = Esw::new(10.0, 100.0 / (2.0 * a)).unwrap();
+    let file = write_model(dir.path(), "hard.csv", &esw, "# v0_mps: 10\n");
+    let belted = "belted:slack=0mm,frequency=5Hz";
+    let matrix = dir.path().join("matrix.csv");
+    std::fs::write(
+        &matrix,
+        format!(
+            "file,mode,impact_speed_mps,class,occupant,fire_s\n\
+             hard.csv,barrier,10,must,,0.001\n\
+             hard.csv,barrier,10,must,\"{belted}\",0.001\n\
+             hard.csv,barrier,10,must,unbelted,0.001\n"
+        ),
+    )
+    .unwrap();
+    let belted_rttf = |occupant: &str| {
+        evaluate_clearance(&file, &["--occupant", occupant])["rttf_belted_s"]
+            .as_f64()
+            .unwrap()
+    };
+    let w = 2.0 * std::f64::consts::PI * 5.0;
+    let hand_belted = (1.0 - 0.127 * w * w / a).acos() / w - 0.030;
+    let hand_free = (2.0 * 0.127 / a).sqrt() - 0.030;
+    // The crossing is before the stop, where the closed form holds.
+    assert!(hand_belted + 0.030 < 10.0 / a);
+    let from_evaluate = belted_rttf(belted);
+    assert!(
+        (from_evaluate - hand_belted).abs() < 0.05e-3,
+        "{from_evaluate} vs {hand_belted}"
+    );
+    let v = score_json(&matrix, &[]);
+    let rttf = |e: &Value| e["rttf_s"].as_f64().unwrap();
+    assert!((rttf(&v[0]) - hand_free).abs() < 0.05e-3, "{}", v[0]);
+    assert_eq!(rttf(&v[1]), from_evaluate, "{}", v[1]);
+    assert!((rttf(&v[2]) - hand_free).abs() < 0.05e-3);
+    assert!(rttf(&v[1]) > rttf(&v[0]) + 0.002, "the belt holds it back");
+    let sources: Vec<(&str, &str)> = v[..3]
+        .iter()
+        .map(|e| {
+            (
+                e["occupant"].as_str().unwrap(),
+                e["occupant_source"].as_str().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        sources,
+        [
+            ("unbelted", "options"),
+            ("belted:slack=0m,frequency=5Hz,damping=0", "matrix"),
+            ("unbelted", "matrix")
+        ]
+    );
+    // Blank takes --occupant; a row's own cell still wins.
+    let other = "belted:slack=0mm,frequency=5Hz,damping=0.3";
+    let v = score_json(&matrix, &["--occupant", other]);
+    assert_eq!(rttf(&v[0]), belted_rttf(other));
+    assert_eq!(v[0]["occupant_source"], "options");
+    assert_eq!(rttf(&v[1]), from_evaluate);
+    assert!((rttf(&v[2]) - hand_free).abs() < 0.05e-3);
+    // Text and CSV say which requirement applied.
+    let text = String::from_utf8(score_out(&matrix, &[]).stdout).unwrap();
+    assert!(
+        text.contains("127mm 30ms unbelted ")
+            && text.contains("127mm 30ms belted:slack=0m,frequency=5Hz,damping=0*")
+            && text.contains("127mm 30ms unbelted*"),
+        "{text}"
+    );
+    let csv = String::from_utf8(score_out(&matrix, &["--format", "csv"]).stdout).unwrap();
+    let mut rows = csv.lines();
+    assert!(rows.next().unwrap().ends_with(",occupant,occupant_source"));
+    assert!(
+        rows.nth(1)
+            .unwrap()
+            .ends_with(",\"belted:slack=0m,frequency=5Hz,damping=0\",matrix"),
+        "{csv}"
+    );
+}
+
+/// A bad `occupant` cell, or a `dummy:` on a file without that dummy, is an
+/// error naming the matrix, the line and the column; a no-fire row's
+/// `dummy:` must parse but is not resolved (no requirement, no RTTF).
+#[test]
+fn bad_occupants_name_the_matrix_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let esw = Esw::new(8.0, 64.0 / (2.0 * 20.0 * G0)).unwrap();
+    write_model(dir.path(), "mild.csv", &esw, "# v0_mps: 8\n");
+    let matrix = dir.path().join("matrix.csv");
+    let score = |rows: &str, extra: &[&str]| {
+        let header = "file,mode,impact_speed_mps,class,occupant,fire_s";
+        std::fs::write(&matrix, format!("{header}\n{rows}")).unwrap();
+        score_out(&matrix, extra)
+    };
+    let name = matrix.display().to_string();
+    for (rows, line, what) in [
+        (
+            "mild.csv,barrier,8,must,,0.001\nmild.csv,barrier,8,must,strapped,0.001\n",
+            3,
+            "occupant \"strapped\": expected `unbelted`",
+        ),
+        (
+            "mild.csv,barrier,8,must,\"belted:slack=5mm,frequency=200Hz\",0.001\n",
+            2,
+            "frequency",
+        ),
+        ("mild.csv,barrier,2,no,dummy:rear,\n", 2, "occupant dummy: "),
+        (
+            "mild.csv,barrier,8,must,dummy:driver,0.001\n",
+            2,
+            "mild.csv: occupant dummy:driver:chest: ",
+        ),
+    ] {
+        let out = score(rows, &[]);
+        assert_eq!(out.status.code(), Some(2), "{rows}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        let at = format!("{name}:{line}: column occupant: ");
+        assert!(err.contains(&at) && err.contains(what), "{err}");
+    }
+    // The same dummy from --occupant: the error says so.
+    let out = score(
+        "mild.csv,barrier,8,must,,0.001\n",
+        &["--occupant", "dummy:driver"],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!(
+            "{name}:2: column occupant: mild.csv: occupant dummy:driver"
+        )) && err.contains("(the command's --occupant)"),
+        "{err}"
+    );
+    // A no-fire row: parsed, not resolved, no RTTF; scored.
+    std::fs::write(
+        &matrix,
+        "file,mode,impact_speed_mps,class,occupant,fire_s\n\
+         mild.csv,barrier,2,no,dummy:passenger,\nmild.csv,barrier,8,must,,0.001\n",
+    )
+    .unwrap();
+    let v = score_json(&matrix, &[]);
+    assert_eq!(v[0]["rttf_s"], Value::Null, "{}", v[0]);
+    assert_eq!(v[0]["occupant"], "dummy:passenger:chest");
+    assert_eq!(v[0]["verdict"], "ok");
+    assert!(v[1]["rttf_s"].as_f64().is_some());
+}
+
+/// On the Camry's own test, a row's `dummy:driver` and a row's `belted:`
+/// with the identified values give `evaluate`'s `rttf_belted_s`.
+#[test]
+fn camry_rows_take_the_dummy_and_the_belted_occupant() {
+    let Some(data) = recorded("camry_rows_take_the_dummy_and_the_belted_occupant") else {
+        return;
+    };
+    let camry = data.join("nhtsa-10146-camry-2018-ncap/v10146.EV5");
+    let dir = tempfile::tempdir().unwrap();
+    let matrix = dir.path().join("matrix.csv");
+    let belted = "belted:slack=0mm,frequency=7.85Hz";
+    std::fs::write(
+        &matrix,
+        format!(
+            "file,mode,impact_speed_mps,class,occupant,fire_s\n\
+             {c},barrier,15.6,must,dummy:driver,0.001\n\
+             {c},barrier,15.6,must,\"{belted}\",0.001\n",
+            c = camry.display()
+        ),
+    )
+    .unwrap();
+    let v = score_json(&matrix, &[]);
+    for (e, occupant) in v.iter().zip(["dummy:driver", belted]) {
+        let c = evaluate_clearance(&camry, &["--v0", "15.6m/s", "--occupant", occupant]);
+        let want = c["rttf_belted_s"].as_f64().unwrap();
+        assert_eq!(e["rttf_s"].as_f64(), Some(want), "{occupant}: {e}");
+        // Later than free flight's (the belt holds the occupant back).
+        assert!(want > c["rttf_s"].as_f64().unwrap(), "{occupant}");
+    }
 }

@@ -330,6 +330,10 @@ impl TimeAxis {
     /// every step within 1 % of the first: [`TimeAxis::push`]'s rule over a
     /// whole axis, with the same arithmetic, branch-free (it vectorises).
     /// `true` means `push` would return [`Step::Uniform`] for every time.
+    #[allow(
+        clippy::needless_bitwise_bool,
+        reason = "branch-free on purpose: the fold vectorises"
+    )]
     pub(crate) fn uniform(times: &[f64]) -> bool {
         let [t0, t1, ..] = *times else {
             return true;

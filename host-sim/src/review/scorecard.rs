@@ -119,7 +119,7 @@ fn misuse_cell(e: &EventScore) -> String {
 
 fn matrix_table(scores: &[EventScore]) -> String {
     let mut h = String::from(
-        "<div class=\"wide\"><table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th><th class=\"n\">misuse margin (x)</th></tr>",
+        "<div class=\"wide\"><table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th><th class=\"n\">misuse margin (x)</th><th>requirement (* from the matrix)</th></tr>",
     );
     for e in scores {
         let name = Path::new(&e.file)
@@ -127,7 +127,7 @@ fn matrix_table(scores: &[EventScore]) -> String {
             .map_or_else(|| e.file.clone(), |n| n.to_string_lossy().into_owned());
         let _ = write!(
             h,
-            "<tr class=\"{}\"><td class=\"n\">{}</td><td class=\"f\">{}</td><td>{}</td>{}<td class=\"cl\">{} <span class=\"fine\">({})</span></td>{}{}{}{}{}<td class=\"verdict\">{}</td>{}<td class=\"w\">{}</td><td class=\"n\">{}</td>{}</tr>",
+            "<tr class=\"{}\"><td class=\"n\">{}</td><td class=\"f\">{}</td><td>{}</td>{}<td class=\"cl\">{} <span class=\"fine\">({})</span></td>{}{}{}{}{}<td class=\"verdict\">{}</td>{}<td class=\"w\">{}</td><td class=\"n\">{}</td>{}<td class=\"req\">{}</td></tr>",
             verdict_class(e),
             Q::Count.text(e.line as f64),
             esc(&name),
@@ -144,7 +144,8 @@ fn matrix_table(scores: &[EventScore]) -> String {
             td(Q::Time, e.nominal_fire_s),
             esc(e.worst_case.as_deref().unwrap_or("–")),
             Q::Count.text(e.runs as f64),
-            misuse_cell(e)
+            misuse_cell(e),
+            esc(&e.requirement.text())
         );
     }
     h.push_str("</table></div>");
@@ -291,11 +292,17 @@ fn event_panels(n: usize, e: &EventScore, tr: &Traces, clearance_m: f64) -> Stri
     let name = Path::new(&e.file)
         .file_name()
         .map_or_else(|| e.file.clone(), |n| n.to_string_lossy().into_owned());
+    let belted = if e.requirement.occupant == crate::occupant_spec::OccupantSpec::Unbelted {
+        ""
+    } else {
+        " (travel drawn: free flight; the RTTF is the belted occupant's)"
+    };
     let caption = format!(
-        "{name}: {}, {} m/s, {}",
+        "{name}: {}, {} m/s, {}; requirement {}{belted}",
         e.class.name(),
         Q::Speed.text(e.impact_speed_mps),
-        e.verdict.name()
+        e.verdict.name(),
+        e.requirement.text()
     );
     format!(
         "{}{}",
@@ -345,9 +352,10 @@ pub fn page(card: &Scorecard<'_>) -> String {
     page.meta(format!("Matrix: {}", card.matrix.display()));
     page.meta(format!("Fire times: {}", card.summary.source));
     page.meta(format!(
-        "Clearance {} mm, inflation time {} ms, filter {}, tolerance {} ms; perturbations: {}.",
+        "Clearance {} mm, inflation time {} ms, occupant {} (where a matrix row gives none), filter {}, tolerance {} ms; perturbations: {}.",
         Q::Length.text(o.clearance_m),
         Q::Time.text(o.inflation_s),
+        esc(&o.occupant.to_string()),
         crate::evaluate::filter_name(o.cfc),
         Q::Time.text(o.tolerance_s),
         if o.perturbations.len() > 1 {
@@ -390,12 +398,6 @@ pub fn page(card: &Scorecard<'_>) -> String {
     if let Some(c) = card.calibration {
         page.section(calibration_section(c));
     }
-    let options = EvalOptions {
-        clearances_m: vec![o.clearance_m],
-        inflation_s: o.inflation_s,
-        cfc: o.cfc,
-        ..EvalOptions::default()
-    };
     let mut s = String::from(
         "<section id=\"events\"><details open><summary><h2>One panel per event: travel (clearance, RTTF, fire) and dv</h2></summary><div class=\"events\">",
     );
@@ -407,11 +409,18 @@ pub fn page(card: &Scorecard<'_>) -> String {
         } else {
             file.to_path_buf()
         };
+        // The event's own clearance and inflation time (its requirement).
+        let options = EvalOptions {
+            clearances_m: vec![e.requirement.clearance_m],
+            inflation_s: e.requirement.inflation_s,
+            cfc: o.cfc,
+            ..EvalOptions::default()
+        };
         let traced = load(&file, &crate::input::ReadOptions::default())
             .map_err(anyhow::Error::from)
             .and_then(|p| Ok(evaluate_with_traces(p, &options, true)?));
         match traced {
-            Ok((_, tr)) => s.push_str(&event_panels(i, e, &tr, o.clearance_m)),
+            Ok((_, tr)) => s.push_str(&event_panels(i, e, &tr, e.requirement.clearance_m)),
             Err(err) => {
                 let _ = write!(
                     s,

@@ -20,9 +20,12 @@
 //!   reported, s from the file's time zero; an empty cell means it did not
 //!   fire. A time beyond the record's end is an error (a value in ms
 //!   typed as s).
-//! * `clearance_m`, `inflation_s` (optional columns) — this event's own
-//!   requirement ([`super::requirement`]); a blank cell takes the
-//!   command's `--clearance` / `--inflation`.
+//! * `clearance_m`, `inflation_s`, `occupant` (optional columns) — this
+//!   event's own requirement ([`super::requirement`]): a clearance in m, an
+//!   inflation time in s, an occupant as `--occupant` writes it
+//!   (`unbelted`, `belted:slack=LEN,frequency=FREQ[,damping=Z]`,
+//!   `dummy:driver|passenger[:segment]`); a blank cell takes the command's
+//!   `--clearance` / `--inflation` / `--occupant`.
 //!
 //! Every error names the matrix file, the line and the column:
 //! `m/matrix.csv:4: column class: "maybe" is not must, no or may`.
@@ -63,7 +66,7 @@ pub struct MatrixRow {
     pub class: Option<Class>,
     /// `fire_s`: `None` for an empty cell (did not fire) or no column.
     pub fire_s: Option<f64>,
-    /// `clearance_m`, `inflation_s`: the row's own requirement.
+    /// `clearance_m`, `inflation_s`, `occupant`: the row's own requirement.
     pub requirement: Requirement,
 }
 
@@ -168,6 +171,7 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
     );
     let (c_class, c_fire) = (find("class"), find("fire_s"));
     let (c_clearance, c_inflation) = (find("clearance_m"), find("inflation_s"));
+    let c_occupant = find("occupant");
     // The file line of the record at a byte offset into `body`: the csv
     // crate's position of a record after a comment line is the comment's.
     let line_at = |byte: u64| {
@@ -188,6 +192,12 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
         let record = record.map_err(|e| {
             let line = e.position().map_or(header_line, |p| line_at(p.byte()));
             let what = match e.kind() {
+                csv::ErrorKind::UnequalLengths {
+                    expected_len, len, ..
+                } if c_occupant.is_some() && len > expected_len => format!(
+                    "{len} fields, the header has {expected_len}: a belted occupant's commas \
+                     need its cell in double quotes (\"belted:slack=5mm,frequency=8Hz\")"
+                ),
                 csv::ErrorKind::UnequalLengths {
                     expected_len, len, ..
                 } => format!("{len} fields, the header has {expected_len}"),
@@ -251,15 +261,14 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
                 }
             },
         };
-        let own =
-            |column: Option<usize>, name: &str, read: fn(&str) -> Result<Option<f64>, String>| {
-                column
-                    .map_or(Ok(None), |c| read(cell(c)))
-                    .map_err(|what| error(path, line, name, what))
-            };
+        let text = |i: usize| cell(i).to_string();
+        let at = |name: &'static str| move |what| error(path, line, name, what);
         let requirement = Requirement {
-            clearance_m: own(c_clearance, "clearance_m", requirement::read_clearance)?,
-            inflation_s: own(c_inflation, "inflation_s", requirement::read_inflation)?,
+            clearance_m: own(c_clearance, text, requirement::read_clearance)
+                .map_err(at("clearance_m"))?,
+            inflation_s: own(c_inflation, text, requirement::read_inflation)
+                .map_err(at("inflation_s"))?,
+            occupant: own(c_occupant, text, requirement::read_occupant).map_err(at("occupant"))?,
         };
         rows.push(MatrixRow {
             line,
@@ -285,6 +294,15 @@ pub fn parse_matrix(path: &Path, text: &str) -> Result<Matrix, MatrixError> {
         has_fire_column: c_fire.is_some(),
         rows,
     })
+}
+
+/// An optional column's cell read by `read`: `Ok(None)` without the column.
+fn own<T>(
+    column: Option<usize>,
+    cell: impl Fn(usize) -> String,
+    read: fn(&str) -> Result<Option<T>, String>,
+) -> Result<Option<T>, String> {
+    column.map_or(Ok(None), |c| read(&cell(c)))
 }
 
 #[cfg(test)]
@@ -367,6 +385,30 @@ mod tests {
                 2,
                 "inflation_s",
                 "30: inflation time must be 0 to 1 s",
+            ),
+            (
+                "file,mode,impact_speed_mps,occupant\na.csv,barrier,3,belted:slack=5mm,frequency=8Hz\n",
+                2,
+                "file",
+                "5 fields, the header has 4: a belted occupant's commas need its cell in double quotes",
+            ),
+            (
+                "file,mode,impact_speed_mps,occupant\na.csv,barrier,3,unbelted\na.csv,barrier,3,\"belted:slack=5mm\"\n",
+                3,
+                "occupant",
+                "occupant belted: slack and frequency are required",
+            ),
+            (
+                "file,mode,impact_speed_mps,occupant\na.csv,barrier,3,strapped\n",
+                2,
+                "occupant",
+                "occupant \"strapped\": expected `unbelted`",
+            ),
+            (
+                "file,mode,impact_speed_mps,occupant\na.csv,barrier,3,\"belted:slack=5mm,frequency=200Hz\"\n",
+                2,
+                "occupant",
+                "0.5 to 100 Hz",
             ),
         ];
         for (text, line, column, what) in cases {

@@ -9,6 +9,7 @@ use super::class::Class;
 use super::misuse::{MAX_FACTOR, WARN_BELOW};
 use super::run::EventScore;
 use super::verdict::Verdict;
+use crate::occupant_spec::OccupantSpec;
 
 /// The worst margin (`rttf - fire`, s) of each class, over its events that
 /// fired; `null` when none did.
@@ -155,12 +156,21 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
         .max(4);
     let perturbed = scores.iter().any(|e| e.runs > 1);
     let misuse = scores.iter().any(|e| e.misuse_margin.is_some());
-    let own = scores.iter().any(|e| e.requirement.from_matrix());
+    let own = scores
+        .iter()
+        .any(|e| e.requirement.from_matrix() || e.requirement.occupant != OccupantSpec::Unbelted);
+    let req_wide = scores
+        .iter()
+        .map(|e| e.requirement.text().len())
+        .max()
+        .unwrap_or(0)
+        .max(11);
     if own {
         let _ = writeln!(
             out,
-            "requirement per event (column requirement; * from the matrix's clearance_m / \
-             inflation_s, the others from the command's options)"
+            "requirement per event (column requirement: clearance, inflation time, occupant; \
+             * from the matrix's clearance_m / inflation_s / occupant, the others from the \
+             command's options)"
         );
     }
     let _ = write!(
@@ -172,7 +182,7 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
         let _ = write!(out, "  {:>7}", "misuse");
     }
     if own {
-        let _ = write!(out, "  {:<15}", "requirement");
+        let _ = write!(out, "  {:<req_wide$}", "requirement");
     }
     if perturbed {
         let _ = write!(out, "  worst case");
@@ -199,7 +209,7 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
             let _ = write!(out, "  {:>7}", misuse_text(e));
         }
         if own {
-            let _ = write!(out, "  {:<15}", e.requirement.text());
+            let _ = write!(out, "  {:<req_wide$}", e.requirement.text());
         }
         if perturbed {
             let _ = write!(out, "  {}", e.worst_case.as_deref().unwrap_or("nominal"));
@@ -297,7 +307,7 @@ pub fn json(scores: &[EventScore], summary: &Summary) -> String {
 }
 
 /// The CSV header of [`csv()`].
-pub const CSV_HEADER: &str = "file,line,mode,impact_speed_mps,class,class_source,delta_v_mps,t_clearance_s,rttf_s,fire_s,margin_s,verdict,nominal_fire_s,worst_case,runs,misuse_margin,clearance_m,clearance_source,inflation_s,inflation_source";
+pub const CSV_HEADER: &str = "file,line,mode,impact_speed_mps,class,class_source,delta_v_mps,t_clearance_s,rttf_s,fire_s,margin_s,verdict,nominal_fire_s,worst_case,runs,misuse_margin,clearance_m,clearance_source,inflation_s,inflation_source,occupant,occupant_source";
 
 /// The CSV report: a header and one row per event (SI, empty where a
 /// value does not exist).
@@ -327,6 +337,8 @@ pub fn csv(scores: &[EventScore]) -> String {
             e.requirement.clearance_source.name().to_string(),
             format!("{}", e.requirement.inflation_s),
             e.requirement.inflation_source.name().to_string(),
+            e.requirement.occupant.to_string(),
+            e.requirement.occupant_source.name().to_string(),
         ]);
     }
     String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()

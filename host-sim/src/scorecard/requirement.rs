@@ -1,15 +1,22 @@
 //! The sensing requirement of one event: what its RTTF is computed for.
 //!
-//! A matrix row may give its own `clearance_m` (m) and `inflation_s` (s);
-//! a blank cell (or no column) takes the command's `--clearance` /
-//! `--inflation`. The occupant the requirement protects (`occupant`,
-//! unbelted or belted) is to join this type as a third field; until then
-//! every event is judged for the unbelted occupant's free flight.
+//! A matrix row may give its own `clearance_m` (m), `inflation_s` (s) and
+//! `occupant` (the one [`OccupantSpec`] syntax of `--occupant`:
+//! `unbelted`, `belted:slack=LEN,frequency=FREQ[,damping=Z]`,
+//! `dummy:driver|passenger[:segment]`); a blank cell (or no column) takes
+//! the command's `--clearance` / `--inflation` / `--occupant`.
 //!
-//! The ranges are the core's ([`rttf_core::Config::validate`]): a value it
-//! refuses is an error naming the matrix, the line and the column.
+//! The ranges are the core's ([`rttf_core::Config::validate`],
+//! [`rttf_core::occupant::Restraint::new`]): a value it refuses is an error
+//! naming the matrix, the line and the column. A `dummy:` is resolved
+//! against the event's own file when the events are loaded
+//! ([`super::run::load_events`]); a file without that dummy is an error
+//! naming the line and the column `occupant`, except for a no-fire event,
+//! which has no requirement: its dummy is not resolved and it has no RTTF.
 
-use serde::Serialize;
+use serde::{Serialize, Serializer};
+
+use crate::occupant_spec::OccupantSpec;
 
 /// What a row asks, `None` where its cell is blank.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -18,6 +25,8 @@ pub struct Requirement {
     pub clearance_m: Option<f64>,
     /// Inflation time, s (`inflation_s`).
     pub inflation_s: Option<f64>,
+    /// The occupant (`occupant`).
+    pub occupant: Option<OccupantSpec>,
 }
 
 /// Where a value of an applied requirement came from.
@@ -51,43 +60,75 @@ pub struct Applied {
     pub inflation_s: f64,
     /// Where it came from.
     pub inflation_source: Source,
+    /// The occupant, as `--occupant` writes it (`unbelted`,
+    /// `belted:slack=0m,frequency=7.85Hz,damping=0`, `dummy:driver:chest`).
+    #[serde(serialize_with = "as_text")]
+    pub occupant: OccupantSpec,
+    /// Where it came from.
+    pub occupant_source: Source,
+}
+
+fn as_text<S: Serializer>(spec: &OccupantSpec, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(spec)
 }
 
 impl Applied {
     /// Whether any value came from the matrix.
     pub fn from_matrix(&self) -> bool {
-        self.clearance_source == Source::Matrix || self.inflation_source == Source::Matrix
+        self.clearance_source == Source::Matrix
+            || self.inflation_source == Source::Matrix
+            || self.occupant_source == Source::Matrix
     }
 
-    /// `127mm 30ms`, a value from the matrix marked `*`.
+    /// `127mm 30ms unbelted`, a value from the matrix marked `*`.
     pub fn text(&self) -> String {
         let mark = |s: Source| if s == Source::Matrix { "*" } else { "" };
         format!(
-            "{}mm{} {}ms{}",
+            "{}mm{} {}ms{} {}{}",
             crate::quantity::readable(self.clearance_m * 1e3),
             mark(self.clearance_source),
             crate::quantity::readable(self.inflation_s * 1e3),
-            mark(self.inflation_source)
+            mark(self.inflation_source),
+            self.occupant,
+            mark(self.occupant_source)
         )
     }
 }
 
 impl Requirement {
-    /// The row's values over the command's `clearance_m` and `inflation_s`.
-    pub fn apply(&self, clearance_m: f64, inflation_s: f64) -> Applied {
-        let pick = |own: Option<f64>, option: f64| match own {
-            Some(v) => (v, Source::Matrix),
-            None => (option, Source::Options),
-        };
+    /// The row's values over the command's `clearance_m`, `inflation_s`
+    /// and `occupant`.
+    pub fn apply(&self, clearance_m: f64, inflation_s: f64, occupant: OccupantSpec) -> Applied {
+        fn pick<T>(own: Option<T>, option: T) -> (T, Source) {
+            match own {
+                Some(v) => (v, Source::Matrix),
+                None => (option, Source::Options),
+            }
+        }
         let (clearance_m, clearance_source) = pick(self.clearance_m, clearance_m);
         let (inflation_s, inflation_source) = pick(self.inflation_s, inflation_s);
+        let (occupant, occupant_source) = pick(self.occupant, occupant);
         Applied {
             clearance_m,
             clearance_source,
             inflation_s,
             inflation_source,
+            occupant,
+            occupant_source,
         }
     }
+}
+
+/// An `occupant` cell, parsed by [`OccupantSpec`]'s `FromStr` (the
+/// `--occupant` syntax): `Ok(None)` when blank; the error is the parser's
+/// (the caller names the file, line and column). A `dummy:` is resolved
+/// later, against the event's file.
+pub fn read_occupant(cell: &str) -> Result<Option<OccupantSpec>, String> {
+    let cell = cell.trim();
+    if cell.is_empty() {
+        return Ok(None);
+    }
+    cell.parse().map(Some)
 }
 
 /// A `clearance_m` cell: `Ok(None)` when blank; the error says what is
@@ -145,11 +186,52 @@ mod tests {
         let r = Requirement {
             clearance_m: Some(0.1),
             inflation_s: None,
+            occupant: None,
         };
-        let a = r.apply(0.127, 0.030);
+        let a = r.apply(0.127, 0.030, OccupantSpec::Unbelted);
         assert_eq!((a.clearance_m, a.inflation_s), (0.1, 0.030));
-        assert_eq!(a.text(), "100mm* 30ms");
+        assert_eq!(a.text(), "100mm* 30ms unbelted");
         assert!(a.from_matrix());
-        assert!(!Requirement::default().apply(0.127, 0.03).from_matrix());
+        assert!(
+            !Requirement::default()
+                .apply(0.127, 0.03, OccupantSpec::Unbelted)
+                .from_matrix()
+        );
+    }
+
+    #[test]
+    fn occupant_cells_use_the_occupant_parser() {
+        assert_eq!(read_occupant(""), Ok(None));
+        let belted = read_occupant(" belted:slack=0mm,frequency=7.85Hz ").unwrap();
+        assert_eq!(
+            belted,
+            Some("belted:slack=0m,frequency=7.85Hz".parse().unwrap())
+        );
+        assert!(
+            read_occupant("strapped")
+                .unwrap_err()
+                .contains("expected `unbelted`")
+        );
+        assert!(
+            read_occupant("belted:slack=5mm")
+                .unwrap_err()
+                .contains("required")
+        );
+        let r = Requirement {
+            occupant: belted,
+            ..Requirement::default()
+        };
+        let a = r.apply(0.127, 0.030, OccupantSpec::Unbelted);
+        assert_eq!(a.occupant_source, Source::Matrix);
+        assert_eq!(
+            a.text(),
+            "127mm 30ms belted:slack=0m,frequency=7.85Hz,damping=0*"
+        );
+        let json = serde_json::to_value(a).unwrap();
+        assert_eq!(
+            json["occupant"],
+            "belted:slack=0m,frequency=7.85Hz,damping=0"
+        );
+        assert_eq!(json["occupant_source"], "matrix");
     }
 }

@@ -10,6 +10,7 @@
 use std::path::PathBuf;
 
 use rayon::prelude::*;
+use rttf_core::occupant::Restraint;
 use rttf_core::sensing::{Algorithm, FireAlgorithm, Sensor};
 use rttf_core::{AccelUnit, Config, Evaluator};
 use serde::Serialize;
@@ -21,6 +22,7 @@ use super::requirement::Applied;
 use super::verdict::Outcome;
 use crate::evaluate::{EvalOptions, prepare};
 use crate::filter::CfcFilter;
+use crate::occupant_spec::OccupantSpec;
 
 /// Where fire times come from.
 #[derive(Clone, Debug)]
@@ -82,8 +84,9 @@ pub struct ScoreOptions {
     pub rules: ClassRules,
     /// Perturbations, the nominal case first.
     pub perturbations: Vec<Perturbation>,
-    /// The occupant whose requirement (RTTF) each event is judged by.
-    pub occupant: crate::occupant_spec::OccupantSpec,
+    /// The occupant whose requirement (RTTF) each event is judged by,
+    /// where its row's `occupant` cell is blank.
+    pub occupant: OccupantSpec,
 }
 
 impl Default for ScoreOptions {
@@ -95,7 +98,7 @@ impl Default for ScoreOptions {
             tolerance_s: 0.0,
             rules: ClassRules::default(),
             perturbations: vec![Perturbation::NOMINAL],
-            occupant: crate::occupant_spec::OccupantSpec::Unbelted,
+            occupant: OccupantSpec::Unbelted,
         }
     }
 }
@@ -200,12 +203,28 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
         .zip(classes)
         .map(|(row, (class, class_from_rule))| {
             let at = |what: String| matrix.error(row.line, "file", what);
-            let requirement = row
-                .requirement
-                .apply(options.clearance_m, options.inflation_s);
+            let requirement =
+                row.requirement
+                    .apply(options.clearance_m, options.inflation_s, options.occupant);
+            // The occupant resolved against this event's file, once. A
+            // no-fire event has no requirement: its dummy is not resolved
+            // (a misuse record has none) and it gets no RTTF.
+            let unresolved =
+                class == Class::No && matches!(requirement.occupant, OccupantSpec::Dummy { .. });
+            let restraint = if unresolved {
+                None
+            } else {
+                requirement.occupant.resolve(&row.path).map_err(|e| {
+                    let from = match requirement.occupant_source {
+                        super::requirement::Source::Matrix => "",
+                        super::requirement::Source::Options => " (the command's --occupant)",
+                    };
+                    matrix.error(row.line, "occupant", format!("{}: {e}{from}", row.file))
+                })?
+            };
             let pulse = crate::evaluate::load(&row.path, &crate::input::ReadOptions::default())
                 .map_err(|e| at(e.to_string()))?;
-            let prepared = prepare(pulse, &eval_options(row, &requirement, options))
+            let prepared = prepare(pulse, &eval_options(row, &requirement, options, restraint))
                 .map_err(|e| at(e.to_string()))?;
             let period = prepared.pulse.sample_period_s;
             let samples = &prepared.pulse.samples_mps2[prepared.zero..];
@@ -238,9 +257,10 @@ pub fn load_events(matrix: &Matrix, options: &ScoreOptions) -> anyhow::Result<Ve
                 buf[..chunk.len()].copy_from_slice(chunk);
                 ev.step_block(&buf[..chunk.len()]);
             }
-            let judged = ev.clearance(0);
+            let judged = ev.clearance(0).filter(|_| !unresolved);
             let t_clearance_s = judged.and_then(|r| r.t_clearance_s).map(f64::from);
-            // The core's own RTTF, as `evaluate` reports it.
+            // The core's own RTTF, as `evaluate` reports it: the belted
+            // occupant's when a restraint is configured (`rttf_belted_s`).
             let rttf_s = judged.and_then(|r| r.rttf_s).map(f64::from);
             let mut bases = vec![Base {
                 rate_hz: None,
@@ -356,7 +376,12 @@ fn qemu_fire_times(
         .iter()
         .map(|e| {
             let pulse = crate::evaluate::load(&e.row.path, &crate::input::ReadOptions::default())?;
-            let prepared = prepare(pulse, &eval_options(&e.row, &e.requirement, options))?;
+            // The restraint `load_events` resolved for this event.
+            let restraint = e.bases[0].config.occupant;
+            let prepared = prepare(
+                pulse,
+                &eval_options(&e.row, &e.requirement, options, restraint),
+            )?;
             let period = prepared.pulse.sample_period_s;
             let out = crate::hil::replay_qemu(elf, &prepared, algorithm)?;
             if !out.agree {
@@ -373,14 +398,20 @@ fn qemu_fire_times(
 }
 
 /// How an event is evaluated: `evaluate`'s options for the event's
-/// requirement, the scorecard's filter and the row's impact speed.
-fn eval_options(row: &MatrixRow, requirement: &Applied, options: &ScoreOptions) -> EvalOptions {
+/// requirement (its occupant already resolved to `restraint`), the
+/// scorecard's filter and the row's impact speed.
+fn eval_options(
+    row: &MatrixRow,
+    requirement: &Applied,
+    options: &ScoreOptions,
+    restraint: Option<Restraint>,
+) -> EvalOptions {
     EvalOptions {
         clearances_m: vec![requirement.clearance_m],
         inflation_s: requirement.inflation_s,
         cfc: options.cfc,
         v0_mps: (row.impact_speed_mps > 0.0).then_some(row.impact_speed_mps),
-        occupant: options.occupant,
+        occupant: restraint.map_or(OccupantSpec::Unbelted, OccupantSpec::Belted),
         ..EvalOptions::default()
     }
 }
@@ -402,8 +433,8 @@ pub struct EventScore {
     pub impact_speed_mps: f64,
     /// Largest velocity change, m/s.
     pub delta_v_mps: f64,
-    /// The requirement the RTTF is for (`clearance_m`, `inflation_s` and
-    /// where each came from: `matrix` or `options`).
+    /// The requirement the RTTF is for (`clearance_m`, `inflation_s`,
+    /// `occupant` and where each came from: `matrix` or `options`).
     #[serde(flatten)]
     pub requirement: Applied,
     /// Time to the clearance, s.
