@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Prints each built-in algorithm calibrated on three cars' matrices (the
-# table of docs/scorecard.md, "Three cars"): the Camry and the Neon (matrix
+# tables of docs/scorecard.md, "Three cars"): the Camry and the Neon (matrix
 # --from each shared NCAP test, scaled by speed) and the stiff model car
-# (matrix --v0 35mph --crush 540mm --tm 61ms). Needs the shared recorded
-# tests beside the repository (../shared/data/recorded).
+# (matrix --v0 35mph --crush 540mm --tm 61ms), each under the unbelted
+# requirement (matrix --requirement unbelted) and the field one (matrix's
+# default: each event's occupant). Needs the shared recorded tests beside
+# the repository (../shared/data/recorded).
 #   scripts/scorecard-cars.sh            (SIM=path/to/rttf-sim to skip the build)
 set -eu
 cd "$(dirname "$0")/.."
@@ -18,15 +20,21 @@ if [ ! -f "$shared/nhtsa-10146-camry-2018-ncap/v10146.EV5" ]; then
 fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-"$SIM" matrix -o "$dir/camry" --from "$shared/nhtsa-10146-camry-2018-ncap/v10146.EV5" 2>/dev/null
-"$SIM" matrix -o "$dir/neon" --from "$shared/nhtsa-2320-neon-1996-ncap/v02320tsv.078" --from-v0 56.5kmh 2>/dev/null
-"$SIM" matrix -o "$dir/stiff" --v0 35mph --crush 540mm --tm 61ms 2>/dev/null
-printf '| car | algorithm, calibrated | must-fire on time (of 9) | late | missed | false fires (of 7) | worst must-fire margin | smallest misuse margin |\n'
-printf '|---|---|---|---|---|---|---|---|\n'
-for car in camry neon stiff; do
-  for a in combined vt-boundary predicted immunity window dv-gate; do
-    "$SIM" calibrate "$dir/$car/matrix.csv" --algorithm "$a" --format json 2>/dev/null |
-      python3 -c '
+for req in unbelted field; do
+  "$SIM" matrix -o "$dir/$req/camry" --requirement $req --from "$shared/nhtsa-10146-camry-2018-ncap/v10146.EV5" 2>/dev/null
+  "$SIM" matrix -o "$dir/$req/neon" --requirement $req --from "$shared/nhtsa-2320-neon-1996-ncap/v02320tsv.078" --from-v0 56.5kmh 2>/dev/null
+  "$SIM" matrix -o "$dir/$req/stiff" --requirement $req --v0 35mph --crush 540mm --tm 61ms 2>/dev/null
+done
+for req in unbelted field; do
+  echo
+  echo "requirement: $req"
+  echo
+  printf '| car | algorithm, calibrated | must-fire on time (of 9) | late | missed | false fires (of 7) | worst must-fire margin | smallest misuse margin |\n'
+  printf '|---|---|---|---|---|---|---|---|\n'
+  for car in camry neon stiff; do
+    for a in combined vt-boundary predicted immunity window dv-gate; do
+      "$SIM" calibrate "$dir/$req/$car/matrix.csv" --algorithm "$a" --format json 2>/dev/null |
+        python3 -c '
 import json, sys
 car, algo = sys.argv[1], sys.argv[2]
 s = [json.loads(l)["summary"] for l in sys.stdin if l.startswith("{\"summary\"")][0]
@@ -36,9 +44,10 @@ worst = "-" if m is None else "%+.2f ms" % (m * 1e3)
 misuse = "-" if mm is None else "x%.2f" % mm
 print("| %s | `%s` | %d | %d | %d | %d | %s | %s |" % (car, algo, s["on_time"], s["late"], s["missed"], s["false_fire"], worst, misuse))
 ' "$car" "$a"
+    done
   done
+  # Why the stiff car fails: its must-fire dv at each RTTF against the misuse.
+  echo
+  echo "stiff model car, combined, requirement $req: why, in numbers"
+  "$SIM" calibrate "$dir/$req/stiff/matrix.csv" --algorithm combined 2>/dev/null | sed -n '/^why, in numbers/,$p'
 done
-# Why the stiff car fails: its must-fire dv at each RTTF against the misuse.
-echo
-echo "stiff model car, combined: why, in numbers"
-"$SIM" calibrate "$dir/stiff/matrix.csv" --algorithm combined 2>/dev/null | sed -n '/^why, in numbers/,$p'

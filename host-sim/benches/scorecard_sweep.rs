@@ -32,6 +32,7 @@ fn matrix() -> (tempfile::TempDir, Vec<Event>) {
             class: Class::Must,
             note: "extra barrier".into(),
             decel_mps2: (0..3000).map(|i| p.decel(i as f64 * 1e-4)).collect(),
+            occupant: None,
         });
     }
     assert_eq!(events.len(), 30);

@@ -435,9 +435,10 @@ fn the_default_vehicle_against_the_real_camry_test() {
 
     // --from: the real pulse scaled by speed. At the test's own speed the
     // scale is 1 and the RTTF the real one; at 35 mph (0.9866 of it) the
-    // linear structure's travel scales with speed, so the RTTF is later.
+    // linear structure's travel scales with speed, so the RTTF is later
+    // (free flight's: the unbelted requirement).
     sim()
-        .args(["matrix", "--from", CAMRY, "-o"])
+        .args(["matrix", "--requirement", "unbelted", "--from", CAMRY, "-o"])
         .arg(dir.path().join("from"))
         .assert()
         .success();
@@ -491,6 +492,16 @@ fn a_c_plug_in_scores_the_matrix_as_the_same_built_in_algorithm_does() {
         let (from_rust, code_rust) = score_json(&m, &r);
         assert_eq!(code_c, code_rust);
         assert_eq!(from_c.len(), from_rust.len());
+        // The standard matrix's field requirement: belted events among them.
+        let belted = from_c
+            .iter()
+            .filter(|e| {
+                e["occupant"]
+                    .as_str()
+                    .is_some_and(|o| o.starts_with("belted:"))
+            })
+            .count();
+        assert_eq!(belted, 3);
         for (a, b) in from_c.iter().zip(&from_rust) {
             if a.get("summary").is_some() {
                 assert_eq!(a["summary"]["on_time"], b["summary"]["on_time"]);

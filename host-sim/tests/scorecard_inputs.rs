@@ -361,9 +361,13 @@ fn each_event_is_judged_for_its_own_occupant() {
     // Text and CSV say which requirement applied.
     let text = String::from_utf8(score_out(&matrix, &[]).stdout).unwrap();
     assert!(
-        text.contains("127mm 30ms unbelted ")
-            && text.contains("127mm 30ms belted:slack=0m,frequency=5Hz,damping=0*")
-            && text.contains("127mm 30ms unbelted*"),
+        [
+            "127mm 30ms unbelted",
+            "127mm 30ms belted:slack=0m,frequency=5Hz,damping=0*",
+            "127mm 30ms unbelted*"
+        ]
+        .iter()
+        .all(|r| text.lines().any(|l| l.ends_with(&format!("  {r}")))),
         "{text}"
     );
     let csv = String::from_utf8(score_out(&matrix, &["--format", "csv"]).stdout).unwrap();
@@ -471,4 +475,117 @@ fn camry_rows_take_the_dummy_and_the_belted_occupant() {
         // Later than free flight's (the belt holds the occupant back).
         assert!(want > c["rttf_s"].as_f64().unwrap(), "{occupant}");
     }
+}
+
+/// FNV-1a (64 bit) of the files' bytes, in order.
+fn fnv1a(files: &[PathBuf]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for f in files {
+        for b in std::fs::read(f).unwrap() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// `matrix.csv` then `events/*.csv` by name.
+fn matrix_files(dir: &Path) -> Vec<PathBuf> {
+    let mut events: Vec<PathBuf> = std::fs::read_dir(dir.join("events"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    events.sort();
+    [vec![dir.join("matrix.csv")], events].concat()
+}
+
+/// `matrix --requirement unbelted` writes the matrix as it was before the
+/// requirement per event, byte for byte (the digest of the files the
+/// previous release wrote); `field` (the default) writes the same event
+/// files and the same rows with an `occupant` column and the header's
+/// sources: unbelted to 25 mph and at 30 deg, belted at 30 and 35 mph and
+/// the ODB, none for no-fire events.
+#[test]
+fn the_standard_matrix_follows_field_practice_or_reproduces_the_unbelted_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let (unbelted, field) = (dir.path().join("unbelted"), dir.path().join("field"));
+    for (out, extra) in [
+        (&unbelted, &["--requirement", "unbelted"][..]),
+        (&field, &[]),
+    ] {
+        let ok = sim()
+            .arg("matrix")
+            .arg("-o")
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            ok.status.success(),
+            "{}",
+            String::from_utf8_lossy(&ok.stderr)
+        );
+    }
+    let files = matrix_files(&unbelted);
+    assert_eq!(files.len(), 21);
+    assert_eq!(
+        fnv1a(&files),
+        0xd3e2_f1dd_0026_89fc,
+        "the unbelted matrix changed"
+    );
+    // The event files are the same under both.
+    let field_files = matrix_files(&field);
+    assert_eq!(fnv1a(&files[1..]), fnv1a(&field_files[1..]));
+    let text = std::fs::read_to_string(&field_files[0]).unwrap();
+    let old = std::fs::read_to_string(&files[0]).unwrap();
+    let comments: Vec<&str> = text.lines().filter(|l| l.starts_with('#')).collect();
+    assert_eq!(comments.len(), 3);
+    assert!(comments[1].contains("FMVSS 208") && comments[1].contains("NCAP"));
+    assert!(comments[2].contains("an assumption") && comments[2].contains("7.847 Hz"));
+    // Each row is the old one with its occupant inserted before the note.
+    let rows = |t: &str| -> Vec<Vec<String>> {
+        csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .from_reader(t.as_bytes())
+            .records()
+            .map(|r| r.unwrap().iter().map(String::from).collect())
+            .collect()
+    };
+    let belted = "belted:slack=0m,frequency=7.85Hz,damping=0";
+    for (new, old) in rows(&text).iter().zip(rows(&old)) {
+        let mut without = new.clone();
+        let occupant = without.remove(4);
+        assert_eq!(without, old);
+        let (mode, speed, class) = (&new[1], new[2].parse::<f64>().unwrap(), &new[3]);
+        let want = match (mode.as_str(), class.as_str()) {
+            (_, "no") => "",
+            ("odb", _) => belted,
+            ("barrier", _) if speed > 25.5 * rttf_core::units::MPH => belted,
+            _ => "unbelted",
+        };
+        assert_eq!(occupant, want, "{new:?}");
+    }
+    let count = |o: &str| rows(&text).iter().filter(|r| r[4] == o).count();
+    assert_eq!((count(belted), count("unbelted"), count("")), (3, 10, 7));
+    // Scored, the 35 mph event's RTTF is the belted occupant's on its file
+    // (25.87 ms, docs/method.md 8.1), against free flight's 18.64 ms.
+    // (window fails some events: exit 1, the report still printed)
+    let scored = |m: &Path| {
+        let args = ["--algorithm", "window", "--format", "json"];
+        lines(&score_out(m, &args).stdout)
+    };
+    let scores = scored(&field_files[0]);
+    let b35 = scores
+        .iter()
+        .find(|e| e["file"] == "events/barrier_35mph.csv")
+        .unwrap();
+    let file = field.join("events/barrier_35mph.csv");
+    let c = evaluate_clearance(&file, &["--v0", "15.6464m/s", "--occupant", belted]);
+    let rttf = b35["rttf_s"].as_f64().unwrap();
+    assert_eq!(Some(rttf), c["rttf_belted_s"].as_f64());
+    assert!((rttf - 0.02587).abs() < 0.005e-3, "{rttf}");
+    let free = c["rttf_s"].as_f64().unwrap();
+    assert!((free - 0.01864).abs() < 0.005e-3, "{free}");
+    let old_scores = scored(&files[0]);
+    assert_eq!(old_scores[11]["rttf_s"].as_f64(), Some(free));
 }

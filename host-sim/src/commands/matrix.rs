@@ -49,6 +49,8 @@ pub struct MatrixArgs {
     pub rate_hz: f64,
     /// Record length, s.
     pub duration_s: f64,
+    /// The requirement each event is given (its occupant).
+    pub requirement: standard::RequirementSet,
 }
 
 /// `rttf-sim matrix`: a synthetic test matrix of one vehicle.
@@ -92,6 +94,13 @@ pub struct MatrixCli {
     /// Record length of each event.
     #[arg(long, value_name = "DUR", default_value = "300ms")]
     pub duration: Duration,
+    /// Each event's requirement: `field` gives it the occupant the field
+    /// judges that crash by (unbelted to 25 mph at 0 and 30 deg, FMVSS 208;
+    /// belted at 30 and 35 mph and the ODB, NCAP; the belted restraint an
+    /// assumption stated in the file), in an `occupant` column; `unbelted`
+    /// writes no such column (every event the command's --occupant).
+    #[arg(long, value_name = "SET", value_enum, default_value_t = standard::RequirementSet::Field)]
+    pub requirement: standard::RequirementSet,
 }
 
 impl MatrixCli {
@@ -118,6 +127,7 @@ impl MatrixCli {
             low_speed_restitution: self.low_speed_restitution,
             rate_hz: self.rate.si(),
             duration_s: self.duration.si(),
+            requirement: self.requirement,
         })
     }
 }
@@ -236,6 +246,7 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
     }
     vehicle.low_speed_restitution = args.low_speed_restitution;
     let mut events = standard::events(&vehicle, &barriers, samples, period)?;
+    standard::apply_requirement(&mut events, args.requirement);
     for e in events.iter_mut().filter(|e| e.mode == "angle") {
         e.note = format!("{}; model: {angle_model}", e.note);
     }
@@ -246,11 +257,15 @@ pub fn run(args: &MatrixArgs) -> anyhow::Result<ExitCode> {
     }
     let path = standard::write(&args.output, &events, period, &note)?;
     eprintln!(
-        "rttf-sim: wrote {} ({} events, {} samples each at {} Hz; {note})",
+        "rttf-sim: wrote {} ({} events, {} samples each at {} Hz; {note}; requirement {})",
         path.display(),
         events.len(),
         samples,
-        crate::quantity::readable(args.rate_hz)
+        crate::quantity::readable(args.rate_hz),
+        match args.requirement {
+            standard::RequirementSet::Field => "field (an occupant per event)",
+            standard::RequirementSet::Unbelted => "unbelted (the command's --occupant)",
+        }
     );
     Ok(ExitCode::SUCCESS)
 }

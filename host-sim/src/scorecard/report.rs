@@ -159,12 +159,16 @@ pub fn text(scores: &[EventScore], summary: &Summary, title: &str) -> String {
     let own = scores
         .iter()
         .any(|e| e.requirement.from_matrix() || e.requirement.occupant != OccupantSpec::Unbelted);
-    let req_wide = scores
-        .iter()
-        .map(|e| e.requirement.text().len())
-        .max()
-        .unwrap_or(0)
-        .max(11);
+    // Padded only when the worst-case column follows it.
+    let req_wide = if perturbed {
+        scores
+            .iter()
+            .map(|e| e.requirement.text().len())
+            .max()
+            .unwrap_or(0)
+    } else {
+        0
+    };
     if own {
         let _ = writeln!(
             out,

@@ -51,6 +51,28 @@
 //! | hammer blow | no (misuse) | halfsine 100 g over 1 ms at 20 ms, then a 400 Hz ring of 40 g decaying in 5 ms (**assumption**) |
 //! | door slam | no (misuse) | 40 g at 150 Hz decaying in 10 ms (**assumption**) |
 //!
+//! # The requirement of each event (`--requirement field|unbelted`)
+//!
+//! `field` (the default) gives each event the occupant the field judges
+//! that crash by, in the matrix's `occupant` column (sources in
+//! docs/method.md section 8.1):
+//!
+//! | events | occupant | source |
+//! |---|---|---|
+//! | rigid barrier 14 to 25 mph, 30° angled 25 mph | unbelted | FMVSS 208 S5.1.2 / S14 / S15: unbelted rigid barrier 32 to 40 km/h (20 to 25 mph), head-on and at ±30°; 14 and 16 mph, below its range, judged as its lowest (**assumption**); the one angled event stands for +30° and -30° (a longitudinal sensor sees the same pulse) |
+//! | may-fire barriers 10 to 13 mph | unbelted | as the low-speed must-fire events (**assumption**) |
+//! | rigid barrier 30, 35 mph | belted, [`FIELD_BELTED`] | FMVSS 208 S5.1.1 / S14.5: belted rigid barrier up to 56 km/h; US NCAP: 56 km/h (35 mph) full frontal, belted |
+//! | offset deformable barrier 40 mph | belted | IIHS moderate overlap and Euro NCAP ODB: 64 km/h (40 mph), belted |
+//! | centre pole 20 mph | unbelted | no regulation; a development test at the unbelted tests' speed, judged as they are (**assumption**) |
+//! | no-fire barriers, misuse | none (blank) | a no-fire event has no requirement |
+//!
+//! The belted occupant's restraint is an **assumption**: the Camry driver's,
+//! identified on NHTSA 10146 (`rttf-sim occupant v10146.EV5 --until 80ms`:
+//! slack 0 mm at its bound, pretensioned; 7.847 Hz; damping not fitted),
+//! written `belted:slack=0m,frequency=7.85Hz,damping=0`. The matrix file says so in
+//! its header. `unbelted` writes today's matrix, byte for byte: no
+//! `occupant` column, every event judged by the command's `--occupant`.
+//!
 //! The misuse speeds in the matrix are 0 (they are classed by the matrix,
 //! not by speed). Every record is 300 ms at 10 kHz from time zero (3000
 //! samples), SAE J211 signs, written as canonical CSV with its parameters.
@@ -63,6 +85,53 @@ use rttf_core::models::{Model, ModelKind, PulseModel};
 use rttf_core::units::{G0, MPH};
 
 use super::class::Class;
+use crate::occupant_spec::OccupantSpec;
+
+/// The belted occupant of the field requirement, as `--occupant` writes it
+/// (an assumption: the Camry driver's restraint, module docs).
+pub const FIELD_BELTED: &str = "belted:slack=0m,frequency=7.85Hz,damping=0";
+
+/// What the matrix's header says of the field requirement.
+pub const FIELD_NOTE: &str = "requirement: field practice (docs/method.md section 8.1): unbelted rigid barrier to 25 mph at 0 and 30 deg (FMVSS 208 unbelted, 32-40 km/h), belted at 30 and 35 mph full frontal (FMVSS 208 belted to 56 km/h, US NCAP 56 km/h) and the 40 mph ODB (IIHS / Euro NCAP 64 km/h); no-fire and misuse events have none";
+
+/// What the header says of the belted restraint.
+pub const FIELD_BELTED_NOTE: &str = "belted = belted:slack=0m,frequency=7.85Hz,damping=0, an assumption: the Camry driver's restraint identified on NHTSA 10146 (rttf-sim occupant v10146.EV5 --until 80ms: slack 0 mm, 7.847 Hz, damping not fitted)";
+
+/// The requirement a standard matrix gives its events (module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum RequirementSet {
+    /// Each event's occupant as the field judges that crash.
+    #[default]
+    Field,
+    /// No `occupant` column: every event the command's `--occupant`
+    /// (today's matrix).
+    Unbelted,
+}
+
+/// The occupant the field requirement gives `event` (module docs): `None`
+/// for a no-fire event.
+pub fn field_occupant(event: &StandardEvent) -> Option<OccupantSpec> {
+    if event.class == Class::No {
+        return None;
+    }
+    let belted =
+        event.mode == "odb" || (event.mode == "barrier" && event.impact_speed_mps > 25.5 * MPH);
+    Some(if belted {
+        FIELD_BELTED.parse().unwrap_or_default()
+    } else {
+        OccupantSpec::Unbelted
+    })
+}
+
+/// Gives each event its occupant under `set`.
+pub fn apply_requirement(events: &mut [StandardEvent], set: RequirementSet) {
+    for e in events {
+        e.occupant = match set {
+            RequirementSet::Field => field_occupant(e),
+            RequirementSet::Unbelted => None,
+        };
+    }
+}
 
 /// NHTSA 10146, read by `rttf-sim evaluate` (rear-seat crossmember):
 /// impact speed, m/s.
@@ -252,6 +321,9 @@ pub struct StandardEvent {
     pub note: String,
     /// Decelerations (positive slowing), m/s^2, from time zero.
     pub decel_mps2: Vec<f64>,
+    /// The occupant of its requirement (the matrix's `occupant` cell);
+    /// `None`: blank, the command's `--occupant`.
+    pub occupant: Option<OccupantSpec>,
 }
 
 /// Speeds (mph) and classes of the barrier events.
@@ -365,6 +437,7 @@ pub fn events(
             class,
             note,
             decel_mps2: decel,
+            occupant: None,
         });
     }
     // Soft must-fire crashes.
@@ -380,6 +453,7 @@ pub fn events(
             "30 deg angled barrier 25 mph: longitudinal {vx:.3} m/s, the vehicle with wn x 0.75 (assumption)"
         ),
         decel_mps2: sample(n, period_s, |t| angle.decel(t)),
+        occupant: None,
     });
     for (name, mode, mph, len, what) in [
         ("pole_20mph.csv", "pole", 20.0, 0.110, "centre pole 20 mph"),
@@ -403,6 +477,7 @@ pub fn events(
                 len * 1e3
             ),
             decel_mps2: sample(n, period_s, |t| m.sampled_decel(t)),
+            occupant: None,
         });
     }
     // Misuse.
@@ -453,6 +528,7 @@ pub fn events(
             class: Class::No,
             note: note.into(),
             decel_mps2: sample(n, period_s, f),
+            occupant: None,
         });
     }
     Ok(out)
@@ -522,7 +598,15 @@ pub fn write(
     std::fs::create_dir_all(&ev_dir)
         .with_context(|| format!("cannot create {}", ev_dir.display()))?;
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(["file", "mode", "impact_speed_mps", "class", "note"])?;
+    // The occupant column only where an event gives one (the unbelted
+    // matrix is today's, byte for byte).
+    let with_occupant = events.iter().any(|e| e.occupant.is_some());
+    let mut header = vec!["file", "mode", "impact_speed_mps", "class"];
+    if with_occupant {
+        header.push("occupant");
+    }
+    header.push("note");
+    w.write_record(header)?;
     for e in events {
         let samples: Vec<(String, f64)> = e
             .decel_mps2
@@ -543,17 +627,29 @@ pub fn write(
             .filter(|(k, _)| !(*k == "v0_mps" && e.impact_speed_mps == 0.0))
             .collect();
         crate::output::write_csv(&ev_dir.join(&e.name), &params, &samples)?;
-        w.write_record([
+        let mut record = vec![
             format!("events/{}", e.name),
             e.mode.to_string(),
             format!("{}", e.impact_speed_mps),
             e.class.name().to_string(),
-            e.note.clone(),
-        ])?;
+        ];
+        if with_occupant {
+            record.push(e.occupant.map(|o| o.to_string()).unwrap_or_default());
+        }
+        record.push(e.note.clone());
+        w.write_record(record)?;
     }
     let path = dir.join("matrix.csv");
     let body = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
-    let mut text = format!("# rttf-sim matrix: {vehicle_note}\n").into_bytes();
+    let mut text = format!("# rttf-sim matrix: {vehicle_note}\n");
+    if with_occupant {
+        for line in [FIELD_NOTE, FIELD_BELTED_NOTE] {
+            text.push_str("# ");
+            text.push_str(line);
+            text.push('\n');
+        }
+    }
+    let mut text = text.into_bytes();
     text.extend(body);
     std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path)
