@@ -424,8 +424,9 @@ fn scorecard_report_in_a_real_browser() {
     assert_eq!(dom.matches("<svg").count(), 1 + 2 * 20);
     assert_eq!((w, h), (1200, 1500));
     assert!(colours > 200, "{colours} colours: a blank page?");
-    // Head, counts, plot and the matrix; the events, 16 to a page.
-    assert_eq!(pages, 3);
+    // Head, counts, plot and the matrix (its rows two lines high with the
+    // requirement); the events, 16 to a page.
+    assert_eq!(pages, 4);
     assert_fits(&chromium, &page, dir.path());
 }
 

@@ -374,15 +374,12 @@ fn each_event_is_judged_for_its_own_occupant() {
     let out = score_out(&matrix, &["--html", html.to_str().unwrap()]);
     assert!(out.status.success());
     let page = std::fs::read_to_string(&html).unwrap();
-    assert!(page.contains("<th>requirement (* from the matrix)</th>"));
-    for r in [
-        "unbelted",
-        "belted:slack=0m,frequency=5Hz,damping=0*",
-        "unbelted*",
-    ] {
-        let cell = format!("<td class=\"req\">127mm 30ms {r}</td>");
+    assert!(page.contains("<th>event file, <span class=\"req\">requirement</span></th>"));
+    for r in ["unbelted", "belted*", "unbelted*"] {
+        let cell = format!("<br><span class=\"req\">127mm 30ms {r}</span></td>");
         assert!(page.contains(&cell), "{cell}");
     }
+    assert!(page.contains("<code>belted:slack=0m,frequency=5Hz,damping=0</code> (lines 3)."));
     let csv = String::from_utf8(score_out(&matrix, &["--format", "csv"]).stdout).unwrap();
     let mut rows = csv.lines();
     assert!(rows.next().unwrap().ends_with(",occupant,occupant_source"));

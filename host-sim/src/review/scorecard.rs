@@ -13,6 +13,7 @@ use super::format::{Quantity as Q, esc, opt};
 use super::svg::{Chart, Line, Rule, range_of};
 use super::{Page, figure, generator};
 use crate::evaluate::{EvalOptions, Traces, evaluate_with_traces, load};
+use crate::occupant_spec::OccupantSpec;
 use crate::scorecard::calibrate::Calibration;
 use crate::scorecard::report::Summary;
 use crate::scorecard::{Class, EventScore, ScoreOptions};
@@ -49,7 +50,7 @@ fn verdict_class(e: &EventScore) -> &'static str {
     }
 }
 
-const CSS: &str = "<style>td.f, td.cl { white-space: nowrap; } table.matrix .fine { font-size: inherit; } @media print { table.matrix { font-size: 8px; } table.matrix td, table.matrix th { padding: 1px 3px; } table.matrix th { white-space: nowrap; } } tr.v-fail td { background: #fbe3e1; } tr.v-fail td.verdict { color: #b3261e; font-weight: 700; } tr.v-ok td.verdict { color: #2e7d32; font-weight: 700; } tr.v-quiet td.verdict { color: #555; } .events { display: grid; grid-template-columns: repeat(4, 1fr); gap: 4px 10px; } .events figcaption { font-size: 11px; } @media screen and (max-width: 900px) { .events { grid-template-columns: 1fr 1fr; } table.matrix { font-size: 11px; } table.matrix td, table.matrix th { padding: 1px 3px; } td.f, td.cl { white-space: normal; } td.f { overflow-wrap: anywhere; } } @media print { .events { grid-template-columns: repeat(4, 1fr); } .events figure { break-inside: avoid; } }</style>";
+const CSS: &str = "<style>td.f, td.cl { white-space: nowrap; } .req { font-size: 11px; color: #555; } table.matrix .fine { font-size: inherit; } @media print { table.matrix { font-size: 8px; } table.matrix td, table.matrix th { padding: 1px 3px; } table.matrix th { white-space: nowrap; } } tr.v-fail td { background: #fbe3e1; } tr.v-fail td.verdict { color: #b3261e; font-weight: 700; } tr.v-ok td.verdict { color: #2e7d32; font-weight: 700; } tr.v-quiet td.verdict { color: #555; } .events { display: grid; grid-template-columns: repeat(4, 1fr); gap: 4px 10px; } .events figcaption { font-size: 11px; } @media screen and (max-width: 900px) { .events { grid-template-columns: 1fr 1fr; } table.matrix, table.matrix .req { font-size: 10px; } table.matrix td, table.matrix th { padding: 1px 3px; } td.f, td.cl { white-space: normal; } td.f, th .req { overflow-wrap: anywhere; } } @media print { .events { grid-template-columns: repeat(4, 1fr); } .events figure { break-inside: avoid; } }</style>";
 
 fn summary_table(s: &Summary) -> String {
     let mut h = String::from("<table><tr><th>count</th><th class=\"n\">events</th></tr>");
@@ -119,7 +120,7 @@ fn misuse_cell(e: &EventScore) -> String {
 
 fn matrix_table(scores: &[EventScore]) -> String {
     let mut h = String::from(
-        "<div class=\"wide\"><table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file</th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th><th class=\"n\">misuse margin (x)</th><th>requirement (* from the matrix)</th></tr>",
+        "<div class=\"wide\"><table class=\"matrix\"><tr><th class=\"n\">line</th><th>event file, <span class=\"req\">requirement</span></th><th>mode</th><th class=\"n\">impact speed (m/s)</th><th>class</th><th class=\"n\">dv (m/s)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">fire (ms)</th><th class=\"n\">margin (ms)</th><th>verdict</th><th class=\"n\">nominal fire (ms)</th><th>worst case</th><th class=\"n\">runs</th><th class=\"n\">misuse margin (x)</th></tr>",
     );
     for e in scores {
         let name = Path::new(&e.file)
@@ -127,10 +128,11 @@ fn matrix_table(scores: &[EventScore]) -> String {
             .map_or_else(|| e.file.clone(), |n| n.to_string_lossy().into_owned());
         let _ = write!(
             h,
-            "<tr class=\"{}\"><td class=\"n\">{}</td><td class=\"f\">{}</td><td>{}</td>{}<td class=\"cl\">{} <span class=\"fine\">({})</span></td>{}{}{}{}{}<td class=\"verdict\">{}</td>{}<td class=\"w\">{}</td><td class=\"n\">{}</td>{}<td class=\"req\">{}</td></tr>",
+            "<tr class=\"{}\"><td class=\"n\">{}</td><td class=\"f\">{}<br>{}</td><td>{}</td>{}<td class=\"cl\">{} <span class=\"fine\">({})</span></td>{}{}{}{}{}<td class=\"verdict\">{}</td>{}<td class=\"w\">{}</td><td class=\"n\">{}</td>{}</tr>",
             verdict_class(e),
             Q::Count.text(e.line as f64),
             esc(&name),
+            requirement_cell(e),
             esc(&e.mode),
             td(Q::Speed, Some(e.impact_speed_mps)),
             e.class.name(),
@@ -144,11 +146,61 @@ fn matrix_table(scores: &[EventScore]) -> String {
             td(Q::Time, e.nominal_fire_s),
             esc(e.worst_case.as_deref().unwrap_or("–")),
             Q::Count.text(e.runs as f64),
-            misuse_cell(e),
-            esc(&e.requirement.text())
+            misuse_cell(e)
         );
     }
     h.push_str("</table></div>");
+    h.push_str(&requirement_legend(scores));
+    h
+}
+
+/// An event's requirement, under its file name: clearance and inflation
+/// time, then the occupant's kind (its parameters in
+/// [`requirement_legend`]); `*` from the matrix.
+fn requirement_cell(e: &EventScore) -> String {
+    let r = &e.requirement;
+    format!(
+        "<span class=\"req\">{}</span>",
+        esc(&r.text_with(&occupant_kind(&r.occupant)))
+    )
+}
+
+/// `unbelted`, `belted`, `dummy:SEAT`.
+fn occupant_kind(o: &OccupantSpec) -> String {
+    match o {
+        OccupantSpec::Unbelted => "unbelted".into(),
+        OccupantSpec::Belted(_) => "belted".into(),
+        OccupantSpec::Dummy { seat, .. } => format!("dummy:{}", seat.name()),
+    }
+}
+
+/// Under the matrix: what the requirement column says, and each occupant
+/// other than free flight in full with the matrix lines it applies to.
+fn requirement_legend(scores: &[EventScore]) -> String {
+    let mut specs: Vec<(String, Vec<String>)> = Vec::new();
+    for e in scores {
+        if e.requirement.occupant == OccupantSpec::Unbelted {
+            continue;
+        }
+        let spec = e.requirement.occupant.to_string();
+        let line = e.line.to_string();
+        match specs.iter_mut().find(|(s, _)| *s == spec) {
+            Some((_, lines)) => lines.push(line),
+            None => specs.push((spec, vec![line])),
+        }
+    }
+    let mut h = String::from(
+        "<p class=\"fine\">Requirement: clearance, inflation time, occupant; * from the matrix's <code>clearance_m</code> / <code>inflation_s</code> / <code>occupant</code>, the others from the command's options.",
+    );
+    for (spec, lines) in specs {
+        let _ = write!(
+            h,
+            " <code>{}</code> (lines {}).",
+            esc(&spec),
+            lines.join(", ")
+        );
+    }
+    h.push_str("</p>");
     h
 }
 
@@ -292,7 +344,7 @@ fn event_panels(n: usize, e: &EventScore, tr: &Traces, clearance_m: f64) -> Stri
     let name = Path::new(&e.file)
         .file_name()
         .map_or_else(|| e.file.clone(), |n| n.to_string_lossy().into_owned());
-    let belted = if e.requirement.occupant == crate::occupant_spec::OccupantSpec::Unbelted {
+    let belted = if e.requirement.occupant == OccupantSpec::Unbelted {
         ""
     } else {
         " (travel drawn: free flight; the RTTF is the belted occupant's)"

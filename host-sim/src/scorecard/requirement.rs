@@ -82,14 +82,19 @@ impl Applied {
 
     /// `127mm 30ms unbelted`, a value from the matrix marked `*`.
     pub fn text(&self) -> String {
+        self.text_with(&self.occupant)
+    }
+
+    /// [`Applied::text`] with the occupant written as `occupant` (a
+    /// shorter name where the full spec is given elsewhere).
+    pub fn text_with(&self, occupant: &dyn std::fmt::Display) -> String {
         let mark = |s: Source| if s == Source::Matrix { "*" } else { "" };
         format!(
-            "{}mm{} {}ms{} {}{}",
+            "{}mm{} {}ms{} {occupant}{}",
             crate::quantity::readable(self.clearance_m * 1e3),
             mark(self.clearance_source),
             crate::quantity::readable(self.inflation_s * 1e3),
             mark(self.inflation_source),
-            self.occupant,
             mark(self.occupant_source)
         )
     }
