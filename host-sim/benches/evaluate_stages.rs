@@ -172,6 +172,7 @@ fn on_cpu_clock<R>(b: &mut Bencher<'_>, mut f: impl FnMut() -> R) {
         for _ in 0..iters {
             black_box(f());
         }
+        // The thread's CPU clock is monotonic.
         thread_cpu_time().saturating_sub(start)
     });
 }
