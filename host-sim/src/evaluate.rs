@@ -416,6 +416,10 @@ pub struct Traces {
     pub delta_v_mps: Vec<f64>,
     /// Occupant travel (sled displacement), m.
     pub travel_m: Vec<f64>,
+    /// The belted occupant's travel relative to the vehicle, m, as the
+    /// core's restrained occupant integrates it in the same pass; empty
+    /// without `--occupant` (free flight).
+    pub belted_travel_m: Vec<f64>,
     /// Vehicle displacement (crush), m.
     pub crush_m: Vec<f64>,
     /// The samples as evaluated, filtered at CFC 60 (SAE J211 practice for
@@ -609,7 +613,7 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
 
 /// A parameter held as `f32` by the core, as the `f64` of its shortest
 /// decimal (`7.8`, not `7.800000190734863`): the value as it was given.
-fn as_written(x: f32) -> f64 {
+pub(crate) fn as_written(x: f32) -> f64 {
     x.to_string().parse().unwrap_or(f64::from(x))
 }
 
@@ -654,6 +658,9 @@ pub fn evaluate_with_traces(
             tr.decel_mps2.push(f64::from(k.decel));
             tr.delta_v_mps.push(f64::from(k.delta_v));
             tr.travel_m.push(f64::from(k.travel));
+            if let Some(o) = ev.occupant() {
+                tr.belted_travel_m.push(f64::from(o.travel()));
+            }
             tr.crush_m
                 .push(ev.vehicle_displacement().map_or(f64::NAN, f64::from));
         }

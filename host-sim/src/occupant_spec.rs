@@ -142,8 +142,22 @@ impl OccupantSpec {
             OccupantSpec::Unbelted => Ok(None),
             OccupantSpec::Belted(r) => Ok(Some(r)),
             OccupantSpec::Dummy { seat, segment } => {
-                identify_dummy_restraint(file, seat, segment).map(Some)
+                identify_dummy(file, seat, segment).map(|id| Some(id.restraint))
             }
+        }
+    }
+
+    /// For `dummy:`, the identification on the test at `file` that
+    /// [`OccupantSpec::resolve`] takes the restraint from (its channels,
+    /// fit window and residual: where the parameters came from); `None`
+    /// for the other occupants.
+    pub fn identification(
+        &self,
+        file: &Path,
+    ) -> Option<Result<crate::occupant::Identified, String>> {
+        match *self {
+            OccupantSpec::Dummy { seat, segment } => Some(identify_dummy(file, seat, segment)),
+            _ => None,
         }
     }
 
@@ -158,22 +172,21 @@ impl OccupantSpec {
     }
 }
 
-/// The restraint identified from the dummy of `seat` in the test at
-/// `file`, at `segment`: the one place `dummy:` is resolved, by
+/// The identification of the dummy of `seat` in the test at `file`, at
+/// `segment`: the one place `dummy:` is resolved, by
 /// [`crate::occupant::identify`] with its default window (the fit `rttf-sim
 /// occupant FILE --seat SEAT --segment SEGMENT` prints).
-fn identify_dummy_restraint(
+fn identify_dummy(
     file: &Path,
     seat: Seat,
     segment: Segment,
-) -> Result<Restraint, String> {
+) -> Result<crate::occupant::Identified, String> {
     let options = crate::occupant::IdentifyOptions {
         seat,
         segment,
         ..Default::default()
     };
     crate::occupant::identify(file, &options)
-        .map(|id| id.restraint)
         .map_err(|e| format!("occupant dummy:{}:{}: {e}", seat.name(), segment.name()))
 }
 

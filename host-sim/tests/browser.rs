@@ -20,7 +20,7 @@ use serde_json::Value;
 
 mod common;
 use common::sim;
-use common::{chromium, recorded, repo, run_chromium};
+use common::{chromium, has_number, recorded, repo, run_chromium};
 
 /// Every number of `v` with the key it stands under (a quality flag's
 /// `value` and `threshold` under its `unit`), as the page writes it.
@@ -59,18 +59,6 @@ fn numbers(v: &Value, key: &str, unit: Option<&str>, out: &mut Vec<(String, Stri
         }
         _ => {}
     }
-}
-
-/// Whether `text` occurs in `dom` as a whole number (not inside a longer
-/// one).
-fn has_number(dom: &str, text: &str) -> bool {
-    let part = |c: char| c.is_ascii_digit() || c == '.';
-    dom.match_indices(text).any(|(i, _)| {
-        let before = dom[..i].chars().next_back();
-        let after = dom[i + text.len()..].chars().next();
-        !before.is_some_and(|c| part(c) || (c == '-' && !text.starts_with('-')))
-            && !after.is_some_and(part)
-    })
 }
 
 /// Nothing in the page refers outside it: no URL, no script, no linked
@@ -322,14 +310,7 @@ fn test_report_in_a_real_browser() {
     }
     let bad = dir.path().join("bad.csv");
     std::fs::write(&bad, "time_s,accel_g\n0,-1\n0.0001,-2\n0.0002,abc\n").unwrap();
-    let options = [
-        "--clearance",
-        "127mm",
-        "--clearance",
-        "200mm",
-        "--fire-at",
-        "12ms",
-    ];
+    let options = common::TWO_CLEARANCES_FIRE_AT;
     let page = dir.path().join("report.html");
     let run = sim()
         .arg("report")

@@ -21,8 +21,11 @@ pub enum Quantity {
     AccelG,
     /// A ratio, 3 decimals.
     Ratio,
-    /// A rate, Hz with no decimals.
+    /// A rate (a sample rate), Hz with no decimals.
     Rate,
+    /// A natural frequency (a restraint's, a structure's), Hz with 3
+    /// decimals.
+    Frequency,
     /// A count or a step number.
     Count,
 }
@@ -36,7 +39,7 @@ impl Quantity {
             Quantity::Speed => "m/s",
             Quantity::Accel | Quantity::AccelG => "g",
             Quantity::Ratio | Quantity::Count => "",
-            Quantity::Rate => "Hz",
+            Quantity::Rate | Quantity::Frequency => "Hz",
         }
     }
 
@@ -46,7 +49,7 @@ impl Quantity {
         let s = match self {
             Quantity::Time => format!("{:.2}", v * 1e3),
             Quantity::Length => format!("{:.1}", v * 1e3),
-            Quantity::Speed | Quantity::Ratio => format!("{v:.3}"),
+            Quantity::Speed | Quantity::Ratio | Quantity::Frequency => format!("{v:.3}"),
             Quantity::Accel => format!("{:.2}", v / rttf_core::units::G0),
             Quantity::AccelG => format!("{v:.2}"),
             Quantity::Rate | Quantity::Count => format!("{v:.0}"),
@@ -58,10 +61,14 @@ impl Quantity {
     }
 
     /// The kind of an evaluation's JSON key, by its unit suffix (`_s`, `_m`,
-    /// `_mps`, `_mps2`, `_hz`, `_g`) or its name; keys of counts and steps
-    /// are [`Quantity::Count`].
+    /// `_mps`, `_mps2`, `_hz`, `_g`) or its name (`frequency_hz` a
+    /// natural frequency; `damping`, `restitution`, `*ratio`,
+    /// `*efficiency` ratios); keys of counts and steps are
+    /// [`Quantity::Count`].
     pub fn of_key(key: &str) -> Quantity {
-        if key.ends_with("_mps2") {
+        if key == "frequency_hz" {
+            Quantity::Frequency
+        } else if key.ends_with("_mps2") {
             Quantity::Accel
         } else if key.ends_with("_mps") {
             Quantity::Speed
@@ -73,7 +80,11 @@ impl Quantity {
             Quantity::Length
         } else if key.ends_with("_g") {
             Quantity::AccelG
-        } else if key.ends_with("ratio") || key == "restitution" {
+        } else if key.ends_with("ratio")
+            || key.ends_with("efficiency")
+            || key == "restitution"
+            || key == "damping"
+        {
             Quantity::Ratio
         } else {
             Quantity::Count
@@ -129,6 +140,12 @@ mod tests {
         assert_eq!(Quantity::of_key("olc_g").text(16.04), "16.04");
         assert_eq!(Quantity::of_key("sample_rate_hz").text(10_000.0), "10000");
         assert_eq!(Quantity::of_key("restitution").text(0.1581), "0.158");
+        assert_eq!(Quantity::of_key("frequency_hz").text(7.379976), "7.380");
+        assert_eq!(Quantity::of_key("damping").text(0.25), "0.250");
+        assert_eq!(
+            Quantity::of_key("ridedown_efficiency").text(0.55351),
+            "0.554"
+        );
         assert_eq!(Quantity::of_key("samples").text(1776.0), "1776");
         assert_eq!(Quantity::Time.text(-1e-9), "0.00");
         assert_eq!(Quantity::Time.text(-0.05), "-50.00");

@@ -59,8 +59,12 @@ pub struct Chart {
     pub vertical: Vec<Rule>,
     /// Horizontal markers (y values).
     pub horizontal: Vec<Rule>,
-    /// Points `(x, y, label, class)`.
+    /// Points `(x, y, label, class)`, labelled below them.
     pub points: Vec<(f64, f64, String, &'static str)>,
+    /// Points labelled above them, with short labels (a second set at the
+    /// same heights as [`Chart::points`], whose labels would meet those
+    /// below).
+    pub points_above: Vec<(f64, f64, String, &'static str)>,
     /// A note written in the plot's top left corner (e.g. what is clipped).
     pub note: Option<String>,
 }
@@ -77,6 +81,7 @@ impl Default for Chart {
             vertical: Vec::new(),
             horizontal: Vec::new(),
             points: Vec::new(),
+            points_above: Vec::new(),
             note: None,
         }
     }
@@ -234,7 +239,7 @@ impl Chart {
                 w - RIGHT
             );
         }
-        for (x, y, _, class) in &self.points {
+        for (x, y, _, class) in self.points.iter().chain(&self.points_above) {
             let _ = write!(
                 s,
                 r#"<circle class="{class}" cx="{:.1}" cy="{:.1}" r="3.5"/>"#,
@@ -275,14 +280,18 @@ impl Chart {
                 esc(&r.label)
             );
         }
-        for (x, y, label, class) in &self.points {
+        // Below a point: right of it, or left of it in the right part of
+        // the plot, so that the label stays inside the chart; above it
+        // (short labels): right of it to 0.8 of the plot's width, so that
+        // the two sets' labels of one height part ways.
+        let below = self.points.iter().map(|p| (p, 12.0, 0.6));
+        let above = self.points_above.iter().map(|p| (p, -6.0, 0.8));
+        for ((x, y, label, class), dy, right) in below.chain(above) {
             if label.is_empty() {
                 continue;
             }
-            // Right of the point, or left of it in the right part of the
-            // plot, so that the label stays inside the chart.
             let px = self.px(*x);
-            let (anchor, dx) = if px > LEFT + 0.6 * pw {
+            let (anchor, dx) = if px > LEFT + right * pw {
                 ("end", -6.0)
             } else {
                 ("start", 6.0)
@@ -291,7 +300,7 @@ impl Chart {
                 s,
                 r#"<text class="mlabel {class}" x="{:.1}" y="{:.1}" text-anchor="{anchor}">{}</text>"#,
                 px + dx,
-                self.py(*y) + 12.0,
+                self.py(*y) + dy,
                 esc(label)
             );
         }

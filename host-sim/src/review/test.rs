@@ -25,10 +25,11 @@ use std::path::Path;
 
 use crate::RecordedPulse;
 use crate::evaluate::{
-    EvalOptions, Evaluation, Traces, V0Source, compare_redundant, evaluate_file,
-    evaluate_with_traces,
+    EvalOptions, Evaluation, OccupantReport, Traces, V0Source, as_written, compare_redundant,
+    evaluate_file, evaluate_with_traces,
 };
 use crate::input::{Format, InputError, ReadOptions};
+use crate::occupant_spec::OccupantSpec;
 use crate::quality::{Code, Severity};
 
 /// One file's outcome, as the report shows it.
@@ -127,6 +128,11 @@ fn cell(q: Q, v: f64) -> String {
     format!("<td class=\"n\">{}</td>", q.text(v))
 }
 
+/// A step number's cell (`–` when there is none).
+fn cell_step(n: Option<u32>) -> String {
+    cell_opt(Q::Count, n.map(f64::from))
+}
+
 fn cell_opt(q: Q, v: Option<f64>) -> String {
     format!("<td class=\"n\">{}</td>", opt(q, v))
 }
@@ -190,7 +196,76 @@ fn badges(e: &Evaluation) -> String {
     s
 }
 
-fn provenance(e: &Evaluation, format: Option<Format>) -> String {
+/// A restraint's parameters in words: `slack 5.0 mm, frequency 8.000 Hz,
+/// damping ratio 0.000` (slack `None`: infinite).
+fn restraint_words(slack_m: Option<f64>, frequency_hz: f64, damping: f64) -> String {
+    format!(
+        "slack {}, frequency {} Hz, damping ratio {}",
+        slack_m.map_or_else(
+            || "infinite".to_string(),
+            |s| format!("{} mm", Q::Length.text(s))
+        ),
+        Q::Frequency.text(frequency_hz),
+        Q::Ratio.text(damping)
+    )
+}
+
+/// How the plot and the tables name the belted occupant: `belted occupant`,
+/// or `belted occupant (dummy:driver:chest)` for an identified one.
+fn belted_name(o: &OccupantReport) -> String {
+    if o.model == "belted" {
+        "belted occupant".to_string()
+    } else {
+        format!("belted occupant ({})", o.model)
+    }
+}
+
+/// The occupant's provenance rows: its model and parameters, and for
+/// `dummy:` where they came from (the identification on this test, as
+/// `rttf-sim occupant` prints it).
+fn occupant_provenance(s: &mut String, e: &Evaluation, o: &OccupantReport, spec: &OccupantSpec) {
+    kv(
+        s,
+        "occupant",
+        &format!(
+            "--occupant {}: {}; the RTTF the core computes is this belted occupant's, free flight is shown beside it",
+            esc(&o.model),
+            restraint_words(o.slack_m, o.frequency_hz, o.damping)
+        ),
+    );
+    let Some(id) = spec.identification(Path::new(&e.file)) else {
+        return;
+    };
+    let text = match id {
+        Ok(id) => {
+            let r = &id.report;
+            format!(
+                "identified from the {} dummy's {} channel {} against the vehicle pulse {}: fitted from 0 to {} ms, RMS {} mm{}, standard errors: slack {} mm, frequency {} Hz ({})",
+                r.seat,
+                r.segment,
+                esc(&r.channel),
+                esc(&r.vehicle_channel),
+                Q::Time.text(r.until_s),
+                Q::Length.text(r.rms_m),
+                if r.slack_at_bound {
+                    ", the slack at its bound 0"
+                } else {
+                    ""
+                },
+                opt(Q::Length, r.slack_se_m),
+                opt(Q::Frequency, r.frequency_se_hz),
+                esc(&format!(
+                    "rttf-sim occupant {} --seat {} --segment {}",
+                    e.file, r.seat, r.segment
+                ))
+            )
+        }
+        Err(err) => format!("cannot be shown again: {}", esc(&err)),
+    };
+    kv(s, "occupant's parameters", &text);
+}
+
+fn provenance(e: &Evaluation, format: Option<Format>, occupant: &OccupantSpec) -> String {
     let mut s = String::from("<table class=\"kv\">");
     kv(&mut s, "file", &esc(&e.file));
     kv(&mut s, "format", format.map_or("–", format_name));
@@ -312,6 +387,9 @@ fn provenance(e: &Evaluation, format: Option<Format>) -> String {
             if e.degraded { ": DEGRADED" } else { "" }
         ),
     );
+    if let Some(o) = &e.occupant {
+        occupant_provenance(&mut s, e, o, occupant);
+    }
     s.push_str("</table>");
     s
 }
@@ -468,6 +546,40 @@ fn summary(e: &Evaluation) -> String {
             false,
         );
     }
+    if let Some(o) = &e.occupant {
+        row(
+            &mut s,
+            "belted occupant: slack taken up at",
+            Q::Time,
+            o.t_contact_s,
+            if o.t_contact_s.is_none() {
+                "never in the record"
+            } else {
+                ""
+            },
+            false,
+        );
+        row(
+            &mut s,
+            "belted occupant: peak deceleration (model chest)",
+            Q::Accel,
+            Some(o.peak_decel_mps2),
+            &at(o.t_peak_s),
+            false,
+        );
+        row(
+            &mut s,
+            "belted occupant: ridedown efficiency",
+            Q::Ratio,
+            o.ridedown_efficiency,
+            if struck {
+                void
+            } else {
+                "the restraint's work over v0²/2"
+            },
+            struck,
+        );
+    }
     s.push_str("</table>");
     s
 }
@@ -503,12 +615,6 @@ fn rttf_tables(e: &Evaluation) -> String {
     let mut s = String::from(
         "<div class=\"rttf\"><div><h4>The record: RTTF and the reference predictor</h4><table><tr><th class=\"n\">clearance (mm)</th><th class=\"n\">t_clearance (ms)</th><th class=\"n\">RTTF (ms)</th><th class=\"n\">RTTF known at (step)</th><th class=\"n\">reference fire flag (step)</th><th class=\"n\">reference fire flag (ms)</th><th class=\"n\">margin to <span class=\"nw\">--fire-at</span> (ms)</th></tr>",
     );
-    let step = |n: Option<u32>| {
-        format!(
-            "<td class=\"n\">{}</td>",
-            n.map_or_else(|| "–".to_string(), |n| Q::Count.text(f64::from(n)))
-        )
-    };
     for c in &e.clearances {
         let _ = write!(
             s,
@@ -516,8 +622,8 @@ fn rttf_tables(e: &Evaluation) -> String {
             cell(Q::Length, c.clearance_m),
             cell_opt(Q::Time, c.t_clearance_s),
             cell_opt(Q::Time, c.rttf_s),
-            step(c.rttf_known_step),
-            step(c.fire_required_step),
+            cell_step(c.rttf_known_step),
+            cell_step(c.fire_required_step),
             cell_opt(Q::Time, c.fire_required_s),
             cell_opt(Q::Time, c.margin_s)
         );
@@ -552,8 +658,39 @@ fn rttf_tables(e: &Evaluation) -> String {
             cell_opt(Q::Time, b.difference_s)
         );
     }
-    s.push_str("</table></div></div>");
+    s.push_str("</table></div>");
+    if let Some(o) = &e.occupant {
+        belted_table(&mut s, e, o);
+    }
+    s.push_str("</div>");
     s
+}
+
+/// The belted occupant's crossings beside free flight's, per clearance.
+fn belted_table(s: &mut String, e: &Evaluation, o: &OccupantReport) {
+    let _ = write!(
+        s,
+        "<div><h4>The {} beside free flight</h4><table><tr><th class=\"n\" rowspan=\"2\">clearance (mm)</th><th colspan=\"2\">t_clearance (ms)</th><th colspan=\"2\">RTTF (ms)</th><th class=\"n\" rowspan=\"2\">belted RTTF known at (step)</th><th class=\"n\" rowspan=\"2\">belted margin to <span class=\"nw\">--fire-at</span> (ms)</th><th colspan=\"2\">contact velocity (m/s)</th></tr><tr><th class=\"n\">free flight</th><th class=\"n\">belted</th><th class=\"n\">free flight</th><th class=\"n\">belted (the core's)</th><th class=\"n\">free flight V*</th><th class=\"n\">belted</th></tr>",
+        esc(&belted_name(o))
+    );
+    for c in &e.clearances {
+        let Some(b) = &c.belted else { continue };
+        let cells = [
+            cell(Q::Length, c.clearance_m),
+            cell_opt(Q::Time, c.t_clearance_s),
+            cell_opt(Q::Time, b.t_belted_s),
+            cell_opt(Q::Time, c.rttf_s),
+            cell_opt(Q::Time, b.rttf_belted_s),
+            cell_step(b.rttf_belted_known_step),
+            cell_opt(Q::Time, b.margin_belted_s),
+            cell_opt(Q::Speed, c.v_contact_mps),
+            cell_opt(Q::Speed, b.contact_velocity_mps),
+        ];
+        s.push_str("<tr>");
+        s.extend(cells);
+        s.push_str("</tr>");
+    }
+    s.push_str("</table></div>");
 }
 
 /// Time samples and a trace as chart points, times in ms.
@@ -573,6 +710,38 @@ fn view_end(e: &Evaluation) -> f64 {
         }
     }
     end.min(e.t_last_s).max(1e-3)
+}
+
+/// A travel plot's point.
+type Point = (f64, f64, String, &'static str);
+
+/// One occupant's marks at a clearance `at` (m) on the travel plot: its
+/// crossing at `t` (s, a dot) and its RTTF (s, a line), their labels after
+/// `prefix` (dot's, line's).
+fn marks(
+    points: &mut Vec<Point>,
+    vertical: &mut Vec<Rule>,
+    at: f64,
+    t: Option<f64>,
+    rttf: Option<f64>,
+    prefix: (&str, &str),
+    class: &'static str,
+) {
+    if let Some(t) = t {
+        points.push((
+            t * 1e3,
+            at * 1e3,
+            format!("{}{} ms", prefix.0, Q::Time.text(t)),
+            class,
+        ));
+    }
+    if let Some(r) = rttf {
+        vertical.push(Rule {
+            at: r * 1e3,
+            label: format!("{}RTTF {} ms", prefix.1, Q::Time.text(r)),
+            class,
+        });
+    }
 }
 
 fn plots(e: &Evaluation, tr: &Traces, n: usize) -> String {
@@ -692,14 +861,26 @@ fn plots(e: &Evaluation, tr: &Traces, n: usize) -> String {
     let t_end = e
         .clearances
         .iter()
-        .filter_map(|c| c.t_clearance_s)
+        .flat_map(|c| [c.t_clearance_s, c.belted.and_then(|b| b.t_belted_s)])
+        .flatten()
         .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t))))
         .map_or(end_ms, |t| (1.3 * t * 1e3).min(e.t_last_s * 1e3));
     let mut lines = vec![Line {
-        label: "occupant travel (record)".into(),
+        label: if e.occupant.is_some() {
+            "free flight (record)".into()
+        } else {
+            "occupant travel (record)".into()
+        },
         class: "s0",
         points: pts(&tr.t_s, &tr.travel_m, 1e3),
     }];
+    if let Some(o) = &e.occupant {
+        lines.push(Line {
+            label: belted_name(o),
+            class: "s2",
+            points: pts(&tr.t_s, &tr.belted_travel_m, 1e3),
+        });
+    }
     if let (Some(c), false) = (e.dynamic_crush_m, struck) {
         let model_line = |m: &dyn PulseModel, label: &str, class: &'static str| Line {
             label: label.into(),
@@ -721,6 +902,7 @@ fn plots(e: &Evaluation, tr: &Traces, n: usize) -> String {
     let mut vertical = Vec::new();
     let mut horizontal = Vec::new();
     let mut points = Vec::new();
+    let mut points_above = Vec::new();
     for (i, c) in e.clearances.iter().enumerate().take(4) {
         let class = CLEARANCE_CLASS[i];
         horizontal.push(Rule {
@@ -728,20 +910,27 @@ fn plots(e: &Evaluation, tr: &Traces, n: usize) -> String {
             label: format!("clearance {} mm", Q::Length.text(c.clearance_m)),
             class,
         });
-        if let Some(t) = c.t_clearance_s {
-            points.push((
-                t * 1e3,
-                c.clearance_m * 1e3,
-                format!("t_clearance {} ms", Q::Time.text(t)),
+        let at = c.clearance_m;
+        marks(
+            &mut points,
+            &mut vertical,
+            at,
+            c.t_clearance_s,
+            c.rttf_s,
+            ("t_clearance ", ""),
+            class,
+        );
+        if let Some(b) = c.belted {
+            let (t, r) = (b.t_belted_s, b.rttf_belted_s);
+            marks(
+                &mut points_above,
+                &mut vertical,
+                at,
+                t,
+                r,
+                ("belted ", "belted "),
                 class,
-            ));
-        }
-        if let Some(r) = c.rttf_s {
-            vertical.push(Rule {
-                at: r * 1e3,
-                label: format!("RTTF {} ms", Q::Time.text(r)),
-                class,
-            });
+            );
         }
     }
     let chart = Chart {
@@ -753,13 +942,17 @@ fn plots(e: &Evaluation, tr: &Traces, n: usize) -> String {
         vertical,
         horizontal,
         points,
+        points_above,
         ..Chart::default()
     };
-    s.push_str(&figure(
-        "Unbelted occupant's travel relative to the vehicle, to the clearances: t_clearance (dot) and RTTF = t_clearance - inflation (line)",
-        &chart,
-        &format!("p{n}c"),
-    ));
+    let caption = match &e.occupant {
+        None => "Unbelted occupant's travel relative to the vehicle, to the clearances: t_clearance (dot) and RTTF = t_clearance - inflation (line)".to_string(),
+        Some(o) => format!(
+            "Occupant travel relative to the vehicle, free flight and the {}, to the clearances: t_clearance (dot) and RTTF = t_clearance - inflation (line)",
+            belted_name(o)
+        ),
+    };
+    s.push_str(&figure(&caption, &chart, &format!("p{n}c")));
 
     // 4. Vehicle displacement.
     let (lo, hi) = range_of(
@@ -887,8 +1080,16 @@ fn heading(n: usize, e: &Evaluation) -> String {
     format!("{n}. {} — channel {}", e.file, e.channel)
 }
 
-/// One test's section (`n` from 1).
-pub fn section(n: usize, e: &Evaluation, tr: &Traces, format: Option<Format>) -> String {
+/// One test's section (`n` from 1); `occupant` is the `--occupant` it was
+/// evaluated with (a `dummy:` one's provenance names where its parameters
+/// came from).
+pub fn section(
+    n: usize,
+    e: &Evaluation,
+    tr: &Traces,
+    format: Option<Format>,
+    occupant: &OccupantSpec,
+) -> String {
     let mut s = String::new();
     let _ = write!(
         s,
@@ -896,7 +1097,7 @@ pub fn section(n: usize, e: &Evaluation, tr: &Traces, format: Option<Format>) ->
         anchor(n),
         esc(&heading(n, e)),
         badges(e),
-        provenance(e, format),
+        provenance(e, format, occupant),
         summary(e),
         flags(e),
         rttf_tables(e)
@@ -988,8 +1189,30 @@ pub fn page(outcomes: &[Outcome], options: &EvalOptions, command: &str) -> Strin
         outcomes.len(),
         outcomes.len() - failed
     ));
+    let criterion = match &options.occupant {
+        OccupantSpec::Unbelted => "The classic criterion: RTTF = t(clearance) - inflation time, the unbelted occupant's free-flight travel relative to the vehicle.".to_string(),
+        spec => {
+            let which = match spec {
+                OccupantSpec::Belted(r) => format!(
+                    "belted: {}",
+                    restraint_words(
+                        Some(as_written(r.slack_m())).filter(|s| s.is_finite()),
+                        as_written(r.frequency_hz()),
+                        as_written(r.damping())
+                    )
+                ),
+                _ => format!(
+                    "{}: the restraint identified from each test's own dummy, its parameters in the test's provenance",
+                    spec.model_name().unwrap_or_default()
+                ),
+            };
+            format!(
+                "The criterion: RTTF = t(clearance) - inflation time, the belted occupant's travel relative to the vehicle (--occupant {which}), the requirement the core computes; the unbelted occupant's free flight is shown beside it."
+            )
+        }
+    };
     page.meta(format!(
-        "Clearances {} mm, inflation time {} ms, filter {}. The classic criterion: RTTF = t(clearance) - inflation time, the unbelted occupant's free-flight travel relative to the vehicle.",
+        "Clearances {} mm, inflation time {} ms, filter {}. {criterion}",
         options
             .clearances_m
             .iter()
@@ -1008,7 +1231,7 @@ pub fn page(outcomes: &[Outcome], options: &EvalOptions, command: &str) -> Strin
                 evaluation,
                 traces,
                 format,
-            } => section(i + 1, evaluation, traces, *format),
+            } => section(i + 1, evaluation, traces, *format, &options.occupant),
             Outcome::Failed { file, error } => failed_section(i + 1, file, error),
         });
     }

@@ -61,7 +61,7 @@ pub fn page(report: &V2vReport, pulses: &[V2vPulse; 2], inflation_s: f64, comman
             i + 1,
             Q::Count.text(x.mass_kg),
             Q::Ratio.text(x.damping_ratio),
-            Q::Ratio.text(x.frequency_hz),
+            Q::Frequency.text(x.frequency_hz),
             opt(Q::Ratio, x.barrier_restitution),
             Q::Speed.text(x.delta_v_mps),
             Q::Accel.text(x.peak_decel_mps2),

@@ -47,6 +47,29 @@ pub const V2V_TWO_FRONTS: [&str; 15] = [
     "12Hz",
 ];
 
+/// Whether `text` occurs in `dom` as a whole number (not inside a longer
+/// one).
+pub fn has_number(dom: &str, text: &str) -> bool {
+    let part = |c: char| c.is_ascii_digit() || c == '.';
+    dom.match_indices(text).any(|(i, _)| {
+        let before = dom[..i].chars().next_back();
+        let after = dom[i + text.len()..].chars().next();
+        !before.is_some_and(|c| part(c) || (c == '-' && !text.starts_with('-')))
+            && !after.is_some_and(part)
+    })
+}
+
+/// Two clearances (127 mm, 200 mm) and a fire command at 12 ms: the
+/// report tests' options.
+pub const TWO_CLEARANCES_FIRE_AT: [&str; 6] = [
+    "--clearance",
+    "127mm",
+    "--clearance",
+    "200mm",
+    "--fire-at",
+    "12ms",
+];
+
 /// The repository root.
 pub fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
