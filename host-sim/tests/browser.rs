@@ -360,6 +360,44 @@ fn test_report_in_a_real_browser() {
     assert_fits(&chromium, &page, dir.path());
 }
 
+/// The report with a belted occupant (a shipped example, and the Camry's
+/// driver dummy where the shared data is present): it fits on screen and
+/// on paper, three pages a test (the tables are two).
+#[test]
+fn belted_report_fits_in_a_real_browser() {
+    let Some(chromium) = chromium("belted_report_fits_in_a_real_browser") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut runs = vec![(
+        repo().join("examples/pulses/kelvin_35mph_c600mm_tm75ms.csv"),
+        "belted:slack=5mm,frequency=8Hz",
+    )];
+    if let Some(shared) = recorded("belted_report_fits_in_a_real_browser") {
+        runs.push((
+            shared.join("nhtsa-10146-camry-2018-ncap/v10146.EV5"),
+            "dummy:driver",
+        ));
+    }
+    for (file, occupant) in runs {
+        let page = dir.path().join("report.html");
+        sim()
+            .arg("report")
+            .arg(&file)
+            .args(common::TWO_CLEARANCES_FIRE_AT)
+            .args(["--occupant", occupant])
+            .arg("-o")
+            .arg(&page)
+            .assert()
+            .success();
+        let (dom, _, pages) = in_browser(&chromium, &page, dir.path());
+        assert!(dom.contains("The belted occupant"), "{occupant}");
+        // The RTTF tables are a page of their own with an occupant.
+        assert_eq!(pages, 1 + 3, "{occupant}");
+        assert_fits(&chromium, &page, dir.path());
+    }
+}
+
 #[test]
 fn scorecard_report_in_a_real_browser() {
     let Some(chromium) = chromium("scorecard_report_in_a_real_browser") else {

@@ -11,7 +11,8 @@
 //! clearances (with each clearance, its t_clearance and its RTTF), vehicle
 //! displacement, and the normalized view `x/c` against `t/tc`.
 //!
-//! On paper a section is two pages: the tables, then the plots.
+//! On paper a section is two pages: the tables, then the plots; with a
+//! belted occupant (`--occupant`) the RTTF tables are a page of their own.
 
 use std::fmt::Write as _;
 
@@ -228,7 +229,7 @@ fn occupant_provenance(s: &mut String, e: &Evaluation, o: &OccupantReport, spec:
         s,
         "occupant",
         &format!(
-            "--occupant {}: {}; the RTTF the core computes is this belted occupant's, free flight is shown beside it",
+            "--occupant {}: {}; the core's RTTF is this occupant's",
             esc(&o.model),
             restraint_words(o.slack_m, o.frequency_hz, o.damping)
         ),
@@ -1090,10 +1091,17 @@ pub fn section(
     format: Option<Format>,
     occupant: &OccupantSpec,
 ) -> String {
+    // On paper, with a belted occupant the RTTF tables are a page of their
+    // own (they and the occupant's rows are more than one page holds).
+    let (own_page, end_page) = if e.occupant.is_some() {
+        ("<div class=\"page2\">", "</div>")
+    } else {
+        ("", "")
+    };
     let mut s = String::new();
     let _ = write!(
         s,
-        "<section class=\"test\" id=\"{}\"><details open><summary><h2>{}</h2>{}</summary><div class=\"page1\"><div class=\"grid2\"><div><h3>Provenance</h3>{}</div><div><h3>Summary</h3>{}</div></div><h3>Data quality</h3>{}<h3>Required time to fire per clearance</h3>{}",
+        "<section class=\"test\" id=\"{}\"><details open><summary><h2>{}</h2>{}</summary><div class=\"page1\"><div class=\"grid2\"><div><h3>Provenance</h3>{}</div><div><h3>Summary</h3>{}</div></div><h3>Data quality</h3>{}{own_page}<h3>Required time to fire per clearance</h3>{}",
         anchor(n),
         esc(&heading(n, e)),
         badges(e),
@@ -1111,7 +1119,7 @@ pub fn section(
     }
     let _ = write!(
         s,
-        "</div><div class=\"page2\"><h3>Plots: {}</h3>{}</div></details></section>",
+        "{end_page}</div><div class=\"page2\"><h3>Plots: {}</h3>{}</div></details></section>",
         esc(&heading(n, e)),
         plots(e, tr, n)
     );
