@@ -171,6 +171,14 @@ fn belted_missing(e: &Value, html: &str) -> Vec<String> {
     };
     let mut gone = Vec::new();
     for c in e["clearances"].as_array().unwrap() {
+        // The belted keys of a clearance are the table's.
+        let belted = c
+            .as_object()
+            .unwrap()
+            .keys()
+            .filter(|k| k.contains("belted") || k.as_str() == "contact_velocity_mps")
+            .count();
+        assert_eq!(belted, 5, "{c}");
         let mut row = String::new();
         for k in [
             "clearance_m",
@@ -199,7 +207,7 @@ fn belted_missing(e: &Value, html: &str) -> Vec<String> {
         }
     }
     let o = &e["occupant"];
-    for key in [
+    let keys = [
         "slack_m",
         "frequency_hz",
         "damping",
@@ -207,7 +215,14 @@ fn belted_missing(e: &Value, html: &str) -> Vec<String> {
         "peak_decel_mps2",
         "t_peak_s",
         "ridedown_efficiency",
-    ] {
+    ];
+    // Every number of the occupant is one of these (a new key fails here).
+    let mut all: Vec<&str> = o.as_object().unwrap().keys().map(String::as_str).collect();
+    all.sort_unstable();
+    let mut want = [&keys[..], &["model"]].concat();
+    want.sort_unstable();
+    assert_eq!(all, want);
+    for key in keys {
         if o[key].is_number() && !has_number(html, &text(o, key)) {
             gone.push(format!("{key} {}", text(o, key)));
         }
