@@ -20,7 +20,7 @@ use serde_json::Value;
 
 mod common;
 use common::sim;
-use common::{chromium, recorded, repo, run_chromium};
+use common::{chromium, has_number, recorded, repo, run_chromium};
 
 /// Every number of `v` with the key it stands under (a quality flag's
 /// `value` and `threshold` under its `unit`), as the page writes it.
@@ -59,18 +59,6 @@ fn numbers(v: &Value, key: &str, unit: Option<&str>, out: &mut Vec<(String, Stri
         }
         _ => {}
     }
-}
-
-/// Whether `text` occurs in `dom` as a whole number (not inside a longer
-/// one).
-fn has_number(dom: &str, text: &str) -> bool {
-    let part = |c: char| c.is_ascii_digit() || c == '.';
-    dom.match_indices(text).any(|(i, _)| {
-        let before = dom[..i].chars().next_back();
-        let after = dom[i + text.len()..].chars().next();
-        !before.is_some_and(|c| part(c) || (c == '-' && !text.starts_with('-')))
-            && !after.is_some_and(part)
-    })
 }
 
 /// Nothing in the page refers outside it: no URL, no script, no linked
@@ -322,14 +310,7 @@ fn test_report_in_a_real_browser() {
     }
     let bad = dir.path().join("bad.csv");
     std::fs::write(&bad, "time_s,accel_g\n0,-1\n0.0001,-2\n0.0002,abc\n").unwrap();
-    let options = [
-        "--clearance",
-        "127mm",
-        "--clearance",
-        "200mm",
-        "--fire-at",
-        "12ms",
-    ];
+    let options = common::TWO_CLEARANCES_FIRE_AT;
     let page = dir.path().join("report.html");
     let run = sim()
         .arg("report")
@@ -377,6 +358,44 @@ fn test_report_in_a_real_browser() {
     // Head and contents, two pages a test, one for the failed file.
     assert_eq!(pages, 1 + 2 * files.len() + 1);
     assert_fits(&chromium, &page, dir.path());
+}
+
+/// The report with a belted occupant (a shipped example, and the Camry's
+/// driver dummy where the shared data is present): it fits on screen and
+/// on paper, three pages a test (the tables are two).
+#[test]
+fn belted_report_fits_in_a_real_browser() {
+    let Some(chromium) = chromium("belted_report_fits_in_a_real_browser") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut runs = vec![(
+        repo().join("examples/pulses/kelvin_35mph_c600mm_tm75ms.csv"),
+        "belted:slack=5mm,frequency=8Hz",
+    )];
+    if let Some(shared) = recorded("belted_report_fits_in_a_real_browser") {
+        runs.push((
+            shared.join("nhtsa-10146-camry-2018-ncap/v10146.EV5"),
+            "dummy:driver",
+        ));
+    }
+    for (file, occupant) in runs {
+        let page = dir.path().join("report.html");
+        sim()
+            .arg("report")
+            .arg(&file)
+            .args(common::TWO_CLEARANCES_FIRE_AT)
+            .args(["--occupant", occupant])
+            .arg("-o")
+            .arg(&page)
+            .assert()
+            .success();
+        let (dom, _, pages) = in_browser(&chromium, &page, dir.path());
+        assert!(dom.contains("The belted occupant"), "{occupant}");
+        // The RTTF tables are a page of their own with an occupant.
+        assert_eq!(pages, 1 + 3, "{occupant}");
+        assert_fits(&chromium, &page, dir.path());
+    }
 }
 
 #[test]
