@@ -14,11 +14,18 @@ algorithms (built-in ones, or your own written in Python) on a test matrix.
 Units are SI (s, m, m/s, m/s^2) and signs SAE J211 (a frontal deceleration
 is negative) unless a name says otherwise. See `help(rttf.evaluate)`,
 `help(rttf.batch)`, `help(rttf.Evaluator)`, `help(rttf.models)`,
-`help(rttf.score)`, `help(rttf.report)`.
+`help(rttf.score)`, `help(rttf.report)`, `help(rttf.identify_occupant)`.
+
+The occupant (`occupant=`, the `--occupant` syntax of the CLI, parsed by the
+same code): "unbelted" (free flight, the default), "belted:slack=5mm,
+frequency=7.8Hz[,damping=0.2]" (the restrained occupant, with units), or
+"dummy:driver|passenger[:chest|pelvis|head]" (the restraint identified from
+the test's own dummy, as `rttf.identify_occupant` fits it).
 """
 
 from __future__ import annotations
 
+import json
 import os
 import warnings
 from typing import Any, Dict, Iterable, List, NamedTuple, Optional, Sequence, Tuple, Union
@@ -64,6 +71,7 @@ __all__ = [
     "Record",
     "batch",
     "evaluate",
+    "identify_occupant",
     "read",
     "report",
 ]
@@ -103,6 +111,7 @@ def evaluate(
     v0: Optional[float] = None,
     remove_bias: bool = False,
     fire_at: Optional[float] = None,
+    occupant: str = "unbelted",
 ) -> Evaluation:
     """Evaluate a pulse through the rttf core, as `rttf-sim evaluate` does.
 
@@ -117,18 +126,32 @@ def evaluate(
     remove_bias: subtract the mean of the pre-trigger samples first.
     fire_at: the sensing algorithm's fire time, s from time zero: each
         clearance then has a `margin_s` (RTTF - fire time).
+    occupant: the `--occupant` specification: "unbelted" (default, free
+        flight), "belted:slack=LEN,frequency=FREQ[,damping=Z]" (units
+        required: "belted:slack=5mm,frequency=7.8Hz"; slack 0 to 1000 m,
+        frequency 0.5 to 100 Hz, damping ratio 0 to below 2), or
+        "dummy:driver|passenger[:chest|pelvis|head]" (the restraint
+        identified from the dummy of the pulse's test file). Belted, each
+        clearance also has `t_belted_s`, `rttf_belted_s` (s),
+        `rttf_belted_known_step`, `margin_belted_s` (s) and
+        `contact_velocity_mps` (m/s), and `ev.occupant` the restraint and
+        its figures (`model`, `slack_m`, `frequency_hz`, `damping`,
+        `t_contact_s`, `peak_decel_mps2`, `t_peak_s`,
+        `ridedown_efficiency`); unbelted, these attributes are None (and
+        absent from `to_dict()`, as from the CLI's JSON).
 
     Returns an `Evaluation`: `to_dict()` equals the JSON line `rttf-sim
     evaluate --format json` prints for the same input and options; the
     same values are attributes (`ev.delta_v_mps`, `ev.clearances[0].rttf_s`,
     `ev.olc_g`, ...); `ev.trace()` gives the integrated traces.
 
-    Raises `ConfigError` for options out of range, `InputError` for a record
-    the core cannot take (no sample at time zero, a sample rate outside
-    1 to 100 kHz).
+    Raises `ConfigError` for options out of range or an occupant not
+    understood (with the CLI's message), `InputError` for a record the core
+    cannot take (no sample at time zero, a sample rate outside 1 to 100
+    kHz, a dummy that cannot be identified).
     """
     return Evaluation(
-        _rttf.evaluate_pulse(pulse, list(clearances), inflation, cfc, v0, remove_bias, fire_at)
+        _rttf.evaluate_pulse(pulse, list(clearances), inflation, cfc, v0, remove_bias, fire_at, occupant)
     )
 
 
@@ -145,6 +168,7 @@ def batch(
     v0: Optional[float] = None,
     remove_bias: bool = False,
     fire_at: Optional[float] = None,
+    occupant: str = "unbelted",
 ) -> List[Union[Evaluation, InputError]]:
     """Evaluate every pulse file under `paths`, in parallel, as `rttf-sim batch`.
 
@@ -177,6 +201,7 @@ def batch(
         v0,
         remove_bias,
         fire_at,
+        occupant,
         channel,
         vehicle,
         keep_padding,
@@ -238,6 +263,7 @@ def score(
     inflation: float = 0.030,
     cfc: Union[None, int, str] = None,
     tolerance: float = 0.0,
+    occupant: str = "unbelted",
 ) -> Scorecard:
     """Judge the fire times of an algorithm over a test matrix, as `rttf-sim score`.
 
@@ -258,6 +284,9 @@ def score(
         the matrix does not class.
     clearance, inflation: for the RTTF, m and s. cfc: filter first.
     tolerance: on-time tolerance, s.
+    occupant: whose requirement each event is judged by: `evaluate`'s
+        `occupant=` ("unbelted", "belted:slack=5mm,frequency=7.8Hz",
+        "dummy:driver", ...; `--occupant`).
 
     Returns a `Scorecard` (`.events`, `.summary`, `.to_pandas()`) equal to
     `rttf-sim score --format json`, and `.to_html(path)`, the page of
@@ -265,7 +294,7 @@ def score(
     that cannot be read, `ConfigError` for bad options, and whatever a
     Python algorithm raised.
     """
-    options = _score_options(perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance)
+    options = _score_options(perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance, occupant)
     shown = algorithm if algorithm is None or isinstance(algorithm, str) else _Shown(type(algorithm).__name__ + "()")
     native = _rttf.score_matrix(
         os.fspath(matrix),
@@ -277,6 +306,7 @@ def score(
         inflation,
         cfc,
         tolerance,
+        occupant,
     )
     return Scorecard(native, _call_text("score", os.fspath(matrix), {"algorithm": shown, **options}, _SCORE_DEFAULTS))
 
@@ -301,11 +331,19 @@ _SCORE_DEFAULTS: Dict[str, Any] = {
     "inflation": 0.030,
     "cfc": None,
     "tolerance": 0.0,
+    "occupant": "unbelted",
 }
 
 
 def _score_options(
-    perturb: Any, no_fire_below: Any, must_fire_above: Any, clearance: Any, inflation: Any, cfc: Any, tolerance: Any
+    perturb: Any,
+    no_fire_below: Any,
+    must_fire_above: Any,
+    clearance: Any,
+    inflation: Any,
+    cfc: Any,
+    tolerance: Any,
+    occupant: Any,
 ) -> Dict[str, Any]:
     return {
         "perturb": perturb,
@@ -315,6 +353,7 @@ def _score_options(
         "inflation": inflation,
         "cfc": cfc,
         "tolerance": tolerance,
+        "occupant": occupant,
     }
 
 
@@ -329,6 +368,7 @@ def calibrate(
     inflation: float = 0.030,
     cfc: Union[None, int, str] = None,
     tolerance: float = 0.0,
+    occupant: str = "unbelted",
 ) -> Calibration:
     """Choose a built-in algorithm's thresholds over a matrix, as `rttf-sim calibrate`.
 
@@ -340,7 +380,7 @@ def calibrate(
     `settings`, `runs`, `scorecard`; `.to_html(path)`, the page of
     `rttf-sim calibrate --html`, with the search).
     """
-    options = _score_options(perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance)
+    options = _score_options(perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance, occupant)
     command = _call_text("calibrate", os.fspath(matrix), {"algorithm": algorithm, **options}, _SCORE_DEFAULTS)
     spec, name, params, settings, runs, native = _rttf.calibrate_matrix(
         os.fspath(matrix),
@@ -352,6 +392,7 @@ def calibrate(
         inflation,
         cfc,
         tolerance,
+        occupant,
     )
     return Calibration(spec, name, dict(params), settings, runs, Scorecard(native, command))
 
@@ -363,6 +404,7 @@ _REPORT_DEFAULTS: Dict[str, Any] = {
     "v0": None,
     "remove_bias": False,
     "fire_at": None,
+    "occupant": "unbelted",
     "channel": None,
     "vehicle": 1,
     "keep_padding": False,
@@ -391,6 +433,7 @@ def report(
     v0: Optional[float] = None,
     remove_bias: bool = False,
     fire_at: Optional[float] = None,
+    occupant: str = "unbelted",
     channel: Optional[str] = None,
     vehicle: Union[int, str] = 1,
     keep_padding: bool = False,
@@ -428,6 +471,7 @@ def report(
         "v0": v0,
         "remove_bias": remove_bias,
         "fire_at": fire_at,
+        "occupant": occupant,
         "channel": channel,
         "vehicle": vehicle,
         "keep_padding": keep_padding,
@@ -445,7 +489,18 @@ def report(
     shown = [_Item(i) for i in listed]
     command = _call_text("report", shown if len(shown) != 1 else shown[0], options, _REPORT_DEFAULTS)
     html, failed = _rttf.report_page(
-        listed, command, list(clearances), inflation, cfc, v0, remove_bias, fire_at, channel, vehicle, keep_padding
+        listed,
+        command,
+        list(clearances),
+        inflation,
+        cfc,
+        v0,
+        remove_bias,
+        fire_at,
+        occupant,
+        channel,
+        vehicle,
+        keep_padding,
     )
     if failed:
         warnings.warn(
@@ -455,3 +510,48 @@ def report(
             stacklevel=2,
         )
     return write_page(html, out)
+
+
+def identify_occupant(
+    path: PathLike,
+    *,
+    seat: str = "driver",
+    segment: str = "chest",
+    until: Optional[float] = None,
+    fit_damping: bool = False,
+    clearances: Sequence[float] = (0.127,),
+    inflation: float = 0.030,
+    v0: Optional[float] = None,
+) -> Dict[str, Any]:
+    """Identify a test's dummy as the restrained occupant, as `rttf-sim occupant`.
+
+    The dummy's measured travel relative to the vehicle (its segment's x
+    acceleration less the vehicle pulse's, integrated twice) is fitted by
+    the core's belted occupant (docs/method.md section 5.1): its slack and
+    natural frequency, and the damping ratio with `fit_damping`.
+
+    path: the crash test (EV5 or ISO-MME: its header, folder or zip).
+    seat: "driver" or "passenger". segment: "chest", "pelvis" or "head".
+    until: end of the fit window, s from time zero (None: the first of the
+        measured travel's maximum and 0.1 s).
+    fit_damping: fit the damping ratio too (else it is 0).
+    clearances: m (1 to 8); inflation: s; as for `evaluate`.
+    v0: impact speed, m/s, for the ridedown efficiency (None: the file's).
+
+    Returns a dict equal to the JSON line `rttf-sim occupant FILE --format
+    json` prints (`slack_m`, `frequency_hz`, `damping`, their standard
+    errors, `rms_m`, `clearances` with the measured, model and free-flight
+    times, the peak decelerations, `ridedown_efficiency`, `warnings`, ...;
+    SI). Its restraint is the occupant `occupant="dummy:SEAT:SEGMENT"`
+    evaluates with; as a spec for `rttf.Evaluator`:
+    `f"belted:slack={r['slack_m']}m,frequency={r['frequency_hz']}Hz,damping={r['damping']}"`.
+
+    Raises `ConfigError` for a seat, segment or criterion not understood,
+    `InputError` (the CLI's message) for a test with no such dummy, a window
+    outside the record, or a fit that does not converge.
+    """
+    line = _rttf.identify_occupant(
+        os.fspath(path), seat, segment, until, fit_damping, list(clearances), inflation, v0
+    )
+    result: Dict[str, Any] = json.loads(line)
+    return result

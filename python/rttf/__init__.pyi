@@ -23,6 +23,7 @@ __all__ = [
     "batch",
     "calibrate",
     "evaluate",
+    "identify_occupant",
     "models",
     "read",
     "report",
@@ -115,6 +116,22 @@ class _Clearance(Record):
     v_contact_ratio: Optional[float]
     clearance_crush_ratio: Optional[float]
     closed_form: _ClosedForm
+    # The belted occupant's (None when unbelted).
+    t_belted_s: Optional[float]
+    rttf_belted_s: Optional[float]
+    rttf_belted_known_step: Optional[int]
+    margin_belted_s: Optional[float]
+    contact_velocity_mps: Optional[float]
+
+class _Occupant(Record):
+    model: str
+    slack_m: Optional[float]
+    frequency_hz: float
+    damping: float
+    t_contact_s: Optional[float]
+    peak_decel_mps2: float
+    t_peak_s: float
+    ridedown_efficiency: Optional[float]
 
 class _Faults(Record):
     nan: int
@@ -154,6 +171,7 @@ class Evaluation(Record):
     inflation_s: float
     fire_at_s: Optional[float]
     clearances: List[_Clearance]
+    occupant: Optional[_Occupant]
     faults: _Faults
     degraded: bool
     warnings: List[str]
@@ -206,6 +224,7 @@ class Evaluator:
         end_quiet: float = 0.020,
         max_event: float = 0.3,
         fire_gate: Optional[float] = None,
+        occupant: Optional[str] = None,
     ) -> Evaluator: ...
     def step(self, accel: float) -> Dict[str, Any]: ...
     def step_block(self, samples: _ArrayLike) -> Dict[str, Any]: ...
@@ -248,6 +267,7 @@ def evaluate(
     v0: Optional[float] = None,
     remove_bias: bool = False,
     fire_at: Optional[float] = None,
+    occupant: str = "unbelted",
 ) -> Evaluation: ...
 def batch(
     paths: Union[_PathLike, Iterable[_PathLike]],
@@ -262,6 +282,7 @@ def batch(
     v0: Optional[float] = None,
     remove_bias: bool = False,
     fire_at: Optional[float] = None,
+    occupant: str = "unbelted",
 ) -> List[Union[Evaluation, InputError]]: ...
 def score(
     matrix: _PathLike,
@@ -274,6 +295,7 @@ def score(
     inflation: float = 0.030,
     cfc: Union[None, int, str] = None,
     tolerance: float = 0.0,
+    occupant: str = "unbelted",
 ) -> Scorecard: ...
 def calibrate(
     matrix: _PathLike,
@@ -286,6 +308,7 @@ def calibrate(
     inflation: float = 0.030,
     cfc: Union[None, int, str] = None,
     tolerance: float = 0.0,
+    occupant: str = "unbelted",
 ) -> Calibration: ...
 def report(
     items: Union[_PathLike, Pulse, Scorecard, Calibration, Iterable[Union[_PathLike, Pulse]]],
@@ -297,7 +320,19 @@ def report(
     v0: Optional[float] = None,
     remove_bias: bool = False,
     fire_at: Optional[float] = None,
+    occupant: str = "unbelted",
     channel: Optional[str] = None,
     vehicle: Union[int, str] = 1,
     keep_padding: bool = False,
 ) -> str: ...
+def identify_occupant(
+    path: _PathLike,
+    *,
+    seat: str = "driver",
+    segment: str = "chest",
+    until: Optional[float] = None,
+    fit_damping: bool = False,
+    clearances: Sequence[float] = (0.127,),
+    inflation: float = 0.030,
+    v0: Optional[float] = None,
+) -> Dict[str, Any]: ...

@@ -8,6 +8,7 @@ from . import Pulse as Pulse
 from . import SensingInput as SensingInput
 
 __version__: str
+_BELTED_CLEARANCE_KEYS: List[str]
 __all__ = [
     "InputError",
     "ConfigError",
@@ -22,9 +23,11 @@ __all__ = [
     "score_matrix",
     "calibrate_matrix",
     "report_page",
+    "identify_occupant",
     "synth",
     "v2v",
     "_panic_for_test",
+    "_BELTED_CLEARANCE_KEYS",
     "__version__",
 ]
 
@@ -49,6 +52,7 @@ def evaluate_pulse(
     v0: Optional[float],
     remove_bias: bool,
     fire_at: Optional[float],
+    occupant: str,
 ) -> NativeEvaluation: ...
 def batch(
     paths: List[str],
@@ -59,6 +63,7 @@ def batch(
     v0: Optional[float],
     remove_bias: bool,
     fire_at: Optional[float],
+    occupant: str,
     channel: Optional[str],
     vehicle: Union[int, str],
     keep_padding: bool,
@@ -72,6 +77,7 @@ def report_page(
     v0: Optional[float],
     remove_bias: bool,
     fire_at: Optional[float],
+    occupant: str,
     channel: Optional[str],
     vehicle: Union[int, str],
     keep_padding: bool,
@@ -86,6 +92,7 @@ def score_matrix(
     inflation: float,
     cfc: Union[None, int, str],
     tolerance: float,
+    occupant: str,
 ) -> NativeScorecard: ...
 def calibrate_matrix(
     matrix: str,
@@ -97,7 +104,18 @@ def calibrate_matrix(
     inflation: float,
     cfc: Union[None, int, str],
     tolerance: float,
+    occupant: str,
 ) -> Tuple[str, str, List[Tuple[str, float]], int, int, NativeScorecard]: ...
+def identify_occupant(
+    path: str,
+    seat: str,
+    segment: str,
+    until: Optional[float],
+    fit_damping: bool,
+    clearances: List[float],
+    inflation: float,
+    v0: Optional[float],
+) -> str: ...
 def synth(
     model: str,
     *,

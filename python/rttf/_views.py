@@ -3,13 +3,19 @@
 An `Evaluation` is its JSON dictionary (the line `rttf-sim evaluate --format
 json` prints); its attributes are that dictionary's keys, so a field the
 library adds is an attribute at once, with no copy of the field list here.
+The belted occupant's keys, absent from the JSON when the occupant is
+unbelted, read as None (their names are the library's: the extension
+module's `_BELTED_CLEARANCE_KEYS`, from the serialization of
+`rttf_sim::evaluate::BeltedClearance`, and the report's `occupant`).
 """
 
 from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, ClassVar, Dict, FrozenSet, List, Optional, Type, Union
+
+from . import _rttf
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -24,11 +30,11 @@ def write_page(html: str, path: Optional[PathLike]) -> str:
     return os.fspath(path)
 
 
-def _wrap(value: Any) -> Any:
+def _wrap(value: Any, cls: "Optional[Type[Record]]" = None) -> Any:
     if isinstance(value, dict):
-        return Record(value)
+        return (cls or Record)(value)
     if isinstance(value, list):
-        return [_wrap(v) for v in value]
+        return [_wrap(v, cls) for v in value]
     return value
 
 
@@ -36,23 +42,30 @@ class Record:
     """Read-only attribute access to a dictionary (nested ones too)."""
 
     __slots__ = ("_data",)
+    # Keys that may be absent from the dictionary and then read as None.
+    _absent: ClassVar[FrozenSet[str]] = frozenset()
+    # The view class of a nested dictionary (or list of them), by key.
+    _nested: ClassVar[Dict[str, "Type[Record]"]] = {}
 
     def __init__(self, data: Dict[str, Any]) -> None:
         object.__setattr__(self, "_data", data)
 
     def __getattr__(self, name: str) -> Any:
         try:
-            return _wrap(self._data[name])
+            value = self._data[name]
         except KeyError:
+            if name in self._absent:
+                return None
             raise AttributeError(
                 f"{type(self).__name__} has no field {name!r}; fields: {', '.join(self._data)}"
             ) from None
+        return _wrap(value, self._nested.get(name))
 
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"{type(self).__name__} is read-only")
 
     def __dir__(self) -> List[str]:
-        return sorted(set(self._data) | set(super().__dir__()))
+        return sorted(set(self._data) | self._absent | set(super().__dir__()))
 
     def to_dict(self) -> Dict[str, Any]:
         """A copy of the dictionary."""
@@ -65,6 +78,15 @@ class Record:
         return f"{type(self).__name__}({self._data!r})"
 
 
+class Clearance(Record):
+    """One clearance of an `Evaluation`: the belted occupant's keys
+    (`t_belted_s`, `rttf_belted_s`, `rttf_belted_known_step`,
+    `margin_belted_s`, `contact_velocity_mps`) are None when unbelted."""
+
+    __slots__ = ()
+    _absent = frozenset(_rttf._BELTED_CLEARANCE_KEYS)
+
+
 class Evaluation(Record):
     """The evaluation of one pulse: every value `rttf-sim evaluate` reports.
 
@@ -74,8 +96,12 @@ class Evaluation(Record):
     `dynamic_crush_m`, `t_dynamic_crush_s`, `olc_g`, `peak_decel_mps2`,
     `restitution`, `clearances` (one record per clearance: `clearance_m`,
     `t_clearance_s`, `rttf_s`, `fire_required_s`, `margin_s`,
-    `v_contact_mps`, `closed_form.sine.rttf_s`, ...), `faults`, `degraded`,
-    `warnings`, ...
+    `v_contact_mps`, `closed_form.sine.rttf_s`, ...; with a belted
+    occupant also `t_belted_s`, `rttf_belted_s`, `margin_belted_s`,
+    `contact_velocity_mps`, None when unbelted), `occupant` (the belted
+    occupant: `model`, `slack_m`, `frequency_hz`, `damping`, `t_contact_s`,
+    `peak_decel_mps2`, `t_peak_s`, `ridedown_efficiency`; None when
+    unbelted), `faults`, `degraded`, `warnings`, ...
 
     `to_dict()` equals, key for key and value for value, the line
     `rttf-sim evaluate --format json` prints for the same input and options
@@ -84,6 +110,8 @@ class Evaluation(Record):
     """
 
     __slots__ = ("_native", "_parsed")
+    _absent = frozenset({"occupant"})
+    _nested = {"clearances": Clearance}
 
     def __init__(self, native: Any) -> None:
         # The JSON line is parsed on first use: evaluating stays as cheap as

@@ -14,21 +14,22 @@ use rayon::prelude::*;
 
 use rttf_sim::evaluate::{EvalOptions, EvalPlan, MAX_CLEARANCES, evaluate, evaluate_with_traces};
 use rttf_sim::input::ReadOptions;
+use rttf_sim::occupant_spec::OccupantSpec;
 use rttf_sim::{RecordedPulse, parse_cfc};
 
 use crate::errors::{Failure, config_error};
 use crate::pulse::{Pulse, read_options};
 
-/// Builds evaluation options from Python's arguments, checked by the core's
-/// own configuration rules (clearances, inflation) and the CLI's CFC parser.
-pub(crate) fn eval_options(
-    clearances: &[f64],
-    inflation: f64,
-    cfc: Option<&Bound<'_, PyAny>>,
-    v0: Option<f64>,
-    remove_bias: bool,
-    fire_at: Option<f64>,
-) -> PyResult<EvalOptions> {
+/// The occupant of an `occupant=` argument, parsed by the CLI's own
+/// `--occupant` parser (`OccupantSpec`'s `FromStr`); a bad one is a
+/// `ConfigError` with the CLI's message.
+pub(crate) fn occupant_spec(spec: &str) -> PyResult<OccupantSpec> {
+    spec.parse::<OccupantSpec>().map_err(config_error)
+}
+
+/// Checks clearances (m, 1 to `MAX_CLEARANCES`) and the inflation time (s)
+/// by the core's own configuration rules.
+pub(crate) fn check_criterion(clearances: &[f64], inflation: f64) -> PyResult<()> {
     if clearances.is_empty() || clearances.len() > MAX_CLEARANCES {
         return Err(config_error(format!(
             "clearances: 1 to {MAX_CLEARANCES}, not {}",
@@ -44,6 +45,23 @@ pub(crate) fn eval_options(
             "clearances {clearances:?} m, inflation {inflation} s: {e}"
         )));
     }
+    Ok(())
+}
+
+/// Builds evaluation options from Python's arguments, checked by the core's
+/// own configuration rules (clearances, inflation), the CLI's CFC parser
+/// and its `--occupant` parser.
+pub(crate) fn eval_options(
+    clearances: &[f64],
+    inflation: f64,
+    cfc: Option<&Bound<'_, PyAny>>,
+    v0: Option<f64>,
+    remove_bias: bool,
+    fire_at: Option<f64>,
+    occupant: &str,
+) -> PyResult<EvalOptions> {
+    check_criterion(clearances, inflation)?;
+    let occupant = occupant_spec(occupant)?;
     let cfc = match cfc {
         None => None,
         Some(obj) => {
@@ -70,6 +88,7 @@ pub(crate) fn eval_options(
         v0_mps: v0,
         remove_bias,
         fire_at_s: fire_at,
+        occupant,
         ..EvalOptions::default()
     })
 }
@@ -158,7 +177,7 @@ impl NativeEvaluation {
 
 /// Evaluates `pulse` (see `rttf.evaluate`).
 #[pyfunction]
-#[pyo3(signature = (pulse, clearances, inflation, cfc, v0, remove_bias, fire_at))]
+#[pyo3(signature = (pulse, clearances, inflation, cfc, v0, remove_bias, fire_at, occupant))]
 pub fn evaluate_pulse(
     py: Python<'_>,
     pulse: &Pulse,
@@ -168,8 +187,17 @@ pub fn evaluate_pulse(
     v0: Option<f64>,
     remove_bias: bool,
     fire_at: Option<f64>,
+    occupant: &str,
 ) -> PyResult<NativeEvaluation> {
-    let options = eval_options(&clearances, inflation, cfc, v0, remove_bias, fire_at)?;
+    let options = eval_options(
+        &clearances,
+        inflation,
+        cfc,
+        v0,
+        remove_bias,
+        fire_at,
+        occupant,
+    )?;
     let inner = Arc::clone(&pulse.inner);
     let origin = pulse.origin.clone();
     let json = py
@@ -201,7 +229,7 @@ type BatchRow = (PathBuf, ReadOptions, Result<String, Failure>);
 /// per path that could not be walked). With `vehicle="all"` each vehicle of
 /// a test is its own result, as `rttf-sim batch --vehicle all`.
 #[pyfunction]
-#[pyo3(signature = (paths, jobs, clearances, inflation, cfc, v0, remove_bias, fire_at, channel, vehicle, keep_padding))]
+#[pyo3(signature = (paths, jobs, clearances, inflation, cfc, v0, remove_bias, fire_at, occupant, channel, vehicle, keep_padding))]
 pub fn batch(
     py: Python<'_>,
     paths: Vec<PathBuf>,
@@ -212,11 +240,20 @@ pub fn batch(
     v0: Option<f64>,
     remove_bias: bool,
     fire_at: Option<f64>,
+    occupant: &str,
     channel: Option<String>,
     vehicle: &Bound<'_, PyAny>,
     keep_padding: bool,
 ) -> PyResult<Vec<Py<PyAny>>> {
-    let options = eval_options(&clearances, inflation, cfc, v0, remove_bias, fire_at)?;
+    let options = eval_options(
+        &clearances,
+        inflation,
+        cfc,
+        v0,
+        remove_bias,
+        fire_at,
+        occupant,
+    )?;
     let plan = plan(options, channel, vehicle, keep_padding)?;
     if jobs == Some(0) {
         return Err(config_error("jobs: at least 1 (None for every core)"));

@@ -12,6 +12,7 @@
 mod errors;
 mod evaluation;
 mod models;
+mod occupant;
 mod pulse;
 mod review;
 mod score;
@@ -44,9 +45,13 @@ fn _rttf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(score::score_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(score::calibrate_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(review::report_page, m)?)?;
+    m.add_function(wrap_pyfunction!(occupant::identify_occupant, m)?)?;
     m.add_function(wrap_pyfunction!(models::synth, m)?)?;
     m.add_function(wrap_pyfunction!(models::v2v, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
+    // The keys an evaluation has only with a belted occupant: absent from
+    // its JSON when unbelted, read as None by the Python views.
+    m.add("_BELTED_CLEARANCE_KEYS", occupant::belted_clearance_keys())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

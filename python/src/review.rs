@@ -27,7 +27,7 @@ enum Item {
 /// and, per item that could not be evaluated, its file and error (each is
 /// also a section of the page, as in `rttf-sim report`). See `rttf.report`.
 #[pyfunction]
-#[pyo3(signature = (items, command, clearances, inflation, cfc, v0, remove_bias, fire_at, channel, vehicle, keep_padding))]
+#[pyo3(signature = (items, command, clearances, inflation, cfc, v0, remove_bias, fire_at, occupant, channel, vehicle, keep_padding))]
 pub fn report_page(
     py: Python<'_>,
     items: Vec<Bound<'_, PyAny>>,
@@ -38,11 +38,20 @@ pub fn report_page(
     v0: Option<f64>,
     remove_bias: bool,
     fire_at: Option<f64>,
+    occupant: &str,
     channel: Option<String>,
     vehicle: &Bound<'_, PyAny>,
     keep_padding: bool,
 ) -> PyResult<(String, Vec<(String, String)>)> {
-    let options = eval_options(&clearances, inflation, cfc, v0, remove_bias, fire_at)?;
+    let options = eval_options(
+        &clearances,
+        inflation,
+        cfc,
+        v0,
+        remove_bias,
+        fire_at,
+        occupant,
+    )?;
     let plan = plan(options, channel, vehicle, keep_padding)?;
     let mut list = Vec::with_capacity(items.len());
     for item in &items {

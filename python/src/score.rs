@@ -12,6 +12,7 @@ use pyo3::types::PyTuple;
 
 use rttf_core::sensing::{FireAlgorithm, SensingInput as CoreInput, Sensor};
 use rttf_sim::scorecard::calibrate::Calibration;
+use rttf_sim::scorecard::misuse::margins_sequential;
 use rttf_sim::scorecard::report::{self, Summary};
 use rttf_sim::scorecard::run::{Event, fire_times_sequential, load_events, score, score_events};
 use rttf_sim::scorecard::{
@@ -114,7 +115,9 @@ fn score_options(
     inflation: f64,
     cfc: Option<&Bound<'_, PyAny>>,
     tolerance: f64,
+    occupant: &str,
 ) -> PyResult<ScoreOptions> {
+    let occupant = crate::evaluation::occupant_spec(occupant)?;
     let perturbations = perturb::expand(&perturb).map_err(config_error)?;
     if tolerance.is_nan() || tolerance < 0.0 {
         return Err(config_error("tolerance must not be negative"));
@@ -135,7 +138,7 @@ fn score_options(
         tolerance_s: tolerance,
         rules,
         perturbations,
-        occupant: rttf_sim::occupant_spec::OccupantSpec::Unbelted,
+        occupant,
     })
 }
 
@@ -225,7 +228,7 @@ impl NativeScorecard {
 
 /// Scores a matrix (see `rttf.score`).
 #[pyfunction]
-#[pyo3(signature = (matrix, algorithm, perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance))]
+#[pyo3(signature = (matrix, algorithm, perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance, occupant))]
 pub fn score_matrix(
     py: Python<'_>,
     matrix: PathBuf,
@@ -237,6 +240,7 @@ pub fn score_matrix(
     inflation: f64,
     cfc: Option<&Bound<'_, PyAny>>,
     tolerance: f64,
+    occupant: &str,
 ) -> PyResult<NativeScorecard> {
     let options = score_options(
         perturb,
@@ -246,6 +250,7 @@ pub fn score_matrix(
         inflation,
         cfc,
         tolerance,
+        occupant,
     )?;
     // A string is a built-in's specification; any other object a Python
     // algorithm; None the matrix's fire_s column.
@@ -283,11 +288,18 @@ pub fn score_matrix(
                 obj: obj.clone(),
                 error: None,
             });
+            // The misuse margins as `score` finds them for a plug-in run
+            // on one thread (the same function).
+            let margins = margins_sequential(&refs, &mut sensor, &options.perturbations);
             let fires = fire_times_sequential(&refs, &mut sensor, &options.perturbations);
             if let Some(e) = sensor.into_inner().error {
                 return Err(e);
             }
-            let scores = score_events(&refs, &fires, &options.perturbations, options.tolerance_s);
+            let mut scores =
+                score_events(&refs, &fires, &options.perturbations, options.tolerance_s);
+            for (s, m) in scores.iter_mut().zip(margins) {
+                s.misuse_margin = m;
+            }
             let name = obj.get_type().qualname()?.to_string();
             (scores, format!("Python algorithm {name}"))
         }
@@ -312,7 +324,7 @@ pub fn score_matrix(
 /// the runs and its scorecard (whose page shows the search). See
 /// `rttf.calibrate`.
 #[pyfunction]
-#[pyo3(signature = (matrix, algorithm, perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance))]
+#[pyo3(signature = (matrix, algorithm, perturb, no_fire_below, must_fire_above, clearance, inflation, cfc, tolerance, occupant))]
 pub fn calibrate_matrix<'py>(
     py: Python<'py>,
     matrix: PathBuf,
@@ -324,6 +336,7 @@ pub fn calibrate_matrix<'py>(
     inflation: f64,
     cfc: Option<&Bound<'_, PyAny>>,
     tolerance: f64,
+    occupant: &str,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let options = score_options(
         perturb,
@@ -333,6 +346,7 @@ pub fn calibrate_matrix<'py>(
         inflation,
         cfc,
         tolerance,
+        occupant,
     )?;
     let base = parse_algorithm(algorithm)
         .map_err(|e| config_error(format!("algorithm {algorithm:?}: {e}")))?;

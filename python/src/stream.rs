@@ -5,10 +5,12 @@ use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use rttf_core::occupant::RestrainedOccupant;
 use rttf_core::{
     AccelUnit, Config, Evaluator as Core, Phase, SignConvention, StepOutcome, TimeOrigin,
 };
 use rttf_sim::evaluate::MAX_CLEARANCES;
+use rttf_sim::occupant_spec::OccupantSpec;
 
 use crate::errors::config_error;
 
@@ -17,7 +19,7 @@ use crate::errors::config_error;
 /// Evaluator(*, sample_rate_hz, clearances=(0.127,), inflation=0.030,
 ///           time_origin="first_sample", sign="j211", unit="g", v0=None,
 ///           full_scale=None, event_threshold=3 g, debounce=0.001,
-///           end_quiet=0.020, max_event=0.3, fire_gate=3.7)
+///           end_quiet=0.020, max_event=0.3, fire_gate=3.7, occupant=None)
 ///
 /// Every argument is a keyword. sample_rate_hz is required: the core
 /// integrates with a fixed sample period, fixed at construction (1 to
@@ -28,6 +30,12 @@ use crate::errors::config_error;
 /// sign: "j211" (a frontal deceleration negative) or "decel_positive".
 /// unit: of the samples, "g" or "m/s^2". v0: impact speed, m/s (for the
 ///     vehicle displacement). full_scale: the sensor's, in `unit`.
+/// occupant: None or "unbelted" (free flight), or
+///     "belted:slack=LEN,frequency=FREQ[,damping=Z]" (the CLI's
+///     `--occupant` syntax and parser): the belted occupant's travel then
+///     gives the requirement (`rttf_s`, `reached_mask`, ...), free flight's
+///     is reported beside it. "dummy:..." needs the test's file: identify
+///     the restraint with `rttf.identify_occupant` and give it as belted.
 ///
 /// `step(a)` and `step_block(array)` feed samples (bit-identical however the
 /// stream is cut) and return what changed; `status()` gives the fields of
@@ -65,7 +73,7 @@ impl Evaluator {
     #[pyo3(signature = (*, sample_rate_hz, clearances = vec![0.127], inflation = 0.030,
         time_origin = "first_sample", sign = "j211", unit = "g", v0 = None, full_scale = None,
         event_threshold = None, debounce = 0.001, end_quiet = 0.020, max_event = 0.3,
-        fire_gate = None))]
+        fire_gate = None, occupant = None))]
     fn new(
         sample_rate_hz: f64,
         clearances: Vec<f64>,
@@ -80,7 +88,21 @@ impl Evaluator {
         end_quiet: f64,
         max_event: f64,
         fire_gate: Option<f64>,
+        occupant: Option<&str>,
     ) -> PyResult<Self> {
+        let restraint = match occupant.map(crate::evaluation::occupant_spec).transpose()? {
+            None | Some(OccupantSpec::Unbelted) => None,
+            Some(OccupantSpec::Belted(r)) => Some(r),
+            Some(OccupantSpec::Dummy { seat, segment }) => {
+                return Err(config_error(format!(
+                    "occupant \"dummy:{}:{}\": the Evaluator streams samples and reads no file: \
+                     identify the dummy with rttf.identify_occupant(path) and give its restraint \
+                     as \"belted:slack=LEN,frequency=FREQ[,damping=Z]\"",
+                    seat.name(),
+                    segment.name()
+                )));
+            }
+        };
         let origin = match time_origin {
             "first_sample" => TimeOrigin::FirstSample,
             "threshold" => TimeOrigin::Threshold,
@@ -117,7 +139,8 @@ impl Evaluator {
             .with_origin(origin)
             .with_sign(sign)
             .with_unit(unit)
-            .with_event_end(end_quiet as f32, max_event as f32);
+            .with_event_end(end_quiet as f32, max_event as f32)
+            .with_occupant(restraint);
         let threshold = event_threshold.map_or(config.event_threshold_mps2, |t| t as f32);
         config = config.with_event_threshold(threshold, debounce as f32);
         if let Some(v) = v0 {
@@ -210,15 +233,23 @@ impl Evaluator {
     /// `travel_m`, `delta_v_mps`, `deceleration_mps2`,
     /// `vehicle_displacement_m`, `reached_mask`, `fire_required_mask`,
     /// `degraded`, `fire_required`, `fire_step`, `events`,
-    /// `clearance_count`, `faults` (dict) and `clearances` (one dict per
-    /// clearance: `clearance_m`, `t_clearance_s`, `rttf_s`, `margin_s`,
-    /// `known_step`, `fire_required_step`, `has_rttf`,
-    /// `has_fire_required_step`, `has_margin`). Where C gives NaN or
-    /// `RTTF_NO_STEP` for "not known" (a clearance not reached, no fire
-    /// command, no margin, no vehicle displacement without `v0`), this gives
-    /// None: a number here is always a value, and `has_rttf`,
-    /// `has_fire_required_step` and `has_margin` say the same as
-    /// `is not None`.
+    /// `clearance_count`, `faults` (dict), the belted occupant's
+    /// `has_occupant`, `occupant_travel_m` (m), `occupant_velocity_mps`
+    /// (m/s, relative to the vehicle), `occupant_decel_mps2` (m/s^2,
+    /// positive slowing), `occupant_peak_decel_mps2`, `occupant_peak_s`
+    /// (s), `occupant_contact_s` (s, the slack taken up) and
+    /// `ridedown_efficiency` (0 to 1; needs `v0`), and `clearances` (one
+    /// dict per clearance: `clearance_m`, `t_clearance_s`, `rttf_s`,
+    /// `margin_s`, `known_step`, `fire_required_step`, `has_rttf`,
+    /// `has_fire_required_step`, `has_margin`, `has_free_flight`,
+    /// `contact_velocity_mps`, `t_free_flight_s`, `rttf_free_flight_s`;
+    /// with an occupant, `t_clearance_s` and `rttf_s` are the belted
+    /// occupant's and the free flight's are beside them). Where C gives NaN
+    /// or `RTTF_NO_STEP` for "not known" (a clearance not reached, no fire
+    /// command, no margin, no vehicle displacement without `v0`, no
+    /// occupant), this gives None: a number here is always a value, and
+    /// `has_rttf`, `has_fire_required_step`, `has_margin`,
+    /// `has_free_flight` and `has_occupant` say the same as `is not None`.
     fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let ev = &self.core;
         let k = ev.kinematics();
@@ -246,6 +277,30 @@ impl Evaluator {
         faults.set_item("gaps", f.gaps)?;
         faults.set_item("missing_samples", f.missing_samples)?;
         d.set_item("faults", faults)?;
+        let occ = ev.occupant();
+        d.set_item("has_occupant", occ.is_some())?;
+        d.set_item("occupant_travel_m", occ.map(RestrainedOccupant::travel))?;
+        d.set_item(
+            "occupant_velocity_mps",
+            occ.map(RestrainedOccupant::velocity),
+        )?;
+        d.set_item(
+            "occupant_decel_mps2",
+            occ.map(RestrainedOccupant::occupant_decel),
+        )?;
+        d.set_item(
+            "occupant_peak_decel_mps2",
+            occ.map(|o| o.peak_decel().value),
+        )?;
+        d.set_item("occupant_peak_s", occ.map(|o| o.peak_decel().t_s))?;
+        d.set_item(
+            "occupant_contact_s",
+            occ.and_then(RestrainedOccupant::contact).map(|c| c.t_s),
+        )?;
+        d.set_item(
+            "ridedown_efficiency",
+            occ.and_then(RestrainedOccupant::ridedown_efficiency),
+        )?;
         let mut list = Vec::new();
         for i in 0..ev.clearance_count() {
             let Some(r) = ev.clearance(i) else { continue };
@@ -259,6 +314,10 @@ impl Evaluator {
             c.set_item("has_rttf", r.rttf_s.is_some())?;
             c.set_item("has_fire_required_step", r.fire_required_step.is_some())?;
             c.set_item("has_margin", r.margin_s.is_some())?;
+            c.set_item("has_free_flight", r.free_flight_t_s.is_some())?;
+            c.set_item("contact_velocity_mps", r.contact_velocity_mps)?;
+            c.set_item("t_free_flight_s", r.free_flight_t_s)?;
+            c.set_item("rttf_free_flight_s", r.free_flight_rttf_s)?;
             list.push(c);
         }
         d.set_item("clearances", list)?;

@@ -11,9 +11,10 @@ import rttf
 from conftest import EXAMPLES, recorded
 
 
-def evaluator_like_evaluate(p: "rttf.Pulse", clearances):
+def evaluator_like_evaluate(p: "rttf.Pulse", clearances, occupant=None):
     """The configuration `evaluate` gives the core for this pulse (see
-    host-sim/src/evaluate.rs: m/s^2, the record as one event)."""
+    host-sim/src/evaluate.rs: m/s^2, the record as one event), with the
+    occupant `occupant` (None: unbelted)."""
     zero = int(np.flatnonzero(p.t >= -0.5 / p.sample_rate_hz)[0])
     stream = p.accel_mps2[zero:]
     duration = np.float32(len(stream) * p.sample_period_s) + np.float32(1.0)
@@ -25,6 +26,7 @@ def evaluator_like_evaluate(p: "rttf.Pulse", clearances):
         v0=p.v0_mps,
         end_quiet=end,
         max_event=end,
+        occupant=occupant,
     )
     return ev, stream
 
@@ -73,6 +75,8 @@ def test_status_has_the_c_api_fields():
         "phase", "step_index", "time_s", "sample_period_s", "travel_m", "delta_v_mps",
         "deceleration_mps2", "vehicle_displacement_m", "reached_mask", "fire_required_mask",
         "degraded", "fire_required", "fire_step", "events", "clearance_count", "faults", "clearances",
+        "has_occupant", "occupant_travel_m", "occupant_velocity_mps", "occupant_decel_mps2",
+        "occupant_peak_decel_mps2", "occupant_peak_s", "occupant_contact_s", "ridedown_efficiency",
     }
     assert st["phase"] == "in_event" and st["step_index"] == 599 and st["events"] == 1
     # dv = A t, with A = 196.133 m/s^2, at t = 599 * 0.1 ms.
