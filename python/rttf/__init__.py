@@ -150,9 +150,8 @@ def evaluate(
     cannot take (no sample at time zero, a sample rate outside 1 to 100
     kHz, a dummy that cannot be identified).
     """
-    return Evaluation(
-        _rttf.evaluate_pulse(pulse, list(clearances), inflation, cfc, v0, remove_bias, fire_at, occupant)
-    )
+    plan = _rttf.eval_plan(list(clearances), inflation, cfc, v0, remove_bias, fire_at, occupant, None, 1, False)
+    return Evaluation(_rttf.evaluate_pulse(pulse, plan))
 
 
 def batch(
@@ -192,20 +191,10 @@ def batch(
     """
     if isinstance(paths, (str, bytes, os.PathLike)):
         paths = [paths]
-    items = _rttf.batch(
-        [os.fspath(p) for p in paths],
-        jobs,
-        list(clearances),
-        inflation,
-        cfc,
-        v0,
-        remove_bias,
-        fire_at,
-        occupant,
-        channel,
-        vehicle,
-        keep_padding,
+    plan = _rttf.eval_plan(
+        list(clearances), inflation, cfc, v0, remove_bias, fire_at, occupant, channel, vehicle, keep_padding
     )
+    items = _rttf.batch([os.fspath(p) for p in paths], jobs, plan)
     return [Evaluation(i) if isinstance(i, _rttf.NativeEvaluation) else i for i in items]
 
 
@@ -488,20 +477,10 @@ def report(
     listed = [i if isinstance(i, Pulse) else os.fspath(i) for i in items]
     shown = [_Item(i) for i in listed]
     command = _call_text("report", shown if len(shown) != 1 else shown[0], options, _REPORT_DEFAULTS)
-    html, failed = _rttf.report_page(
-        listed,
-        command,
-        list(clearances),
-        inflation,
-        cfc,
-        v0,
-        remove_bias,
-        fire_at,
-        occupant,
-        channel,
-        vehicle,
-        keep_padding,
+    plan = _rttf.eval_plan(
+        list(clearances), inflation, cfc, v0, remove_bias, fire_at, occupant, channel, vehicle, keep_padding
     )
+    html, failed = _rttf.report_page(listed, command, plan)
     if failed:
         warnings.warn(
             f"rttf.report: {len(failed)} could not be evaluated (each is a section of the page): "

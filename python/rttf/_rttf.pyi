@@ -14,10 +14,12 @@ __all__ = [
     "ConfigError",
     "Pulse",
     "NativeEvaluation",
+    "NativePlan",
     "NativeScorecard",
     "Evaluator",
     "SensingInput",
     "read",
+    "eval_plan",
     "evaluate_pulse",
     "batch",
     "score_matrix",
@@ -38,25 +40,16 @@ class NativeEvaluation:
     def trace(self) -> Dict[str, Any]: ...
 
 @final
+class NativePlan: ...
+
+@final
 class NativeScorecard:
     @property
     def json(self) -> str: ...
     def html(self, command: str) -> str: ...
 
 def read(path: str, *, channel: Optional[str] = None, vehicle: int = 1, keep_padding: bool = False) -> Pulse: ...
-def evaluate_pulse(
-    pulse: Pulse,
-    clearances: List[float],
-    inflation: float,
-    cfc: Union[None, int, str],
-    v0: Optional[float],
-    remove_bias: bool,
-    fire_at: Optional[float],
-    occupant: str,
-) -> NativeEvaluation: ...
-def batch(
-    paths: List[str],
-    jobs: Optional[int],
+def eval_plan(
     clearances: List[float],
     inflation: float,
     cfc: Union[None, int, str],
@@ -67,21 +60,10 @@ def batch(
     channel: Optional[str],
     vehicle: Union[int, str],
     keep_padding: bool,
-) -> List[Union[NativeEvaluation, InputError]]: ...
-def report_page(
-    items: List[Union[str, Pulse]],
-    command: str,
-    clearances: List[float],
-    inflation: float,
-    cfc: Union[None, int, str],
-    v0: Optional[float],
-    remove_bias: bool,
-    fire_at: Optional[float],
-    occupant: str,
-    channel: Optional[str],
-    vehicle: Union[int, str],
-    keep_padding: bool,
-) -> Tuple[str, List[Tuple[str, str]]]: ...
+) -> NativePlan: ...
+def evaluate_pulse(pulse: Pulse, plan: NativePlan) -> NativeEvaluation: ...
+def batch(paths: List[str], jobs: Optional[int], plan: NativePlan) -> List[Union[NativeEvaluation, InputError]]: ...
+def report_page(items: List[Union[str, Pulse]], command: str, plan: NativePlan) -> Tuple[str, List[Tuple[str, str]]]: ...
 def score_matrix(
     matrix: str,
     algorithm: Any,

@@ -48,56 +48,21 @@ pub(crate) fn check_criterion(clearances: &[f64], inflation: f64) -> PyResult<()
     Ok(())
 }
 
-/// Builds evaluation options from Python's arguments, checked by the core's
-/// own configuration rules (clearances, inflation), the CLI's CFC parser
-/// and its `--occupant` parser.
-pub(crate) fn eval_options(
-    clearances: &[f64],
-    inflation: f64,
-    cfc: Option<&Bound<'_, PyAny>>,
-    v0: Option<f64>,
-    remove_bias: bool,
-    fire_at: Option<f64>,
-    occupant: &str,
-) -> PyResult<EvalOptions> {
-    check_criterion(clearances, inflation)?;
-    let occupant = occupant_spec(occupant)?;
-    let cfc = match cfc {
-        None => None,
-        Some(obj) => {
-            let text = obj.str()?.to_string();
-            parse_cfc(&text).map_err(config_error)?
-        }
-    };
-    if let Some(v) = v0
-        && !(v.is_finite() && v > 0.0)
-    {
-        return Err(config_error(format!(
+/// Checks an impact speed given (m/s): finite and positive.
+pub(crate) fn check_v0(v0: Option<f64>) -> PyResult<()> {
+    match v0 {
+        Some(v) if !(v.is_finite() && v > 0.0) => Err(config_error(format!(
             "v0 {v}: a finite, positive speed, m/s"
-        )));
+        ))),
+        _ => Ok(()),
     }
-    if let Some(t) = fire_at
-        && !t.is_finite()
-    {
-        return Err(config_error(format!("fire_at {t}: a finite time, s")));
-    }
-    Ok(EvalOptions {
-        clearances_m: clearances.to_vec(),
-        inflation_s: inflation,
-        cfc,
-        v0_mps: v0,
-        remove_bias,
-        fire_at_s: fire_at,
-        occupant,
-        ..EvalOptions::default()
-    })
 }
 
 /// The plan of a file command from Python's arguments: the evaluation
 /// options, and the reader options of `rttf.read` (`channel`, `vehicle`, a
 /// number from 1 or `"all"` for each vehicle of a test as its own result,
 /// as `--vehicle all`; `keep_padding`).
-pub(crate) fn plan(
+fn plan(
     options: EvalOptions,
     channel: Option<String>,
     vehicle: &Bound<'_, PyAny>,
@@ -122,6 +87,62 @@ pub(crate) fn plan(
         options,
         read: read_options(channel, number, keep_padding)?,
         every_vehicle,
+    })
+}
+
+/// The options of `rttf.evaluate`, `batch` and `report`, checked once:
+/// the plan of a file command (`EvalPlan`, what the CLI builds from its
+/// flags). For a pulse in memory the reader options are not used.
+#[pyclass(frozen, module = "rttf._rttf")]
+pub struct NativePlan {
+    pub(crate) plan: EvalPlan,
+}
+
+/// Checks and builds the options (see `rttf.evaluate` and `rttf.batch`):
+/// clearances m and inflation s by the core's own configuration rules, the
+/// CFC class by the CLI's parser, v0 m/s, the fire time s, the
+/// `--occupant` specification by the CLI's parser, and the reader options.
+#[pyfunction]
+#[pyo3(signature = (clearances, inflation, cfc, v0, remove_bias, fire_at, occupant, channel, vehicle, keep_padding))]
+pub fn eval_plan(
+    clearances: Vec<f64>,
+    inflation: f64,
+    cfc: Option<&Bound<'_, PyAny>>,
+    v0: Option<f64>,
+    remove_bias: bool,
+    fire_at: Option<f64>,
+    occupant: &str,
+    channel: Option<String>,
+    vehicle: &Bound<'_, PyAny>,
+    keep_padding: bool,
+) -> PyResult<NativePlan> {
+    check_criterion(&clearances, inflation)?;
+    let occupant = occupant_spec(occupant)?;
+    let cfc = match cfc {
+        None => None,
+        Some(obj) => {
+            let text = obj.str()?.to_string();
+            parse_cfc(&text).map_err(config_error)?
+        }
+    };
+    check_v0(v0)?;
+    if let Some(t) = fire_at
+        && !t.is_finite()
+    {
+        return Err(config_error(format!("fire_at {t}: a finite time, s")));
+    }
+    let options = EvalOptions {
+        clearances_m: clearances,
+        inflation_s: inflation,
+        cfc,
+        v0_mps: v0,
+        remove_bias,
+        fire_at_s: fire_at,
+        occupant,
+        ..EvalOptions::default()
+    };
+    Ok(NativePlan {
+        plan: plan(options, channel, vehicle, keep_padding)?,
     })
 }
 
@@ -177,27 +198,13 @@ impl NativeEvaluation {
 
 /// Evaluates `pulse` (see `rttf.evaluate`).
 #[pyfunction]
-#[pyo3(signature = (pulse, clearances, inflation, cfc, v0, remove_bias, fire_at, occupant))]
+#[pyo3(signature = (pulse, plan))]
 pub fn evaluate_pulse(
     py: Python<'_>,
     pulse: &Pulse,
-    clearances: Vec<f64>,
-    inflation: f64,
-    cfc: Option<&Bound<'_, PyAny>>,
-    v0: Option<f64>,
-    remove_bias: bool,
-    fire_at: Option<f64>,
-    occupant: &str,
+    plan: &NativePlan,
 ) -> PyResult<NativeEvaluation> {
-    let options = eval_options(
-        &clearances,
-        inflation,
-        cfc,
-        v0,
-        remove_bias,
-        fire_at,
-        occupant,
-    )?;
+    let options = plan.plan.options.clone();
     let inner = Arc::clone(&pulse.inner);
     let origin = pulse.origin.clone();
     let json = py
@@ -229,32 +236,14 @@ type BatchRow = (PathBuf, ReadOptions, Result<String, Failure>);
 /// per path that could not be walked). With `vehicle="all"` each vehicle of
 /// a test is its own result, as `rttf-sim batch --vehicle all`.
 #[pyfunction]
-#[pyo3(signature = (paths, jobs, clearances, inflation, cfc, v0, remove_bias, fire_at, occupant, channel, vehicle, keep_padding))]
+#[pyo3(signature = (paths, jobs, plan))]
 pub fn batch(
     py: Python<'_>,
     paths: Vec<PathBuf>,
     jobs: Option<usize>,
-    clearances: Vec<f64>,
-    inflation: f64,
-    cfc: Option<&Bound<'_, PyAny>>,
-    v0: Option<f64>,
-    remove_bias: bool,
-    fire_at: Option<f64>,
-    occupant: &str,
-    channel: Option<String>,
-    vehicle: &Bound<'_, PyAny>,
-    keep_padding: bool,
+    plan: &NativePlan,
 ) -> PyResult<Vec<Py<PyAny>>> {
-    let options = eval_options(
-        &clearances,
-        inflation,
-        cfc,
-        v0,
-        remove_bias,
-        fire_at,
-        occupant,
-    )?;
-    let plan = plan(options, channel, vehicle, keep_padding)?;
+    let plan = &plan.plan;
     if jobs == Some(0) {
         return Err(config_error("jobs: at least 1 (None for every core)"));
     }
@@ -276,7 +265,7 @@ pub fn batch(
             .map_err(|e| format!("cannot start the worker threads: {e}"))?;
         Ok(pool.install(|| {
             work.into_par_iter()
-                .flat_map_iter(|(file, walked)| results_of(file, walked, &plan))
+                .flat_map_iter(|(file, walked)| results_of(file, walked, plan))
                 .collect()
         }))
     });

@@ -36,10 +36,12 @@ fn _rttf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ConfigError", py.get_type::<errors::ConfigError>())?;
     m.add_class::<pulse::Pulse>()?;
     m.add_class::<evaluation::NativeEvaluation>()?;
+    m.add_class::<evaluation::NativePlan>()?;
     m.add_class::<stream::Evaluator>()?;
     m.add_class::<score::PySensingInput>()?;
     m.add_class::<score::NativeScorecard>()?;
     m.add_function(wrap_pyfunction!(pulse::read, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluation::eval_plan, m)?)?;
     m.add_function(wrap_pyfunction!(evaluation::evaluate_pulse, m)?)?;
     m.add_function(wrap_pyfunction!(evaluation::batch, m)?)?;
     m.add_function(wrap_pyfunction!(score::score_matrix, m)?)?;

@@ -14,7 +14,7 @@ use rttf_sim::input::dummy_rule::{Seat, Segment};
 use rttf_sim::occupant::{IdentifyError, IdentifyOptions, identify};
 
 use crate::errors::{Failure, config_error};
-use crate::evaluation::check_criterion;
+use crate::evaluation::{check_criterion, check_v0};
 
 /// Identifies the restraint of the dummy in `path` (see
 /// `rttf.identify_occupant`); returns the report's JSON line.
@@ -38,13 +38,7 @@ pub fn identify_occupant(
         .parse::<Segment>()
         .map_err(|e| config_error(format!("segment: {e}")))?;
     check_criterion(&clearances, inflation)?;
-    if let Some(v) = v0
-        && !(v.is_finite() && v > 0.0)
-    {
-        return Err(config_error(format!(
-            "v0 {v}: a finite, positive speed, m/s"
-        )));
-    }
+    check_v0(v0)?;
     let options = IdentifyOptions {
         seat,
         segment,

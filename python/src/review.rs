@@ -13,7 +13,7 @@ use rttf_sim::RecordedPulse;
 use rttf_sim::input::ReadOptions;
 use rttf_sim::review::test::{Outcome, page};
 
-use crate::evaluation::{eval_options, plan};
+use crate::evaluation::NativePlan;
 use crate::pulse::Pulse;
 
 /// One item of a report: a file (each of its vehicles with
@@ -27,32 +27,14 @@ enum Item {
 /// and, per item that could not be evaluated, its file and error (each is
 /// also a section of the page, as in `rttf-sim report`). See `rttf.report`.
 #[pyfunction]
-#[pyo3(signature = (items, command, clearances, inflation, cfc, v0, remove_bias, fire_at, occupant, channel, vehicle, keep_padding))]
+#[pyo3(signature = (items, command, plan))]
 pub fn report_page(
     py: Python<'_>,
     items: Vec<Bound<'_, PyAny>>,
     command: &str,
-    clearances: Vec<f64>,
-    inflation: f64,
-    cfc: Option<&Bound<'_, PyAny>>,
-    v0: Option<f64>,
-    remove_bias: bool,
-    fire_at: Option<f64>,
-    occupant: &str,
-    channel: Option<String>,
-    vehicle: &Bound<'_, PyAny>,
-    keep_padding: bool,
+    plan: &NativePlan,
 ) -> PyResult<(String, Vec<(String, String)>)> {
-    let options = eval_options(
-        &clearances,
-        inflation,
-        cfc,
-        v0,
-        remove_bias,
-        fire_at,
-        occupant,
-    )?;
-    let plan = plan(options, channel, vehicle, keep_padding)?;
+    let plan = &plan.plan;
     let mut list = Vec::with_capacity(items.len());
     for item in &items {
         if let Ok(p) = item.cast::<Pulse>() {

@@ -355,6 +355,8 @@ def test_identify_occupant_errors(monkeypatch):
         rttf.identify_occupant(rel, segment="knee")
     with pytest.raises(rttf.ConfigError, match="clearances"):
         rttf.identify_occupant(rel, clearances=())
+    with pytest.raises(rttf.ConfigError, match="v0 -1: a finite, positive speed, m/s"):
+        rttf.identify_occupant(rel, v0=-1.0)
 
 
 def test_identify_occupant_window_error_is_the_clis():
