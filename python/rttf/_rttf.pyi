@@ -8,23 +8,28 @@ from . import Pulse as Pulse
 from . import SensingInput as SensingInput
 
 __version__: str
+_BELTED_CLEARANCE_KEYS: List[str]
 __all__ = [
     "InputError",
     "ConfigError",
     "Pulse",
     "NativeEvaluation",
+    "NativePlan",
     "NativeScorecard",
     "Evaluator",
     "SensingInput",
     "read",
+    "eval_plan",
     "evaluate_pulse",
     "batch",
     "score_matrix",
     "calibrate_matrix",
     "report_page",
+    "identify_occupant",
     "synth",
     "v2v",
     "_panic_for_test",
+    "_BELTED_CLEARANCE_KEYS",
     "__version__",
 ]
 
@@ -35,47 +40,30 @@ class NativeEvaluation:
     def trace(self) -> Dict[str, Any]: ...
 
 @final
+class NativePlan: ...
+
+@final
 class NativeScorecard:
     @property
     def json(self) -> str: ...
     def html(self, command: str) -> str: ...
 
 def read(path: str, *, channel: Optional[str] = None, vehicle: int = 1, keep_padding: bool = False) -> Pulse: ...
-def evaluate_pulse(
-    pulse: Pulse,
+def eval_plan(
     clearances: List[float],
     inflation: float,
     cfc: Union[None, int, str],
     v0: Optional[float],
     remove_bias: bool,
     fire_at: Optional[float],
-) -> NativeEvaluation: ...
-def batch(
-    paths: List[str],
-    jobs: Optional[int],
-    clearances: List[float],
-    inflation: float,
-    cfc: Union[None, int, str],
-    v0: Optional[float],
-    remove_bias: bool,
-    fire_at: Optional[float],
+    occupant: str,
     channel: Optional[str],
     vehicle: Union[int, str],
     keep_padding: bool,
-) -> List[Union[NativeEvaluation, InputError]]: ...
-def report_page(
-    items: List[Union[str, Pulse]],
-    command: str,
-    clearances: List[float],
-    inflation: float,
-    cfc: Union[None, int, str],
-    v0: Optional[float],
-    remove_bias: bool,
-    fire_at: Optional[float],
-    channel: Optional[str],
-    vehicle: Union[int, str],
-    keep_padding: bool,
-) -> Tuple[str, List[Tuple[str, str]]]: ...
+) -> NativePlan: ...
+def evaluate_pulse(pulse: Pulse, plan: NativePlan) -> NativeEvaluation: ...
+def batch(paths: List[str], jobs: Optional[int], plan: NativePlan) -> List[Union[NativeEvaluation, InputError]]: ...
+def report_page(items: List[Union[str, Pulse]], command: str, plan: NativePlan) -> Tuple[str, List[Tuple[str, str]]]: ...
 def score_matrix(
     matrix: str,
     algorithm: Any,
@@ -86,6 +74,7 @@ def score_matrix(
     inflation: float,
     cfc: Union[None, int, str],
     tolerance: float,
+    occupant: str,
 ) -> NativeScorecard: ...
 def calibrate_matrix(
     matrix: str,
@@ -97,7 +86,18 @@ def calibrate_matrix(
     inflation: float,
     cfc: Union[None, int, str],
     tolerance: float,
+    occupant: str,
 ) -> Tuple[str, str, List[Tuple[str, float]], int, int, NativeScorecard]: ...
+def identify_occupant(
+    path: str,
+    seat: str,
+    segment: str,
+    until: Optional[float],
+    fit_damping: bool,
+    clearances: List[float],
+    inflation: float,
+    v0: Optional[float],
+) -> str: ...
 def synth(
     model: str,
     *,
