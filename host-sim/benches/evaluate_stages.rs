@@ -205,13 +205,7 @@ fn bench_unfiltered(c: &mut Criterion) {
             .unwrap()
         });
     });
-    g.bench_function("old_velocity_drop", |b| {
-        on_cpu_clock(b, || old_vd(black_box(&pulse.samples_mps2), h));
-    });
-    g.bench_function("old_peak", |b| {
-        on_cpu_clock(b, || old_peak(black_box(&pulse.samples_mps2), h, 0.0));
-    });
-    g.bench_function("new_peak", |b| {
+    g.bench_function("peak", |b| {
         on_cpu_clock(b, || {
             rttf_sim::quality::Peak::of_biased(black_box(&pulse.samples_mps2), h, 0.0)
         });
@@ -242,34 +236,3 @@ fn bench_unfiltered(c: &mut Criterion) {
 
 criterion_group!(benches, bench, bench_unfiltered);
 criterion_main!(benches);
-
-fn old_peak(accel: &[f64], h: f64, bias: f64) -> (f64, f64) {
-    accel.iter().enumerate().fold((0.0, 0.0), |best, (i, &a)| {
-        let d = bias - a;
-        if d > best.0 { (d, i as f64 * h) } else { best }
-    })
-}
-fn old_vd(accel: &[f64], h: f64) -> (f64, f64, f64) {
-    let w = ((0.01 / h).round() as usize).max(1);
-    let mut window: std::collections::VecDeque<(usize, f64)> = std::collections::VecDeque::new();
-    let mut best = (0.0, 0.0, 0.0);
-    let mut d = 0.0;
-    for i in 0..accel.len() {
-        if i > 0 {
-            d -= 0.5 * h * (accel[i - 1] + accel[i]);
-        }
-        while window.back().is_some_and(|&(_, v)| v <= d) {
-            window.pop_back();
-        }
-        window.push_back((i, d));
-        while window.front().is_some_and(|&(j, _)| j + w < i) {
-            window.pop_front();
-        }
-        let (top, v) = window.front().copied().unwrap_or((i, d));
-        let fall = v - d;
-        if fall > best.0 {
-            best = (fall, top as f64 * h, i as f64 * h);
-        }
-    }
-    best
-}
