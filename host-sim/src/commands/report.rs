@@ -44,9 +44,9 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     let failed = outcomes.iter().filter(|o| o.is_failed()).count();
     eprintln!(
-        "rttf-sim: wrote {} ({} tests, {failed} failed)",
+        "rttf-sim: wrote {} ({}, {failed} failed)",
         args.output.display(),
-        outcomes.len()
+        crate::review::format::count(outcomes.len(), "test", "tests")
     );
     Ok(if failed > 0 {
         ExitCode::from(2)

@@ -190,8 +190,8 @@ fn section(n: usize, f: &Fitted) -> String {
 pub fn page(fitted: &[Fitted], failed: &[(String, String)], command: &str) -> String {
     let mut page = Page::new("Model fits");
     page.meta(format!(
-        "{} files fitted, {} not. Each model fitted to the record's v0, c and tm or by least squares on dv to tm.",
-        fitted.len(),
+        "{} fitted, {} not. Each model fitted to the record's v0, c and tm or by least squares on dv to tm.",
+        super::format::count(fitted.len(), "file", "files"),
         failed.len()
     ));
     page.meta(format!("Command: {command}"));

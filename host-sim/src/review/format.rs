@@ -124,6 +124,15 @@ pub fn esc(s: &str) -> String {
     out
 }
 
+/// `n` with its noun: `1 test`, `3 tests`.
+pub fn count(n: usize, one: &str, many: &str) -> String {
+    if n == 1 {
+        format!("1 {one}")
+    } else {
+        format!("{n} {many}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

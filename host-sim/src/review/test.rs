@@ -1193,8 +1193,8 @@ pub fn page(outcomes: &[Outcome], options: &EvalOptions, command: &str) -> Strin
         })
         .count();
     page.meta(format!(
-        "{} tests: {} evaluated, {failed} not; {flagged} with a data-quality warning or error.",
-        outcomes.len(),
+        "{}: {} evaluated, {failed} not; {flagged} with a data-quality warning or error.",
+        super::format::count(outcomes.len(), "test", "tests"),
         outcomes.len() - failed
     ));
     let criterion = match &options.occupant {
