@@ -76,6 +76,9 @@ svg path { fill: none; stroke-width: 1.6; stroke-linejoin: round; }
 svg line.c0, svg line.c1, svg line.c2, svg line.c3 { stroke-width: 1.2; stroke-dasharray: 6 3; }
 .c0 { stroke: #c0392b; fill: #c0392b; color: #c0392b; } .c1 { stroke: #7b3fa0; fill: #7b3fa0; color: #7b3fa0; }
 .c2 { stroke: #b8860b; fill: #b8860b; color: #b8860b; } .c3 { stroke: #00838f; fill: #00838f; color: #00838f; }
+svg line.v0, svg line.v1 { stroke-width: 1.2; stroke-dasharray: 6 3; }
+.v0 { stroke: #1f4e9c; fill: #1f4e9c; color: #1f4e9c; } .v1 { stroke: #c0392b; fill: #c0392b; color: #c0392b; }
+svg text.v0 { fill: #1f4e9c; } svg text.v1 { fill: #c0392b; }
 svg line.t { stroke-width: 1; stroke-dasharray: 2 2; }
 svg text.mlabel { stroke: #fff; stroke-width: 3px; stroke-opacity: 0.85; paint-order: stroke; stroke-dasharray: none; }
 svg text.c0 { fill: #c0392b; } svg text.c1 { fill: #7b3fa0; } svg text.c2 { fill: #b8860b; } svg text.c3 { fill: #00838f; }

@@ -129,7 +129,8 @@ pub fn page(report: &V2vReport, pulses: &[V2vPulse; 2], inflation_s: f64, comman
                 travel.vertical.push(Rule {
                     at: r * 1e3,
                     label: format!("vehicle {} RTTF {} ms", i + 1, Q::Time.text(r)),
-                    class: ["c0", "c1"][i],
+                    // The vehicle's own colour (its lines are s0, s1).
+                    class: ["v0", "v1"][i],
                 });
             }
         }
