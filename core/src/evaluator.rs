@@ -4,7 +4,7 @@ use crate::config::{Config, ConfigError, TimeOrigin};
 use crate::faults::{FaultCounters, SampleFault};
 use crate::kinematics::{Kinematics, Segment};
 use crate::occupant::RestrainedOccupant;
-use crate::predictor::Projection;
+use crate::predictor::{Horizon, Projection};
 
 /// Sentinel for "no step yet" in step fields.
 const NO_STEP: u32 = u32::MAX;
@@ -149,7 +149,8 @@ pub struct Evaluator<const N: usize> {
     // Parameters derived once from the configuration.
     period: f32,
     to_decel: f32,
-    inflation: f32,
+    /// The inflation time (`horizon.tf`, s) and the predictor's factors of it.
+    horizon: Horizon,
     full_scale: f32,
     v0: f32,
     threshold: f32,
@@ -255,7 +256,7 @@ impl<const N: usize> Evaluator<N> {
         let mut ev = Self {
             period: t,
             to_decel: config.deceleration_factor(),
-            inflation: config.inflation_s,
+            horizon: Horizon::new(config.inflation_s),
             full_scale: effective_full_scale(config.full_scale, config.deceleration_factor()),
             v0: config.impact_speed_mps.unwrap_or(0.0),
             threshold: config.event_threshold_mps2,
@@ -677,24 +678,31 @@ impl<const N: usize> Evaluator<N> {
         } else {
             self.step.saturating_add(n)
         };
-        let s = self.kin.travel;
+        let (s, dv, step) = (self.kin.travel, self.kin.delta_v, self.step);
         if s >= self.next_clearance {
             self.record_crossings(seg.s_a, seg.dv_a, seg.d_a, d, s, step_a, out);
         }
         if let Some(o) = &mut self.occupant {
             // The same segment: `d` is conditioned, and over a gap (`n > 1`)
-            // it is the last deceleration, which `hold` holds.
-            if n == 1 {
-                o.step(d);
+            // it is the last deceleration, which `hold` holds. A step is the
+            // occupant's with what this one has computed: `d` conditioned
+            // as the occupant would, the vehicle's velocity change (the
+            // same trapezoid) and the step count.
+            let solved = if n == 1 {
+                o.follow(d, dv, step)
             } else {
                 o.hold(n);
-            }
-            if o.reached_mask() != self.belted_reached {
+                true
+            };
+            // The belted mask changes only where a crossing was solved.
+            if solved && o.reached_mask() != self.belted_reached {
                 self.record_belted(out);
             }
         }
-        if self.flagged != self.all && self.kin.delta_v > self.gate {
-            self.predict(d, out);
+        // The kinematics as locals (the occupant's out-of-line calls would
+        // otherwise have them reloaded).
+        if self.flagged != self.all && dv > self.gate {
+            self.predict_from(s, dv, step, d, out);
         }
     }
 
@@ -719,15 +727,21 @@ impl<const N: usize> Evaluator<N> {
     /// The reference predictor ([`crate::predictor`]), once the gate is open.
     #[inline]
     fn predict(&mut self, d: f32, out: &mut StepOutcome) {
-        let s = self.kin.travel;
-        let t = self.step as f32 * self.period;
-        let p = Projection::new(s, self.kin.delta_v, d, t, self.inflation);
+        self.predict_from(self.kin.travel, self.kin.delta_v, self.step, d, out);
+    }
+
+    /// [`Self::predict`] from the travel `s` (m), velocity change `dv`
+    /// (m/s) and step count `step` of the current kinematics.
+    #[inline(always)]
+    fn predict_from(&mut self, s: f32, dv: f32, step: u32, d: f32, out: &mut StepOutcome) {
+        let t = step as f32 * self.period;
+        let p = Projection::over(s, dv, d, t, self.horizon);
         for i in 0..self.clearance_count().min(N) {
             let bit = 1u8 << i;
             let delta = self.clearances[i];
             if self.flagged & bit == 0 && (p.reaches(delta) || s >= delta) {
                 self.flagged |= bit;
-                self.flag_step[i] = self.step;
+                self.flag_step[i] = step;
                 out.fire_required |= bit;
             }
         }
@@ -891,7 +905,7 @@ impl<const N: usize> Evaluator<N> {
             }
             None => (free, free.map(|_| self.v_cross[i]), self.known_step[i]),
         };
-        let rttf = t.map(|t| t - self.inflation);
+        let rttf = t.map(|t| t - self.horizon.tf);
         let fire = (self.fire_step != NO_STEP).then_some(self.fire_step as f32 * self.period);
         Some(ClearanceResult {
             clearance_m: self.clearances[i],
@@ -905,7 +919,7 @@ impl<const N: usize> Evaluator<N> {
             },
             contact_velocity_mps: velocity,
             free_flight_t_s: free,
-            free_flight_rttf_s: free.map(|t| t - self.inflation),
+            free_flight_rttf_s: free.map(|t| t - self.horizon.tf),
             free_flight_known_step: (self.known_step[i] != NO_STEP).then_some(self.known_step[i]),
         })
     }

@@ -288,7 +288,15 @@ impl<T: RealField + Copy> Transition<T> {
     /// going linearly from `d_a` to `d_b` (m/s^2).
     #[inline(always)]
     pub fn apply(&self, z: Vector2<T>, d_a: T, d_b: T) -> Vector2<T> {
-        self.phi * z + self.gamma0 * d_a + self.gamma1 * (d_b - d_a)
+        // Entry by entry, in the order of `phi * z + gamma0 * d_a +
+        // gamma1 * (d_b - d_a)` (the same roundings): nalgebra's product
+        // goes through a buffer and loops on the target (Cortex-M4F,
+        // `opt-level = "s"`), three times the instructions of the step.
+        let (p, dd) = (&self.phi, d_b - d_a);
+        Vector2::new(
+            p.m11 * z.x + p.m12 * z.y + self.gamma0.x * d_a + self.gamma1.x * dd,
+            p.m21 * z.x + p.m22 * z.y + self.gamma0.y * d_a + self.gamma1.y * dd,
+        )
     }
 }
 
@@ -374,7 +382,10 @@ pub struct RestrainedOccupant<const N: usize> {
     c: f32,
     full: Transition<f32>,
     clearances: [f32; N],
-    count: usize,
+    /// Number of clearances (at most `N <= 8`).
+    count: u8,
+    /// The impact speed, m/s; `-inf` when unknown (the vehicle speed is
+    /// then 0: [`Self::vehicle_speed`]).
     v0: f32,
     has_v0: bool,
     // State.
@@ -383,15 +394,31 @@ pub struct RestrainedOccupant<const N: usize> {
     in_contact: bool,
     decel: f32,
     step: u32,
-    peak: Timed,
+    /// Largest occupant deceleration so far, m/s^2, and where: `tau` s
+    /// into the step that began at sample `peak_step` (the time is formed
+    /// when asked for, as `t_a + tau` was).
+    peak_value: f32,
+    peak_step: u32,
+    peak_tau: f32,
     energy: f32,
-    contact: Option<Timed>,
-    release: Option<f32>,
+    /// `a_o v` at the last sample, W/kg (the trapezoid's left end).
+    power: f32,
+    /// The first take-up of the slack; `t_s` NaN before (an `Option`
+    /// would add a tag: the state is held to the target's RAM budget).
+    contact: Timed,
+    /// Time of the latest unloading, s; NaN before.
+    release: f32,
     reached: u8,
     next_clearance: f32,
     t_cross: [f32; N],
     v_cross: [f32; N],
 }
+
+/// No contact yet (`t_s` NaN: every contact time is finite).
+const NO_CONTACT: Timed = Timed {
+    value: 0.0,
+    t_s: f32::NAN,
+};
 
 /// Relative tolerance (of the sub-step length) of the root solves.
 const ROOT_TOL: f64 = 1.0 / 1_048_576.0;
@@ -444,21 +471,21 @@ impl<const N: usize> RestrainedOccupant<N> {
             c: (2.0 * f64::from(r.damping) * w) as f32,
             full,
             clearances: cl,
-            count: clearances.len(),
-            v0: v0.unwrap_or(0.0),
+            count: clearances.len() as u8,
+            v0: v0.unwrap_or(f32::NEG_INFINITY),
             has_v0: v0.is_some(),
             kin: Kinematics::at_rest(0.0),
             vehicle_dv: 0.0,
             in_contact: false,
             decel: 0.0,
             step: 0,
-            peak: Timed {
-                value: 0.0,
-                t_s: 0.0,
-            },
+            peak_value: 0.0,
+            peak_step: 0,
+            peak_tau: 0.0,
             energy: 0.0,
-            contact: None,
-            release: None,
+            power: 0.0,
+            contact: NO_CONTACT,
+            release: f32::NAN,
             reached: 0,
             next_clearance: f32::INFINITY,
             t_cross: [0.0; N],
@@ -477,13 +504,13 @@ impl<const N: usize> RestrainedOccupant<N> {
         self.in_contact = false;
         self.decel = 0.0;
         self.step = 0;
-        self.peak = Timed {
-            value: 0.0,
-            t_s: 0.0,
-        };
+        self.peak_value = 0.0;
+        self.peak_step = 0;
+        self.peak_tau = 0.0;
         self.energy = 0.0;
-        self.contact = None;
-        self.release = None;
+        self.power = 0.0;
+        self.contact = NO_CONTACT;
+        self.release = f32::NAN;
         self.reached = 0;
         self.t_cross = [0.0; N];
         self.v_cross = [0.0; N];
@@ -495,64 +522,90 @@ impl<const N: usize> RestrainedOccupant<N> {
     #[inline]
     pub fn step(&mut self, decel: f32) {
         let d_b = condition(decel, self.kin.decel);
-        if !self.step_in_mode(d_b) {
+        // The vehicle's velocity change, the core's trapezoid
+        // (`Kinematics::advance`'s, the same roundings).
+        let dv_b = self.vehicle_dv + (self.kin.decel + d_b) * (0.5 * self.period);
+        let _ = self.follow(d_b, dv_b, self.step.saturating_add(1));
+    }
+
+    /// [`Self::step`] as the evaluator drives it, with what it has already
+    /// computed for the sample: `d_b` conditioned as [`Self::step`] would
+    /// (finite, magnitude at most [`MAX_DECEL_MPS2`]: the evaluator's
+    /// conditioned sample), `dv_b` the vehicle's velocity change at the
+    /// step's end (m/s: the evaluator's own `delta_v`, the same trapezoid
+    /// from the same samples) and `step_b` the sample count after the step.
+    /// The same state as [`Self::step`] after it, bit for bit. Returns
+    /// `false` when no crossing can have been reached (the steady step
+    /// below every pending clearance): [`Self::reached_mask`] is as it was.
+    #[inline(always)]
+    #[must_use]
+    pub(crate) fn follow(&mut self, d_b: f32, dv_b: f32, step_b: u32) -> bool {
+        if let Some(solved) = self.step_in_mode(d_b, dv_b, step_b) {
+            solved
+        } else {
             self.advance(d_b, self.period, 1);
+            true
         }
     }
 
     /// The common step: one period that stays in its mode (free flight
     /// that does not reach the restraint, or a contact that stays loaded).
-    /// Returns `false`, having changed nothing, when the step switches:
-    /// then [`Self::advance`] solves it. The same arithmetic as `advance`
-    /// on such a step.
+    /// Returns `None`, having changed nothing, when the step switches:
+    /// then [`Self::advance`] solves it; else whether a crossing was solved. The same arithmetic as `advance`
+    /// on such a step; in free flight `a_o` is 0 at both ends (`decel` and
+    /// `power` are 0 since the last switch), so the energy and the peak
+    /// are left as they are.
     #[inline(always)]
-    fn step_in_mode(&mut self, d_b: f32) -> bool {
+    fn step_in_mode(&mut self, d_b: f32, dv_b: f32, step_b: u32) -> Option<bool> {
         let h = self.period;
         let d_a = self.kin.decel;
-        let t_a = self.step as f32 * h;
-        let (s_b, u_b, a_b, seg) = if self.in_contact {
+        let solved;
+        if self.in_contact {
             let z0 = Vector2::new(self.kin.travel - self.slack, self.kin.delta_v);
             let zb = self.full.apply(z0, d_a, d_b);
-            let pull_b = self.pull(zb.x, zb.y);
-            if !(pull_b > 0.0) {
-                return false;
+            let a_b = self.pull(zb.x, zb.y);
+            if !(a_b > 0.0) {
+                return None;
             }
             let s_b = zb.x + self.slack;
-            if s_b >= self.next_clearance {
+            solved = s_b >= self.next_clearance;
+            if solved {
+                let t_a = self.step as f32 * h;
                 self.contact_crossings(z0, d_a, d_b, h, s_b, 0.0, t_a);
             }
-            (s_b, zb.y, pull_b, None)
+            // The trapezoid of `a_o v` (module docs): the left end is the
+            // last step's right end.
+            let power = a_b * self.vehicle_speed(dv_b);
+            self.energy += 0.5 * (self.power + power) * h;
+            self.power = power;
+            if a_b > self.peak_value {
+                self.peak_value = a_b;
+                self.peak_step = self.step;
+                self.peak_tau = h;
+            }
+            self.kin.travel = s_b;
+            self.kin.delta_v = zb.y;
+            self.decel = a_b;
         } else {
             let mut kin = self.kin;
             let seg = kin.advance(d_b, h);
             let x_a = seg.s_a - self.slack;
             let x_b = kin.travel - self.slack;
             if x_b > 0.0 && (x_a <= 0.0 || self.pull(x_b, kin.delta_v) > 0.0) {
-                return false;
+                return None;
             }
-            (kin.travel, kin.delta_v, 0.0, Some(seg))
-        };
-        if let Some(seg) = seg
-            && s_b >= self.next_clearance
-        {
-            self.free_crossings(&seg, s_b, 0.0, t_a);
+            solved = kin.travel >= self.next_clearance;
+            if solved {
+                let t_a = self.step as f32 * h;
+                self.free_crossings(&seg, kin.travel, 0.0, t_a);
+            }
+            self.kin.travel = kin.travel;
+            self.kin.delta_v = kin.delta_v;
         }
-        let dv_b = self.vehicle_dv + (d_a + d_b) * (0.5 * h);
-        if self.has_v0 {
-            let (v_a, v_b) = (
-                self.vehicle_speed(self.vehicle_dv),
-                self.vehicle_speed(dv_b),
-            );
-            self.energy += 0.5 * (self.decel * v_a + a_b * v_b) * h;
-        }
-        self.note_peak(a_b, t_a + h);
-        self.kin.travel = s_b;
-        self.kin.delta_v = u_b;
         self.kin.decel = d_b;
-        self.decel = a_b;
         self.vehicle_dv = dv_b;
-        self.step = self.step.saturating_add(1);
-        true
+        self.step = step_b;
+        Some(solved)
     }
 
     /// Advances over `missing` lost samples with the last deceleration
@@ -571,7 +624,11 @@ impl<const N: usize> RestrainedOccupant<N> {
         self.advance(d, self.period * missing as f32, missing);
     }
 
-    /// Advances `n` periods (`h` s) to the deceleration `d_b`.
+    /// Advances `n` periods (`h` s) to the deceleration `d_b`: a step that
+    /// switches mode, or a gap (out of line: the steady step is
+    /// [`Self::step_in_mode`]).
+    #[cold]
+    #[inline(never)]
     fn advance(&mut self, d_b: f32, h: f32, n: u32) {
         let d_a = self.kin.decel;
         let slope = (d_b - d_a) / h;
@@ -595,9 +652,9 @@ impl<const N: usize> RestrainedOccupant<N> {
             };
             let v_end = self.vehicle_speed(dv_at(end.tau));
             self.energy += 0.5 * (a_start * v_start + end.decel_before * v_end) * (end.tau - tau);
-            self.note_peak(end.decel_before, t_a + end.tau);
+            self.note_peak(end.decel_before, end.tau);
             self.decel = end.decel_after;
-            self.note_peak(end.decel_after, t_a + end.tau);
+            self.note_peak(end.decel_after, end.tau);
             if !end.switched {
                 break;
             }
@@ -606,6 +663,7 @@ impl<const N: usize> RestrainedOccupant<N> {
         }
         self.kin.decel = d_b;
         self.vehicle_dv = dv_a + (d_a + d_b) * (0.5 * h);
+        self.power = self.decel * self.vehicle_speed(self.vehicle_dv);
         self.step = if n == 1 {
             // In an event the evaluator's step count stays below u32::MAX.
             self.step.saturating_add(1)
@@ -626,19 +684,21 @@ impl<const N: usize> RestrainedOccupant<N> {
         }
     }
 
-    /// Vehicle speed `max(v0 - dv, 0)` when `v0` is known, else 0.
+    /// Vehicle speed `max(v0 - dv, 0)` when `v0` is known, else 0 (`v0`
+    /// is then `-inf`), m/s, for a finite `dv` (m/s).
     #[inline(always)]
     fn vehicle_speed(&self, dv: f32) -> f32 {
-        if self.has_v0 {
-            (self.v0 - dv).max(0.0)
-        } else {
-            0.0
-        }
+        let v = self.v0 - dv;
+        // Not `f32::max`: its NaN handling costs instructions a step.
+        if v > 0.0 { v } else { 0.0 }
     }
 
-    fn note_peak(&mut self, a: f32, t: f32) {
-        if a > self.peak.value {
-            self.peak = Timed { value: a, t_s: t };
+    /// A candidate peak `a` (m/s^2), `tau` s into the current step.
+    fn note_peak(&mut self, a: f32, tau: f32) {
+        if a > self.peak_value {
+            self.peak_value = a;
+            self.peak_step = self.step;
+            self.peak_tau = tau;
         }
     }
 
@@ -710,8 +770,8 @@ impl<const N: usize> RestrainedOccupant<N> {
         self.kin.delta_v = u_c;
         self.in_contact = true;
         let t = t_a + tau + tc;
-        if self.contact.is_none() {
-            self.contact = Some(Timed { value: u_c, t_s: t });
+        if self.contact.t_s.is_nan() {
+            self.contact = Timed { value: u_c, t_s: t };
         }
         let pull = self.pull(s_c - self.slack, u_c).max(0.0);
         PhaseEnd {
@@ -731,7 +791,7 @@ impl<const N: usize> RestrainedOccupant<N> {
         } else {
             0.0
         };
-        for i in 0..self.count.min(N) {
+        for i in 0..usize::from(self.count).min(N) {
             let bit = 1u8 << i;
             let delta = self.clearances[i];
             if self.reached & bit == 0 && s_b >= delta {
@@ -786,7 +846,7 @@ impl<const N: usize> RestrainedOccupant<N> {
         self.kin.travel = zu.x + self.slack;
         self.kin.delta_v = zu.y;
         self.in_contact = false;
-        self.release = Some(t_a + tau + tu);
+        self.release = t_a + tau + tu;
         PhaseEnd {
             tau: tau + tu,
             decel_before: self.pull(zu.x, zu.y).max(0.0),
@@ -813,7 +873,7 @@ impl<const N: usize> RestrainedOccupant<N> {
         }
         let slack = self.slack;
         let slope = if len > 0.0 { (db - da) / len } else { 0.0 };
-        for i in 0..self.count.min(N) {
+        for i in 0..usize::from(self.count).min(N) {
             let bit = 1u8 << i;
             let delta = self.clearances[i];
             if self.reached & bit == 0 && s_b >= delta {
@@ -837,7 +897,7 @@ impl<const N: usize> RestrainedOccupant<N> {
 
     fn lowest_pending(&self) -> f32 {
         let mut lowest = f32::INFINITY;
-        for i in 0..self.count.min(N) {
+        for i in 0..usize::from(self.count).min(N) {
             if self.reached & (1 << i) == 0 {
                 lowest = lowest.min(self.clearances[i]);
             }
@@ -884,18 +944,21 @@ impl<const N: usize> RestrainedOccupant<N> {
     /// samples and switch instants (the peak between samples is higher by
     /// at most about `(w h)^2 / 8` relative).
     pub fn peak_decel(&self) -> Timed {
-        self.peak
+        Timed {
+            value: self.peak_value,
+            t_s: self.peak_step as f32 * self.period + self.peak_tau,
+        }
     }
 
     /// The first take-up of the slack: its time and the relative velocity
     /// then (m/s); `None` before.
     pub fn contact(&self) -> Option<Timed> {
-        self.contact
+        (!self.contact.t_s.is_nan()).then_some(self.contact)
     }
 
     /// Time of the latest unloading of the restraint, s; `None` if none.
     pub fn release_s(&self) -> Option<f32> {
-        self.release
+        (!self.release.is_nan()).then_some(self.release)
     }
 
     /// Ridedown efficiency so far, `integral a_o v dt / (v0^2 / 2)`, when the
@@ -911,7 +974,7 @@ impl<const N: usize> RestrainedOccupant<N> {
 
     /// Number of clearances.
     pub fn clearance_count(&self) -> usize {
-        self.count
+        usize::from(self.count)
     }
 
     /// Bit `i` set when clearance `i` has been reached by the belted travel.
@@ -921,7 +984,7 @@ impl<const N: usize> RestrainedOccupant<N> {
 
     /// Crossing of clearance `i` by the belted travel; `None` past the end.
     pub fn crossing(&self, i: usize) -> Option<OccupantCrossing> {
-        if i >= self.count.min(N) {
+        if i >= usize::from(self.count).min(N) {
             return None;
         }
         let hit = self.reached & (1 << i) != 0;

@@ -36,17 +36,44 @@ pub(crate) struct Projection {
     pub t2: f32,
 }
 
+/// The factors of the projection that depend on the inflation time alone,
+/// computed once (a streaming evaluator keeps them with its configuration).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Horizon {
+    /// `T_f`, s.
+    pub tf: f32,
+    /// `T_f^3 / 3`, s^3.
+    pub rise: f32,
+}
+
+impl Horizon {
+    /// The factors for an inflation time `tf` (s).
+    pub const fn new(tf: f32) -> Self {
+        Self {
+            tf,
+            rise: tf * tf * tf * (1.0 / 3.0),
+        }
+    }
+}
+
 impl Projection {
     /// Projection from travel `s` (m), velocity change `dv` (m/s),
     /// deceleration `d` (m/s^2) at time `t` (s) over inflation time `tf` (s).
     #[inline(always)]
     pub fn new(s: f32, dv: f32, d: f32, t: f32, tf: f32) -> Self {
+        Self::over(s, dv, d, t, Horizon::new(tf))
+    }
+
+    /// [`Self::new`] with the inflation time's factors `h` already formed
+    /// (the same roundings).
+    #[inline(always)]
+    pub fn over(s: f32, dv: f32, d: f32, t: f32, h: Horizon) -> Self {
         let t2 = t * t;
-        let base = t2 * (s + tf * (dv + 0.5 * tf * d));
+        let base = t2 * (s + h.tf * (dv + 0.5 * h.tf * d));
         let lead = d * t - dv;
         // `max(0)` without `f32::max`'s NaN handling: a NaN lead (never
         // produced from finite state) would count as no rise.
-        let rise = (tf * tf * tf * (1.0 / 3.0)) * if lead > 0.0 { lead } else { 0.0 };
+        let rise = h.rise * if lead > 0.0 { lead } else { 0.0 };
         Self { base, rise, t2 }
     }
 

@@ -358,3 +358,82 @@ proptest! {
         }
     }
 }
+
+/// The occupant's state, bit for bit, for comparisons (f32 fields as bits:
+/// NaN-safe and exact).
+fn occupant_bits<const N: usize>(o: &RestrainedOccupant<N>) -> [u32; 10] {
+    let peak = o.peak_decel();
+    let eta = o.ridedown_efficiency().map_or(u32::MAX, f32::to_bits);
+    [
+        o.travel().to_bits(),
+        o.velocity().to_bits(),
+        o.vehicle_delta_v().to_bits(),
+        o.occupant_decel().to_bits(),
+        peak.value.to_bits(),
+        peak.t_s.to_bits(),
+        eta,
+        o.time_s().to_bits(),
+        u32::from(o.reached_mask()) | (u32::from(o.in_contact()) << 8),
+        o.contact().map_or(u32::MAX, |c| c.t_s.to_bits()),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The evaluator steps its occupant with what the step has computed
+    /// (the conditioned deceleration, the vehicle's velocity change, the
+    /// step count): the state is the standalone occupant's stepped on the
+    /// evaluator's conditioned decelerations, bit for bit, after every
+    /// sample and gap, on any input, in either unit and sign, with or
+    /// without a full scale. So the evaluator's conditioning leaves nothing
+    /// for the occupant's own to do: finite, magnitude at most
+    /// `MAX_DECEL_MPS2` (the saturated sample included).
+    #[test]
+    fn the_evaluators_occupant_is_the_standalone_one_on_its_decelerations(
+        inputs in proptest::collection::vec(
+            prop_oneof![30 => sample().prop_map(Input::Sample), 1 => (0u32..50).prop_map(Input::Gap)],
+            1..1500,
+        ),
+        g in any::<bool>(),
+        full_scale in prop_oneof![Just(f32::INFINITY), 1.0f32..2.0e5],
+        slack in prop_oneof![Just(0.0f32), 0.0f32..0.1],
+        f in 0.5f32..100.0,
+        zeta in 0.0f32..1.99,
+    ) {
+        use rttf_core::evaluator::MAX_DECEL_MPS2;
+        let base = if g {
+            config().with_unit(AccelUnit::G).with_sign(SignConvention::SaeJ211)
+        } else {
+            config()
+        };
+        let r = belt(slack, f, zeta);
+        let cfg = base.with_full_scale(full_scale).with_occupant(Some(r));
+        let mut ev = Evaluator::new(&cfg).unwrap();
+        let mut occ = RestrainedOccupant::<2>::new(&r, H, &[0.127, 0.1524], Some(15.0)).unwrap();
+        let mut started = false;
+        for x in &inputs {
+            match *x {
+                Input::Sample(s) => {
+                    ev.step(s);
+                    let d = ev.kinematics().decel;
+                    prop_assert!(d.is_finite() && d.abs() <= MAX_DECEL_MPS2, "{} from {}", d, s);
+                    if started {
+                        occ.step(d);
+                    } else {
+                        occ.reset(d);
+                        started = true;
+                    }
+                }
+                Input::Gap(n) => {
+                    ev.report_gap(n);
+                    if started {
+                        occ.hold(n);
+                    }
+                }
+            }
+            let o = ev.occupant().unwrap();
+            prop_assert_eq!(occupant_bits(o), occupant_bits(&occ));
+        }
+    }
+}
