@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Longest path, in Thumb-2 instructions, through a function of an ELF.
 
-Usage: longest-path.py ELF SYMBOL [SYMBOL...] [--via HEXADDR] [--objdump PROG] [--nm PROG]
+Usage: longest-path.py ELF SYMBOL [SYMBOL...] [--via HEXADDR] [--edge HEXFROM:HEXTO]
+                       [--objdump PROG] [--nm PROG]
 
 SYMBOL is a substring of the demangled name (the first symbol containing
 it is used). The function's address range comes from the symbol table
@@ -24,8 +25,10 @@ the clearance-crossing solve), so this is the steady per-sample path. With
 `--via ADDR` the longest call-free path through that instruction is given
 too, and for each jump table (a `match` compiled to tbb/tbh, such as the
 evaluator's phase dispatch, arms in the enum's order) the longest call-free
-path through each arm. The called functions are
-listed with their own figures.
+path through each arm. With `--edge FROM:TO` the longest call-free path
+that takes the branch at FROM to TO is given (such as the evaluator's
+step with no occupant: the branch of its `Option` test past the inlined
+occupant's step). The called functions are listed with their own figures.
 """
 
 import re
@@ -96,7 +99,7 @@ def base_and_cond(mnem):
     return m, None
 
 
-def analyse(elf, start, size, depth=0, stack=(), via=None):
+def analyse(elf, start, size, depth=0, stack=(), via=None, edge=None):
     key = start
     if key in elf.cache:
         return elf.cache[key]
@@ -236,10 +239,19 @@ def analyse(elf, start, size, depth=0, stack=(), via=None):
         r, t = reach_to(index[table]), index[target]
         return r + nocall[t] if r > 0 and nocall[t] > 0 else None
 
+    def taking(frm, to):
+        """Longest call-free path taking the branch at `frm` to `to`."""
+        if frm not in index or to not in index or index[to] not in dag[index[frm]]:
+            return None
+        r, t = reach_to(index[frm]), index[to]
+        return r + nocall[t] if r > 0 and nocall[t] > 0 else None
+
     via_len = through(via) if via is not None else None
+    edge_len = taking(*edge) if edge is not None else None
     arms = [(a, [(t, arm(a, t)) for t in ts]) for a, ts in tables]
     r = {
         "via": via_len,
+        "edge": edge_len,
         "arms": arms,
         "insns": len(insns),
         "alone": alone[0] if insns else 0,
@@ -248,17 +260,19 @@ def analyse(elf, start, size, depth=0, stack=(), via=None):
         "callees": callees,
         "size": size,
     }
-    if via is None:
+    if via is None and edge is None:
         elf.cache[key] = r
     return r
 
 
 def main(argv):
-    objdump, nm, args, via = "llvm-objdump", "llvm-nm", [], None
+    objdump, nm, args, via, edge = "llvm-objdump", "llvm-nm", [], None, None
     it = iter(argv)
     for a in it:
         if a == "--via":
             via = int(next(it), 16)
+        elif a == "--edge":
+            edge = tuple(int(x, 16) for x in next(it).split(":"))
         elif a == "--objdump":
             objdump = next(it)
         elif a == "--nm":
@@ -270,13 +284,17 @@ def main(argv):
     elf = Elf(args[0], objdump, nm)
     for needle in args[1:]:
         addr, size, name = elf.find(needle)
-        r = analyse(elf, addr, size, via=via if via is not None and addr <= via < addr + size else None)
+        inside = lambda x: x is not None and addr <= x < addr + size
+        r = analyse(elf, addr, size, via=via if inside(via) else None,
+                    edge=edge if edge is not None and inside(edge[0]) else None)
         print(f"{name}: {size} bytes, {r['insns']} instructions in the body")
         print(f"  longest path, calls as one instruction: {r['alone']}")
         print(f"  longest path, callees included:         {r['with_calls']}")
         print(f"  longest path that makes no call:        {r['no_calls']}")
         if r["via"] is not None:
             print(f"  longest call-free path through {via:#x}:  {r['via']}")
+        if r["edge"] is not None:
+            print(f"  longest call-free path taking {edge[0]:#x} to {edge[1]:#x}:  {r['edge']}")
         for a, arms in r["arms"]:
             print(f"  jump table at {a:#x}: longest call-free path through each arm:")
             for k, (t, n) in enumerate(arms):
