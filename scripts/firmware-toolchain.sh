@@ -264,13 +264,18 @@ score_qemu() {
     local dir
     dir="$(mktemp -d)"
     {
-        echo "file,mode,impact_speed_mps,class"
-        echo "$ex/barrier_14mph_c10in_sine.csv,barrier,6.25856,must"
-        echo "$ex/halfsine_48kmh_90ms_noise.csv,barrier,13.3333,must"
-        echo "$ex/truck_35mph_c23in_tm75ms_tesw.csv,barrier,15.6464,must"
-        echo "$ex/ev5/BARRIER14/BARRIER14.EV5,barrier,6.25856,must"
+        # Each event's own requirement (issue 20): blank is unbelted, a
+        # belted row and the Camry's identified driver are judged by the
+        # belted occupant's RTTF on the device as on the host.
+        echo "file,mode,impact_speed_mps,class,occupant"
+        echo "$ex/barrier_14mph_c10in_sine.csv,barrier,6.25856,must,"
+        echo "$ex/halfsine_48kmh_90ms_noise.csv,barrier,13.3333,must,"
+        echo "$ex/truck_35mph_c23in_tm75ms_tesw.csv,barrier,15.6464,must,"
+        echo "$ex/truck_35mph_c23in_tm75ms_tesw.csv,barrier,15.6464,must,\"belted:slack=5mm,frequency=8Hz\""
+        echo "$ex/ev5/BARRIER14/BARRIER14.EV5,barrier,6.25856,must,"
         if [ -d "$RECORDED" ]; then
-            echo "$RECORDED/nhtsa-10146-camry-2018-ncap/v10146.EV5,barrier,15.8583,must"
+            echo "$RECORDED/nhtsa-10146-camry-2018-ncap/v10146.EV5,barrier,15.8583,must,"
+            echo "$RECORDED/nhtsa-10146-camry-2018-ncap/v10146.EV5,barrier,15.8583,must,dummy:driver"
         fi
     } > "$dir/matrix.csv"
     local alg="window:window=10ms,threshold=1m/s" status=0
@@ -283,8 +288,9 @@ host, device = ([json.loads(l) for l in open(p)] for p in sys.argv[1:3])
 events = [(h, d) for h, d in zip(host, device) if "summary" not in h]
 assert len(host) == len(device) and events, "different event counts"
 for h, d in events:
-    assert (h["file"], h["fire_s"], h["verdict"]) == (d["file"], d["fire_s"], d["verdict"]), (h, d)
-    print(f"score --qemu: {h['file']}: fire {d['fire_s']} s, RTTF {d['rttf_s']} s, {d['verdict']} (host and device agree)")
+    keys = ("file", "occupant", "rttf_s", "fire_s", "verdict")
+    assert [h[k] for k in keys] == [d[k] for k in keys], (h, d)
+    print(f"score --qemu: {h['file']} ({d['occupant']}): fire {d['fire_s']} s, RTTF {d['rttf_s']} s, {d['verdict']} (host and device agree)")
 print(f"score --qemu: {len(events)} events, device fire times equal the host's")
 PY
     rm -rf "$dir"
