@@ -503,7 +503,7 @@ pub fn fit(r: &Record, kind: ModelKind) -> Result<Fit, FitError> {
 
 /// What one fitting route gives: model, method, standard errors,
 /// evaluations, converged.
-type Fitted = (
+type RouteFit = (
     Model,
     &'static str,
     Vec<(&'static str, Option<f64>)>,
@@ -516,7 +516,7 @@ fn duration_fit(
     r: &Record,
     build: impl Fn(f64) -> Result<Model, ModelError>,
     none: impl Fn() -> FitError,
-) -> Result<Fitted, FitError> {
+) -> Result<RouteFit, FitError> {
     let b = |x: &[f64]| build(x[0]);
     let shape = Shape {
         names: &["duration_s"],
@@ -668,6 +668,90 @@ pub fn read_record(
         .map(|c| (c.clearance_m, c.rttf_s))
         .collect();
     Ok((record, recorded))
+}
+
+// The `fit` command's report, which the review page reads too.
+
+/// One clearance: the record's RTTF and a fit's.
+#[derive(Clone, Debug, Serialize)]
+pub struct FitClearance {
+    /// Clearance, m.
+    pub clearance_m: f64,
+    /// The fitted model's RTTF, s.
+    pub rttf_s: Option<f64>,
+    /// Minus the record's, s.
+    pub error_s: Option<f64>,
+}
+
+/// One model's fit (JSON keys are a contract).
+#[derive(Clone, Debug, Serialize)]
+pub struct FitReport {
+    /// The model's name.
+    pub model: &'static str,
+    /// How its parameters were found.
+    pub method: &'static str,
+    /// Its parameters, SI (`v0_mps`, `damping_ratio`, `frequency_hz`, ...).
+    pub parameters: serde_json::Map<String, serde_json::Value>,
+    /// RMS error on dv over `[0, tm]`, m/s.
+    pub rms_delta_v_mps: f64,
+    /// RMS error on s over `[0, tm]`, m.
+    pub rms_sled_m: f64,
+    /// The model's own `tc/tm`, where it has one.
+    pub centroid_ratio: Option<f64>,
+    /// Its coefficient of restitution.
+    pub restitution: Option<f64>,
+    /// Its shape parameters' standard errors, by parameter name (same
+    /// units; `null` where the Jacobian is singular).
+    pub standard_errors: serde_json::Map<String, serde_json::Value>,
+    /// Residual evaluations of the least squares (0: identified).
+    pub evaluations: usize,
+    /// Whether the least squares converged (when not, the best point).
+    pub converged: bool,
+    /// The ISO/TS 18571 rating against the record, pulse and dv.
+    pub rating: FitRating,
+    /// Per clearance.
+    pub clearances: Vec<FitClearance>,
+}
+
+/// One file's report.
+#[derive(Clone, Debug, Serialize)]
+pub struct FileFit {
+    /// The file.
+    pub file: String,
+    /// Impact speed, m/s.
+    pub v0_mps: f64,
+    /// Dynamic crush, m.
+    pub dynamic_crush_m: f64,
+    /// Its time, s.
+    pub t_dynamic_crush_s: f64,
+    /// Where `v0` came from (`option`, `file`, `file_guess`,
+    /// `max_delta_v`).
+    pub v0_source: V0Source,
+    /// Whether `v0` is a guess (then `warnings` says so).
+    pub v0_guessed: bool,
+    /// `tc/tm`.
+    pub centroid_ratio: f64,
+    /// The record's restitution `e` (0 without rebound).
+    pub restitution: f64,
+    /// What the user should know (a guessed `v0`, a fit that did not
+    /// converge).
+    pub warnings: Vec<String>,
+    /// The record's RTTF per clearance (the core's, as `evaluate`).
+    pub recorded: RecordedRttf,
+    /// The fits.
+    pub fits: Vec<FitReport>,
+    /// Models that could not be fitted, with why.
+    pub not_fitted: Vec<String>,
+}
+
+/// A file read and fitted.
+pub struct Fitted {
+    /// The report.
+    pub report: FileFit,
+    /// The record.
+    pub record: Record,
+    /// The fits.
+    pub fits: Vec<Fit>,
 }
 
 #[cfg(test)]

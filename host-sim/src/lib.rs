@@ -50,6 +50,7 @@ pub mod rating;
 pub mod report;
 pub mod review;
 pub mod scorecard;
+pub mod v2v;
 
 pub use filter::{CfcFilter, apply_cfc, filter_phaseless, filter_pulse, parse_cfc};
 pub use input::{Format, InputError, InputErrorKind, ReadOptions, detect_format, read_pulse};

@@ -8,15 +8,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use rttf_core::models::{ModelKind, PulseModel};
-use serde::Serialize;
 
 use crate::args::{CriterionArgs, RecordArgs, TextOrJson, parse_model};
-use crate::evaluate::{EvalOptions, EvalPlan, V0Source};
+use crate::evaluate::{EvalOptions, EvalPlan};
 use crate::fit::{
-    FIT_KINDS, Fit, NormalizedPoint, Record, RecordedRttf, fit, normalized, normalized_spread,
-    read_record,
+    FIT_KINDS, FileFit, FitClearance, FitReport, Fitted, NormalizedPoint, fit, normalized,
+    normalized_spread, read_record,
 };
-use crate::rating::{FitRating, Rating};
+use crate::rating::Rating;
 use crate::report::OutputFormat;
 
 /// The `fit` inputs.
@@ -34,88 +33,6 @@ pub struct FitArgs {
     pub html: Option<PathBuf>,
     /// Output format.
     pub format: OutputFormat,
-}
-
-/// One clearance: the record's RTTF and a fit's.
-#[derive(Clone, Debug, Serialize)]
-pub struct FitClearance {
-    /// Clearance, m.
-    pub clearance_m: f64,
-    /// The fitted model's RTTF, s.
-    pub rttf_s: Option<f64>,
-    /// Minus the record's, s.
-    pub error_s: Option<f64>,
-}
-
-/// One model's fit (JSON keys are a contract).
-#[derive(Clone, Debug, Serialize)]
-pub struct FitReport {
-    /// The model's name.
-    pub model: &'static str,
-    /// How its parameters were found.
-    pub method: &'static str,
-    /// Its parameters, SI (`v0_mps`, `damping_ratio`, `frequency_hz`, ...).
-    pub parameters: serde_json::Map<String, serde_json::Value>,
-    /// RMS error on dv over `[0, tm]`, m/s.
-    pub rms_delta_v_mps: f64,
-    /// RMS error on s over `[0, tm]`, m.
-    pub rms_sled_m: f64,
-    /// The model's own `tc/tm`, where it has one.
-    pub centroid_ratio: Option<f64>,
-    /// Its coefficient of restitution.
-    pub restitution: Option<f64>,
-    /// Its shape parameters' standard errors, by parameter name (same
-    /// units; `null` where the Jacobian is singular).
-    pub standard_errors: serde_json::Map<String, serde_json::Value>,
-    /// Residual evaluations of the least squares (0: identified).
-    pub evaluations: usize,
-    /// Whether the least squares converged (when not, the best point).
-    pub converged: bool,
-    /// The ISO/TS 18571 rating against the record, pulse and dv.
-    pub rating: FitRating,
-    /// Per clearance.
-    pub clearances: Vec<FitClearance>,
-}
-
-/// One file's report.
-#[derive(Clone, Debug, Serialize)]
-pub struct FileFit {
-    /// The file.
-    pub file: String,
-    /// Impact speed, m/s.
-    pub v0_mps: f64,
-    /// Dynamic crush, m.
-    pub dynamic_crush_m: f64,
-    /// Its time, s.
-    pub t_dynamic_crush_s: f64,
-    /// Where `v0` came from (`option`, `file`, `file_guess`,
-    /// `max_delta_v`).
-    pub v0_source: V0Source,
-    /// Whether `v0` is a guess (then `warnings` says so).
-    pub v0_guessed: bool,
-    /// `tc/tm`.
-    pub centroid_ratio: f64,
-    /// The record's restitution `e` (0 without rebound).
-    pub restitution: f64,
-    /// What the user should know (a guessed `v0`, a fit that did not
-    /// converge).
-    pub warnings: Vec<String>,
-    /// The record's RTTF per clearance (the core's, as `evaluate`).
-    pub recorded: RecordedRttf,
-    /// The fits.
-    pub fits: Vec<FitReport>,
-    /// Models that could not be fitted, with why.
-    pub not_fitted: Vec<String>,
-}
-
-/// A file read and fitted.
-pub struct Fitted {
-    /// The report.
-    pub report: FileFit,
-    /// The record.
-    pub record: Record,
-    /// The fits.
-    pub fits: Vec<Fit>,
 }
 
 /// Fits the models to one file.

@@ -10,7 +10,7 @@ use rttf_core::models::PulseModel;
 use super::format::{Quantity as Q, esc, opt};
 use super::svg::{Chart, Line, Rule, range_of};
 use super::{Page, figure, generator};
-use crate::commands::fit::Fitted;
+use crate::fit::Fitted;
 
 /// Line classes of the fits, in turn (distinct colours, then dashed).
 const FIT_CLASS: [&str; 9] = ["s0", "s1", "s2", "s3", "s4", "s5", "ref", "ref2", "raw"];

@@ -12,7 +12,7 @@ use rttf_core::units::G0;
 use super::format::{Quantity as Q, opt};
 use super::svg::{Chart, Line, Rule, range_of};
 use super::{Page, figure, generator};
-use crate::commands::v2v::V2vReport;
+use crate::v2v::V2vReport;
 
 /// The page of `report`, whose pulses are `pulses`.
 pub fn page(report: &V2vReport, pulses: &[V2vPulse; 2], inflation_s: f64, command: &str) -> String {
