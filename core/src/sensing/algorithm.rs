@@ -9,16 +9,20 @@ use super::{
 };
 
 /// `match` over the variants of an [`Algorithm`], with the same body for
-/// each (they differ in type only).
+/// each (they differ in type only): `each_builtin!(algorithm, a => body)`
+/// binds `a` to the concrete algorithm, so `body` is compiled once per
+/// built-in with its `decide` inlined (a host replaying recorded inputs
+/// uses it to leave the kind's `match` out of its inner loop).
+#[macro_export]
 macro_rules! each_builtin {
     ($algorithm:expr, $a:ident => $body:expr) => {
         match $algorithm {
-            Algorithm::DvGate($a) => $body,
-            Algorithm::Window($a) => $body,
-            Algorithm::Predicted($a) => $body,
-            Algorithm::Immunity($a) => $body,
-            Algorithm::VtBoundary($a) => $body,
-            Algorithm::Combined($a) => $body,
+            $crate::sensing::Algorithm::DvGate($a) => $body,
+            $crate::sensing::Algorithm::Window($a) => $body,
+            $crate::sensing::Algorithm::Predicted($a) => $body,
+            $crate::sensing::Algorithm::Immunity($a) => $body,
+            $crate::sensing::Algorithm::VtBoundary($a) => $body,
+            $crate::sensing::Algorithm::Combined($a) => $body,
         }
     };
 }

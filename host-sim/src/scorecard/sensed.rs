@@ -221,32 +221,16 @@ pub fn prepare(runs: &mut [Vec<SensedRun>], settings: &[Algorithm]) {
     });
 }
 
-/// `body` with `$a` the concrete algorithm inside `algorithm`: the replay
-/// loop is compiled once per built-in, its `decide` inlined, instead of a
-/// `match` on the kind at every step.
-macro_rules! with_concrete {
-    ($algorithm:expr, $a:ident => $body:expr) => {
-        match $algorithm {
-            Algorithm::DvGate($a) => $body,
-            Algorithm::Window($a) => $body,
-            Algorithm::Predicted($a) => $body,
-            Algorithm::Immunity($a) => $body,
-            Algorithm::VtBoundary($a) => $body,
-            Algorithm::Combined($a) => $body,
-        }
-    };
-}
-
 /// The fire time of every recorded run under `algorithm`,
 /// `[event][perturbation]` (on this thread: the callers parallelise over
 /// settings).
 pub fn fire_times(runs: &[&[SensedRun]], algorithm: &Algorithm) -> Vec<Vec<Option<f64>>> {
-    with_concrete!(algorithm, a => fire_times_of(runs, a))
+    rttf_core::each_builtin!(algorithm, a => fire_times_of(runs, a))
 }
 
 /// Whether `algorithm` fires in any recorded run (stops at the first).
 pub fn any_fires(runs: &[&[SensedRun]], algorithm: &Algorithm) -> bool {
-    with_concrete!(algorithm, a => any_fires_of(runs, a))
+    rttf_core::each_builtin!(algorithm, a => any_fires_of(runs, a))
 }
 
 /// [`any_fires`] for `algorithm` at `threshold` of a threshold search,
@@ -263,7 +247,7 @@ pub fn any_fires_above(
 ) -> bool {
     let all: Vec<&SensedRun> = runs.iter().flat_map(|e| e.iter()).collect();
     quiet.resize(all.len(), f32::INFINITY);
-    with_concrete!(algorithm, a => {
+    rttf_core::each_builtin!(algorithm, a => {
         let mut sensor = Sensor::new(a.clone());
         for (run, q) in all.iter().zip(quiet.iter_mut()) {
             if *q <= threshold {
