@@ -71,16 +71,21 @@ pub fn fire_factor(mut fires: impl FnMut(f64) -> bool) -> f64 {
     firing
 }
 
-/// The misuse margin of `event` under `sensor`'s algorithm over the runs
-/// `runs` (one per perturbation): `None` for an event that is not no-fire.
+/// The misuse margin of `event` under `sensor`'s algorithm over its runs
+/// under `perturbations` (each recorded once): `None` for an event that is
+/// not no-fire.
 pub fn event_margin<A: FireAlgorithm>(
     event: &Event,
-    runs: &[SensedRun],
+    perturbations: &[Perturbation],
     sensor: &mut Sensor<A>,
 ) -> Option<f64> {
     if event.class != Class::No {
         return None;
     }
+    let runs: Vec<SensedRun> = perturbations
+        .iter()
+        .map(|p| SensedRun::record(event, p))
+        .collect();
     Some(fire_factor(|k| {
         runs.iter()
             .any(|r| r.fire_s_scaled(sensor, k as f32).is_some())
@@ -99,16 +104,7 @@ where
 {
     events
         .par_iter()
-        .map(|e| {
-            if e.class != Class::No {
-                return None;
-            }
-            let runs: Vec<SensedRun> = perturbations
-                .iter()
-                .map(|p| SensedRun::record(e, p))
-                .collect();
-            event_margin(e, &runs, &mut Sensor::new(algorithm.clone()))
-        })
+        .map(|e| event_margin(e, perturbations, &mut Sensor::new(algorithm.clone())))
         .collect()
 }
 
@@ -121,16 +117,7 @@ pub fn margins_sequential<A: FireAlgorithm>(
 ) -> Vec<Option<f64>> {
     events
         .iter()
-        .map(|e| {
-            if e.class != Class::No {
-                return None;
-            }
-            let runs: Vec<SensedRun> = perturbations
-                .iter()
-                .map(|p| SensedRun::record(e, p))
-                .collect();
-            event_margin(e, &runs, sensor)
-        })
+        .map(|e| event_margin(e, perturbations, sensor))
         .collect()
 }
 
