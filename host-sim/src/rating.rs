@@ -239,27 +239,33 @@ pub fn warp_path(c: &[f64], t: &[f64]) -> Vec<(usize, usize)> {
             acc[i * width + j + band - i]
         }
     };
+    // The least costs of the three cells a path reaches (i, j) from:
+    // diagonal, up, left (infinite off the grid).
+    let before = |acc: &[f64], i: usize, j: usize| -> (f64, f64, f64) {
+        let d = if i > 0 && j > 0 {
+            at(acc, i - 1, j - 1)
+        } else {
+            f64::INFINITY
+        };
+        let up = if i > 0 {
+            at(acc, i - 1, j)
+        } else {
+            f64::INFINITY
+        };
+        let left = if j > 0 {
+            at(acc, i, j - 1)
+        } else {
+            f64::INFINITY
+        };
+        (d, up, left)
+    };
     for i in 0..n {
         for j in i.saturating_sub(band)..(i + band + 1).min(n) {
             let cost = (c[i] - t[j]).powi(2);
             let prev = if i == 0 && j == 0 {
                 0.0
             } else {
-                let d = if i > 0 && j > 0 {
-                    at(&acc, i - 1, j - 1)
-                } else {
-                    f64::INFINITY
-                };
-                let up = if i > 0 {
-                    at(&acc, i - 1, j)
-                } else {
-                    f64::INFINITY
-                };
-                let left = if j > 0 {
-                    at(&acc, i, j - 1)
-                } else {
-                    f64::INFINITY
-                };
+                let (d, up, left) = before(&acc, i, j);
                 d.min(up).min(left)
             };
             acc[i * width + j + band - i] = cost + prev;
@@ -268,21 +274,7 @@ pub fn warp_path(c: &[f64], t: &[f64]) -> Vec<(usize, usize)> {
     let mut path = vec![(n - 1, n - 1)];
     let (mut i, mut j) = (n - 1, n - 1);
     while i > 0 || j > 0 {
-        let d = if i > 0 && j > 0 {
-            at(&acc, i - 1, j - 1)
-        } else {
-            f64::INFINITY
-        };
-        let up = if i > 0 {
-            at(&acc, i - 1, j)
-        } else {
-            f64::INFINITY
-        };
-        let left = if j > 0 {
-            at(&acc, i, j - 1)
-        } else {
-            f64::INFINITY
-        };
+        let (d, up, left) = before(&acc, i, j);
         if d <= up && d <= left {
             (i, j) = (i - 1, j - 1);
         } else if up <= left {
