@@ -502,16 +502,9 @@ fn list_channels(bundle: &mut Bundle, chn_rel: &str) -> Result<(PathBuf, Vec<Lis
 /// that have channels in the ISO-MME test at `path`, in order; empty for a
 /// single channel file.
 pub fn test_objects(path: &Path) -> Result<Vec<u32>, InputError> {
-    let Some(Opened {
-        mut bundle,
-        mme,
-        chn,
-    }) = open_test(path)?
-    else {
+    let Some((_, listed)) = listed_channels(path)? else {
         return Ok(Vec::new());
     };
-    let chn_rel = chn_of(&bundle, mme.as_deref(), chn, path)?;
-    let (_, listed) = list_channels(&mut bundle, &chn_rel)?;
     let mut objects: Vec<u32> = listed
         .iter()
         .filter_map(|l| l.code.chars().next()?.to_digit(10))
@@ -541,12 +534,7 @@ pub struct ListedChannel {
 /// `.mme` or `.chn`), in file order, and the channel list as shown in
 /// messages; an error for a lone channel file (it lists nothing).
 pub fn channel_list(path: &Path) -> Result<(PathBuf, Vec<ListedChannel>), InputError> {
-    let Some(Opened {
-        mut bundle,
-        mme,
-        chn,
-    }) = open_test(path)?
-    else {
+    let Some((shown, listed)) = listed_channels(path)? else {
         return Err(InputError::file(
             path,
             InputErrorKind::Structure(
@@ -554,8 +542,6 @@ pub fn channel_list(path: &Path) -> Result<(PathBuf, Vec<ListedChannel>), InputE
             ),
         ));
     };
-    let chn_rel = chn_of(&bundle, mme.as_deref(), chn, path)?;
-    let (shown, listed) = list_channels(&mut bundle, &chn_rel)?;
     let channels = listed
         .iter()
         .map(|l| ListedChannel {
@@ -566,6 +552,21 @@ pub fn channel_list(path: &Path) -> Result<(PathBuf, Vec<ListedChannel>), InputE
         })
         .collect();
     Ok((shown, channels))
+}
+
+/// The channel list of the ISO-MME test at `path` as shown in messages,
+/// and its channels; `None` for a lone channel file (it lists nothing).
+fn listed_channels(path: &Path) -> Result<Option<(PathBuf, Vec<Listed>)>, InputError> {
+    let Some(Opened {
+        mut bundle,
+        mme,
+        chn,
+    }) = open_test(path)?
+    else {
+        return Ok(None);
+    };
+    let chn_rel = chn_of(&bundle, mme.as_deref(), chn, path)?;
+    list_channels(&mut bundle, &chn_rel).map(Some)
 }
 
 /// The channel list of a test: the `.chn` given, else the one the `.mme`
