@@ -297,6 +297,11 @@ pub struct OccupantReport {
     pub t_peak_s: f64,
     /// Ridedown efficiency `integral a_o v dt / (v0^2 / 2)` over the record.
     pub ridedown_efficiency: Option<f64>,
+    /// For `dummy:`, the identification the restraint came from (channels,
+    /// fit window, residual, standard errors), for the review page; not in
+    /// the JSON (`rttf-sim occupant` prints it).
+    #[serde(skip)]
+    pub identification: Option<Box<crate::occupant::OccupantReport>>,
 }
 
 /// Everything `evaluate` reports for one file (SI units, times from the
@@ -488,6 +493,9 @@ pub struct Prepared {
     pub fire_step: Option<usize>,
     /// What was measured on the record as read (quality flags, peaks).
     pub raw: crate::quality::RawFacts,
+    /// For `--occupant dummy:`, the identification the restraint in
+    /// `config` came from.
+    pub identification: Option<Box<crate::occupant::OccupantReport>>,
 }
 
 impl Prepared {
@@ -579,10 +587,20 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
     if v0 > 0.0 {
         config = config.with_impact_speed(v0 as f32);
     }
-    let restraint = options
+    // `dummy:` is identified once: its restraint for the core, its fit
+    // for the report's provenance.
+    let identified = options
         .occupant
-        .resolve(&pulse.source)
+        .identification(&pulse.source)
+        .transpose()
         .map_err(|e| config_error(&file, e))?;
+    let restraint = match &identified {
+        Some(id) => Some(id.restraint),
+        None => options
+            .occupant
+            .resolve(&pulse.source)
+            .map_err(|e| config_error(&file, e))?,
+    };
     config = config.with_occupant(restraint);
     // The clearance count is checked here, by core, with every other field.
     config.validate().map_err(|e| {
@@ -608,6 +626,7 @@ pub fn prepare(mut pulse: RecordedPulse, options: &EvalOptions) -> Result<Prepar
         config,
         fire_step,
         raw,
+        identification: identified.map(|id| Box::new(id.report)),
     })
 }
 
@@ -634,6 +653,7 @@ pub fn evaluate_with_traces(
         config,
         fire_step,
         raw,
+        identification,
     } = prepare(pulse, options)?;
     let period = pulse.sample_period_s;
     let stream = &pulse.samples_mps2[zero..];
@@ -708,6 +728,7 @@ pub fn evaluate_with_traces(
             peak_decel_mps2: f64::from(o.peak_decel().value),
             t_peak_s: f64::from(o.peak_decel().t_s),
             ridedown_efficiency: o.ridedown_efficiency().map(f64::from),
+            identification,
         }),
         _ => None,
     };

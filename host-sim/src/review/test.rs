@@ -224,7 +224,7 @@ fn belted_name(o: &OccupantReport) -> String {
 /// The occupant's provenance rows: its model and parameters, and for
 /// `dummy:` where they came from (the identification on this test, as
 /// `rttf-sim occupant` prints it).
-fn occupant_provenance(s: &mut String, e: &Evaluation, o: &OccupantReport, spec: &OccupantSpec) {
+fn occupant_provenance(s: &mut String, e: &Evaluation, o: &OccupantReport) {
     kv(
         s,
         "occupant",
@@ -234,39 +234,33 @@ fn occupant_provenance(s: &mut String, e: &Evaluation, o: &OccupantReport, spec:
             restraint_words(o.slack_m, o.frequency_hz, o.damping)
         ),
     );
-    let Some(id) = spec.identification(Path::new(&e.file)) else {
+    let Some(r) = &o.identification else {
         return;
     };
-    let text = match id {
-        Ok(id) => {
-            let r = &id.report;
-            format!(
-                "identified from the {} dummy's {} channel {} against the vehicle pulse {}: fitted from 0 to {} ms, RMS {} mm{}, standard errors: slack {} mm, frequency {} Hz ({})",
-                r.seat,
-                r.segment,
-                esc(&r.channel),
-                esc(&r.vehicle_channel),
-                Q::Time.text(r.until_s),
-                Q::Length.text(r.rms_m),
-                if r.slack_at_bound {
-                    ", the slack at its bound 0"
-                } else {
-                    ""
-                },
-                opt(Q::Length, r.slack_se_m),
-                opt(Q::Frequency, r.frequency_se_hz),
-                esc(&format!(
-                    "rttf-sim occupant {} --seat {} --segment {}",
-                    e.file, r.seat, r.segment
-                ))
-            )
-        }
-        Err(err) => format!("cannot be shown again: {}", esc(&err)),
-    };
+    let text = format!(
+        "identified from the {} dummy's {} channel {} against the vehicle pulse {}: fitted from 0 to {} ms, RMS {} mm{}, standard errors: slack {} mm, frequency {} Hz ({})",
+        r.seat,
+        r.segment,
+        esc(&r.channel),
+        esc(&r.vehicle_channel),
+        Q::Time.text(r.until_s),
+        Q::Length.text(r.rms_m),
+        if r.slack_at_bound {
+            ", the slack at its bound 0"
+        } else {
+            ""
+        },
+        opt(Q::Length, r.slack_se_m),
+        opt(Q::Frequency, r.frequency_se_hz),
+        esc(&format!(
+            "rttf-sim occupant {} --seat {} --segment {}",
+            e.file, r.seat, r.segment
+        ))
+    );
     kv(s, "occupant's parameters", &text);
 }
 
-fn provenance(e: &Evaluation, format: Option<Format>, occupant: &OccupantSpec) -> String {
+fn provenance(e: &Evaluation, format: Option<Format>) -> String {
     let mut s = String::from("<table class=\"kv\">");
     kv(&mut s, "file", &esc(&e.file));
     kv(&mut s, "format", format.map_or("–", format_name));
@@ -389,7 +383,7 @@ fn provenance(e: &Evaluation, format: Option<Format>, occupant: &OccupantSpec) -
         ),
     );
     if let Some(o) = &e.occupant {
-        occupant_provenance(&mut s, e, o, occupant);
+        occupant_provenance(&mut s, e, o);
     }
     s.push_str("</table>");
     s
@@ -1081,16 +1075,9 @@ fn heading(n: usize, e: &Evaluation) -> String {
     format!("{n}. {} — channel {}", e.file, e.channel)
 }
 
-/// One test's section (`n` from 1); `occupant` is the `--occupant` it was
-/// evaluated with (a `dummy:` one's provenance names where its parameters
-/// came from).
-pub fn section(
-    n: usize,
-    e: &Evaluation,
-    tr: &Traces,
-    format: Option<Format>,
-    occupant: &OccupantSpec,
-) -> String {
+/// One test's section (`n` from 1); a `dummy:` occupant's provenance
+/// names where its parameters came from (the evaluation's identification).
+pub fn section(n: usize, e: &Evaluation, tr: &Traces, format: Option<Format>) -> String {
     // On paper, with a belted occupant the RTTF tables are a page of their
     // own (they and the occupant's rows are more than one page holds).
     let (own_page, end_page) = if e.occupant.is_some() {
@@ -1105,7 +1092,7 @@ pub fn section(
         anchor(n),
         esc(&heading(n, e)),
         badges(e),
-        provenance(e, format, occupant),
+        provenance(e, format),
         summary(e),
         flags(e),
         rttf_tables(e)
@@ -1239,7 +1226,7 @@ pub fn page(outcomes: &[Outcome], options: &EvalOptions, command: &str) -> Strin
                 evaluation,
                 traces,
                 format,
-            } => section(i + 1, evaluation, traces, *format, &options.occupant),
+            } => section(i + 1, evaluation, traces, *format),
             Outcome::Failed { file, error } => failed_section(i + 1, file, error),
         });
     }
