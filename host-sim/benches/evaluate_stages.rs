@@ -26,7 +26,7 @@ use rttf_sim::evaluate::{EvalOptions, evaluate};
 use rttf_sim::filter::{CfcFilter, filter_phaseless};
 use rttf_sim::output::ModelSpec;
 use rttf_sim::pulse::{RecordedPulse, RecordedUnit};
-use rttf_sim::quality::{RawFacts, largest_velocity_drop};
+use rttf_sim::quality::{RawFacts, VELOCITY_DROP_MPS, largest_velocity_drop, velocity_drop_above};
 use rttf_sim::report::json_line;
 
 const N: usize = 6000;
@@ -213,6 +213,11 @@ fn bench_unfiltered(c: &mut Criterion) {
     g.bench_function("largest_velocity_drop", |b| {
         on_cpu_clock(b, || {
             largest_velocity_drop(black_box(&pulse.samples_mps2), h)
+        });
+    });
+    g.bench_function("velocity_drop_above", |b| {
+        on_cpu_clock(b, || {
+            velocity_drop_above(black_box(&pulse.samples_mps2), h, VELOCITY_DROP_MPS)
         });
     });
     let config = Config::<8>::new(h as f32)

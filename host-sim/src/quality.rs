@@ -292,7 +292,7 @@ impl Peak {
             return Self::default();
         }
         // The very subtraction the maximum was taken on: it is found.
-        let i = accel.iter().position(|&a| bias - a == largest).unwrap_or(0);
+        let i = first_where(accel, 0, |a| bias - a == largest).unwrap_or(0);
         Self {
             decel_mps2: largest,
             t_s: i as f64 * h,
@@ -322,6 +322,22 @@ fn largest_of(x: &[f64], f: impl Fn(f64) -> f64) -> f64 {
     lanes
         .into_iter()
         .fold(f64::NEG_INFINITY, |m, v| if v > m { v } else { m })
+}
+
+/// The first index from `from` on whose sample satisfies `test`: eight
+/// samples at a time tested branch-free (so that the tests vectorise), and
+/// only a block with a hit searched sample by sample.
+fn first_where(x: &[f64], from: usize, test: impl Fn(f64) -> bool) -> Option<usize> {
+    const BLOCK: usize = 8;
+    let rest = x.get(from..)?;
+    let mut start = from;
+    for block in rest.chunks(BLOCK) {
+        if block.iter().fold(false, |hit, &v| hit | test(v)) {
+            return block.iter().position(|&v| test(v)).map(|i| start + i);
+        }
+        start += block.len();
+    }
+    None
 }
 
 /// What is measured on the record as read, before bias removal and the
@@ -375,20 +391,20 @@ impl RawFacts {
         // The first sample of the largest magnitude (0 for none above 0).
         let magnitude = largest_of(x, f64::abs);
         let extreme = if magnitude > 0.0 {
-            x.iter()
-                .copied()
-                .find(|v| v.abs() == magnitude)
-                .unwrap_or(0.0)
+            first_where(x, 0, |v| v.abs() == magnitude).map_or(0.0, |i| x[i])
         } else {
             0.0
         };
-        let (mut run, mut best, mut best_at) = (0usize, 0usize, 0usize);
-        for (i, &v) in x.iter().enumerate() {
-            run = if v == extreme { run + 1 } else { 0 };
+        // The longest run of the extreme value (the first of the longest):
+        // from each sample equal to it, the run that starts there.
+        let (mut best, mut best_at) = (0usize, 0usize);
+        let mut from = 0;
+        while let Some(start) = first_where(x, from, |v| v == extreme) {
+            let run = x[start..].iter().take_while(|&&v| v == extreme).count();
             if run > best {
-                best = run;
-                best_at = i + 1 - run;
+                (best, best_at) = (run, start);
             }
+            from = start + run;
         }
         let mut facts = Self {
             pre_trigger_mean_mps2: mean,
@@ -484,6 +500,69 @@ pub fn largest_velocity_drop(accel: &[f64], h: f64) -> (f64, f64, f64) {
         .find(|&j| dv[j] == top)
         .unwrap_or(i);
     (fall, from as f64 * h, i as f64 * h)
+}
+
+/// [`largest_velocity_drop`] where its fall exceeds `limit` (m/s), else
+/// `None`: the same result, after a screen that settles most records
+/// without the window scan.
+///
+/// Between samples `j < i` dv falls by the sum of the segments' `u_k =
+/// h (a_{k-1} + a_k) / 2`, so a fall within the window of `w` segments
+/// ending at `i` is at most the sum of `max(u_k, 0)` over those segments.
+/// With the segments cut into blocks of `w`, such a window lies in at most
+/// two neighbouring blocks: the largest sum of two neighbours' positive
+/// parts bounds every fall (one branch-free pass, no prefix sum). The exact
+/// scan runs only when that bound, widened by the worst rounding of the
+/// scan's prefix sums (`2 n eps sum |u_k|`), exceeds `limit`: a fall the
+/// scan would find above `limit` is never screened out. A noisy record
+/// whose velocity change never falls by much is settled by the bound
+/// (about 6 us for 6000 samples against 38 us for the scan, criterion
+/// `unfiltered_kelvin_6000`).
+pub fn velocity_drop_above(accel: &[f64], h: f64, limit: f64) -> Option<(f64, f64, f64)> {
+    let n = accel.len();
+    if n < 2 {
+        return None;
+    }
+    let w = ((VELOCITY_DROP_WINDOW_S / h).round() as usize).clamp(1, n);
+    // Segment k (1..n) joins samples k - 1 and k; a block is `w` segments.
+    let (mut previous, mut pairs, mut magnitude) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for start in (1..n).step_by(w) {
+        let end = (start + w).min(n);
+        let (positive, absolute) =
+            positive_and_absolute_sums(&accel[start - 1..end - 1], &accel[start..end]);
+        pairs = pairs.max(previous + positive);
+        previous = positive;
+        magnitude += absolute;
+    }
+    let bound = 0.5 * h * pairs;
+    let rounding = 2.0 * n as f64 * f64::EPSILON * 0.5 * h * magnitude;
+    if bound * (1.0 + 1e-12) + rounding <= limit {
+        return None;
+    }
+    let drop = largest_velocity_drop(accel, h);
+    (drop.0 > limit).then_some(drop)
+}
+
+/// `(sum max(x_k + y_k, 0), sum |x_k + y_k|)` by four independent chains of
+/// each (the adds do not wait on each other).
+fn positive_and_absolute_sums(x: &[f64], y: &[f64]) -> (f64, f64) {
+    const LANES: usize = 4;
+    let (mut positive, mut absolute) = ([0.0_f64; LANES], [0.0_f64; LANES]);
+    let (xs, ys) = (x.chunks_exact(LANES), y.chunks_exact(LANES));
+    let (x_rest, y_rest) = (xs.remainder(), ys.remainder());
+    for (xc, yc) in xs.zip(ys) {
+        for l in 0..LANES {
+            let u = xc[l] + yc[l];
+            positive[l] += if u > 0.0 { u } else { 0.0 };
+            absolute[l] += u.abs();
+        }
+    }
+    for (&a, &b) in x_rest.iter().zip(y_rest) {
+        let u = a + b;
+        positive[0] += if u > 0.0 { u } else { 0.0 };
+        absolute[0] += u.abs();
+    }
+    (positive.iter().sum(), absolute.iter().sum())
 }
 
 /// The flags of one evaluated record: `raw` measured on it as read,
@@ -653,8 +732,7 @@ pub fn flags(
         _ => {}
     }
     let stream = &pulse.samples_mps2[zero.min(pulse.len())..];
-    let (fall, from, to) = largest_velocity_drop(stream, h);
-    if fall > VELOCITY_DROP_MPS {
+    if let Some((fall, from, to)) = velocity_drop_above(stream, h, VELOCITY_DROP_MPS) {
         let lands = e
             .clearances
             .iter()
@@ -815,6 +893,14 @@ mod tests {
                 largest_velocity_drop(&accel, h),
                 velocity_drop_by_deque(&accel, h)
             );
+            // The screened form, with limits on both sides of the fall.
+            let drop = largest_velocity_drop(&accel, h);
+            for limit in [0.0, 0.5 * drop.0, drop.0, 0.999_999 * drop.0, 1.5 * drop.0, 1.0] {
+                proptest::prop_assert_eq!(
+                    velocity_drop_above(&accel, h, limit),
+                    (drop.0 > limit).then_some(drop)
+                );
+            }
             proptest::prop_assert_eq!(
                 Peak::of_biased(&accel, h, bias * G0),
                 peak_by_fold(&accel, h, bias * G0)
@@ -824,7 +910,18 @@ mod tests {
                 .copied()
                 .fold(0.0_f64, |m, v| if v.abs() > m.abs() { v } else { m });
             let p = RecordedPulse::new("a", "c", h, 0.0, accel, crate::pulse::RecordedUnit::G);
-            proptest::prop_assert_eq!(RawFacts::measure(&p, false).extreme_mps2, extreme);
+            // The longest run of the extreme, by the plain running count.
+            let (mut run, mut longest, mut longest_at) = (0usize, 0usize, 0usize);
+            for (i, &v) in p.samples_mps2.iter().enumerate() {
+                run = if v == extreme { run + 1 } else { 0 };
+                if run > longest {
+                    (longest, longest_at) = (run, i + 1 - run);
+                }
+            }
+            let raw = RawFacts::measure(&p, false);
+            proptest::prop_assert_eq!(raw.extreme_mps2, extreme);
+            proptest::prop_assert_eq!(raw.extreme_run, longest);
+            proptest::prop_assert_eq!(raw.t_extreme_run_s, p.time_of(longest_at));
         }
     }
 
