@@ -22,20 +22,22 @@ fi
 bytes=$(du -cb "$data"/pulse_*.csv | tail -1 | cut -f1)
 
 median() { sort -n | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-ns() { date +%s%N; }
+# Times are bash 5's EPOCHREALTIME with its decimal point taken out
+# (microseconds), read without starting a process: a `date` on either side
+# of a 3 ms run added more than the run.
 
 if [ "$what" = "all" ] || [ "$what" = "sim" ]; then
     echo "== rttf-sim evaluate on one 6000-sample 10 kHz CSV, process start included (median of 21)"
     for _ in $(seq 21); do
-        t0=$(ns); "$sim" evaluate "$data/pulse_0000.csv" --cfc 180 > /dev/null; t1=$(ns)
-        echo $(( (t1 - t0) / 1000 ))
+        t0=${EPOCHREALTIME/[.,]/}; "$sim" evaluate "$data/pulse_0000.csv" --cfc 180 > /dev/null; t1=${EPOCHREALTIME/[.,]/}
+        echo $(( t1 - t0 ))
     done | median | awk '{printf "evaluate: %.2f ms wall\n", $1/1000}'
 
     echo "== rttf-sim batch over 2000 files ($((bytes / 1000000)) MB), 2 jobs (median of 3)"
     run_batch() {
         for _ in 1 2 3; do
-            t0=$(ns); "$sim" batch "$data" --jobs 2 "$@" --out "$root/target/bench-summary.csv" 2> /dev/null; t1=$(ns)
-            echo $(( (t1 - t0) / 1000 ))
+            t0=${EPOCHREALTIME/[.,]/}; "$sim" batch "$data" --jobs 2 "$@" --out "$root/target/bench-summary.csv" 2> /dev/null; t1=${EPOCHREALTIME/[.,]/}
+            echo $(( t1 - t0 ))
         done | median
     }
     parse_us=$(run_batch --parse-only)
@@ -53,8 +55,8 @@ if [ "$what" = "all" ] || [ "$what" = "report" ]; then
     for i in $(seq 0 99); do files+=("$data/$(printf 'pulse_%04d.csv' "$i")"); done
     page="$root/target/bench-report.html"
     for _ in 1 2 3; do
-        t0=$(ns); "$sim" report "${files[@]}" --cfc 180 -o "$page" 2> /dev/null; t1=$(ns)
-        echo $(( (t1 - t0) / 1000 ))
+        t0=${EPOCHREALTIME/[.,]/}; "$sim" report "${files[@]}" --cfc 180 -o "$page" 2> /dev/null; t1=${EPOCHREALTIME/[.,]/}
+        echo $(( t1 - t0 ))
     done | median | awk '{printf "report, 100 files: %.2f s wall\n", $1/1e6}'
     size=$(stat -c %s "$page")
     echo "page: $((size / 1000)) kB, $((size / 100 / 1000)) kB a test"
