@@ -33,20 +33,34 @@ if [ "$what" = "all" ] || [ "$what" = "sim" ]; then
         echo $(( t1 - t0 ))
     done | median | awk '{printf "evaluate: %.2f ms wall\n", $1/1000}'
 
-    echo "== rttf-sim batch over 2000 files ($((bytes / 1000000)) MB), 2 jobs (median of 3)"
-    run_batch() {
-        for _ in 1 2 3; do
-            t0=${EPOCHREALTIME/[.,]/}; "$sim" batch "$data" --jobs 2 "$@" --out "$root/target/bench-summary.csv" 2> /dev/null; t1=${EPOCHREALTIME/[.,]/}
-            echo $(( t1 - t0 ))
-        done | median
+    echo "== rttf-sim batch over 2000 files ($((bytes / 1000000)) MB), 2 jobs (7 pairs, medians)"
+    # One run of each kind a pair, back to back, so that the two of a pair
+    # share the machine's load of the moment: the share is the median of
+    # the pairs' ratios. Wall time, and the CPU time of the process (user +
+    # system, bash's `time`), which counts the waits for a core much less.
+    one_batch() {
+        local c t0 t1
+        t0=${EPOCHREALTIME/[.,]/}
+        c=$( { TIMEFORMAT='%3U %3S'; time "$sim" batch "$data" --jobs 2 "$@" --out "$root/target/bench-summary.csv" > /dev/null 2>&1; } 2>&1 )
+        t1=${EPOCHREALTIME/[.,]/}
+        echo "$(( t1 - t0 )) $(awk -v u="${c% *}" -v s="${c#* }" 'BEGIN {printf "%d", (u + s) * 1e6}')"
     }
-    parse_us=$(run_batch --parse-only)
-    eval_us=$(run_batch --cfc 180)
-    awk -v b="$bytes" -v p="$parse_us" -v e="$eval_us" 'BEGIN {
-        printf "batch --parse-only: %.3f s, %.0f MB/s\n", p/1e6, b/p;
-        printf "batch --cfc 180:    %.3f s, %.0f MB/s\n", e/1e6, b/e;
-        printf "evaluation (CFC 180 filter, summary, core) adds %.1f %% to parsing\n", (e-p)/p*100;
-    }'
+    for _ in 1 2 3 4 5 6 7; do
+        echo "$(one_batch --parse-only) $(one_batch --cfc 180)"
+    done | awk -v b="$bytes" '
+        { p[NR] = $1; pc[NR] = $2; e[NR] = $3; ec[NR] = $4;
+          r[NR] = ($3 - $1) / $1 * 100; rc[NR] = ($4 - $2) / $2 * 100 }
+        function median(a, n,   i, j, t) {
+            for (i = 2; i <= n; i++) for (j = i; j > 1 && a[j - 1] > a[j]; j--) { t = a[j]; a[j] = a[j - 1]; a[j - 1] = t }
+            return (n % 2) ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+        }
+        END {
+            n = NR; P = median(p, n); E = median(e, n); PC = median(pc, n); EC = median(ec, n)
+            printf "batch --parse-only: %.3f s, %.0f MB/s (CPU %.3f s)\n", P / 1e6, b / P, PC / 1e6
+            printf "batch --cfc 180:    %.3f s, %.0f MB/s (CPU %.3f s)\n", E / 1e6, b / E, EC / 1e6
+            lo = median(r, n)
+            printf "evaluation (CFC 180 filter, summary, quality measures, core) adds %.1f %% to parsing (CPU time: %.1f %%), medians of the pairs\n", lo, median(rc, n)
+        }'
 fi
 
 if [ "$what" = "all" ] || [ "$what" = "report" ]; then
