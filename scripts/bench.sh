@@ -45,22 +45,19 @@ if [ "$what" = "all" ] || [ "$what" = "sim" ]; then
         t1=${EPOCHREALTIME/[.,]/}
         echo "$(( t1 - t0 )) $(awk -v u="${c% *}" -v s="${c#* }" 'BEGIN {printf "%d", (u + s) * 1e6}')"
     }
-    for _ in 1 2 3 4 5 6 7; do
+    # A line a pair: parse-only wall and CPU, then --cfc 180 wall and CPU (us).
+    pairs=$(for _ in 1 2 3 4 5 6 7; do
         echo "$(one_batch --parse-only) $(one_batch --cfc 180)"
-    done | awk -v b="$bytes" '
-        { p[NR] = $1; pc[NR] = $2; e[NR] = $3; ec[NR] = $4;
-          r[NR] = ($3 - $1) / $1 * 100; rc[NR] = ($4 - $2) / $2 * 100 }
-        function median(a, n,   i, j, t) {
-            for (i = 2; i <= n; i++) for (j = i; j > 1 && a[j - 1] > a[j]; j--) { t = a[j]; a[j] = a[j - 1]; a[j - 1] = t }
-            return (n % 2) ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
-        }
-        END {
-            n = NR; P = median(p, n); E = median(e, n); PC = median(pc, n); EC = median(ec, n)
-            printf "batch --parse-only: %.3f s, %.0f MB/s (CPU %.3f s)\n", P / 1e6, b / P, PC / 1e6
-            printf "batch --cfc 180:    %.3f s, %.0f MB/s (CPU %.3f s)\n", E / 1e6, b / E, EC / 1e6
-            lo = median(r, n)
-            printf "evaluation (CFC 180 filter, summary, quality measures, core) adds %.1f %% to parsing (CPU time: %.1f %%), medians of the pairs\n", lo, median(rc, n)
-        }'
+    done)
+    column() { awk -v k="$1" '{print $k}' <<< "$pairs" | median; }
+    # The median of the pairs' shares, % (column $2 over column $1).
+    share() { awk -v a="$1" -v b="$2" '{printf "%.6f\n", ($b - $a) / $a * 100}' <<< "$pairs" | median; }
+    awk -v b="$bytes" -v p="$(column 1)" -v pc="$(column 2)" -v e="$(column 3)" -v ec="$(column 4)" \
+        -v r="$(share 1 3)" -v rc="$(share 2 4)" 'BEGIN {
+        printf "batch --parse-only: %.3f s, %.0f MB/s (CPU %.3f s)\n", p / 1e6, b / p, pc / 1e6
+        printf "batch --cfc 180:    %.3f s, %.0f MB/s (CPU %.3f s)\n", e / 1e6, b / e, ec / 1e6
+        printf "evaluation (CFC 180 filter, summary, quality measures, core) adds %.1f %% to parsing (CPU time: %.1f %%), medians of the pairs\n", r, rc
+    }'
 fi
 
 if [ "$what" = "all" ] || [ "$what" = "report" ]; then
