@@ -237,9 +237,13 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
 /// A [`Coordinate::Clamped`] parameter a run ends with at a bound is then
 /// held there while the others are solved again (the projection is flat
 /// beyond the bound, which stalls a solver whose own coordinate has left
-/// the box), and released once more from just inside the bound when the
-/// residuals fall that way: the constrained minimum, not the point a
-/// stalled run stopped at.
+/// the box), and then run once more from one difference step inside the
+/// bound, kept when it ends with lower residuals: the constrained minimum,
+/// not the point a stalled run stopped at. (The residuals at that inside
+/// point alone are no test: with the others compensating for the held
+/// parameter they can rise there above a minimum a fraction of a step
+/// inside; the occupant fit's proptest found slack 0.13 mm at 4 Hz fitted
+/// as slack 0, 3.996 Hz.)
 pub fn solve(f: &Residuals<'_>, coords: &[Coordinate], starts: &[Vec<f64>]) -> Option<Solution> {
     let m = starts.iter().find_map(|s| f(s)).map(|r| r.len())?;
     let mut evaluations = 0;
@@ -303,8 +307,8 @@ fn run_once(
 }
 
 /// A run from `start`, then the clamped parameters it ends at a bound held
-/// there and the others solved again, then each of those released from
-/// just inside its bound where that lowers the residuals ([`solve`]).
+/// there and the others solved again, then each of those run again from
+/// just inside its bound, kept where that lowers the residuals ([`solve`]).
 fn descend(
     f: &Residuals<'_>,
     coords: &[Coordinate],
@@ -347,10 +351,7 @@ fn descend(
         };
         let mut x = end.x.clone();
         x[k] = if x[k] <= lo { lo + step } else { hi - step };
-        let inside = f(&x).map_or(f64::INFINITY, |r| r.iter().map(|v| v * v).sum());
-        *evaluations += 1;
-        if inside < end.ssr
-            && let Some(released) = run_once(f, coords, &x, m, evaluations)
+        if let Some(released) = run_once(f, coords, &x, m, evaluations)
             && released.ssr < end.ssr
         {
             end = released;
